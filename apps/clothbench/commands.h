@@ -1,0 +1,12 @@
+#pragma once
+// Each command group registers its sub-commands on the top-level app. Handlers throw cb::Error
+// for bad input; main() turns that into a one-line message and exit code 1.
+
+#include <CLI/CLI.hpp>
+
+namespace cb::app {
+
+// Add one line per command group here and in main.cpp.
+// void RegisterSimCommands(CLI::App& app);
+
+}  // namespace cb::app

@@ -1,0 +1,13 @@
+# cb_cell: the interface both backends implement, and the file formats of its data.
+add_library(cb_cell
+  camera_model.cpp
+  cell.cpp
+  frame.cpp
+  io/camera_yaml.cpp
+  io/depth_png.cpp
+  io/frame_io.cpp
+  io/ply.cpp
+)
+target_include_directories(cb_cell PUBLIC ${CB_SOURCE_ROOT})
+target_link_libraries(cb_cell PUBLIC Eigen3::Eigen opencv_core opencv_imgcodecs)
+cb_warnings(cb_cell)

@@ -1,0 +1,70 @@
+#include "cell/cell.h"
+
+#include <cmath>
+
+#include "cell/error.h"
+
+namespace cb {
+
+std::string ActionKind(const Action& action) {
+  struct Visitor {
+    std::string operator()(const PullAction&) const { return "pull"; }
+    std::string operator()(const GraspLiftDropAction&) const { return "grasp_lift_drop"; }
+    std::string operator()(const SettleAction&) const { return "settle"; }
+  };
+  return std::visit(Visitor{}, action);
+}
+
+const char* ToString(OutcomeStatus status) {
+  switch (status) {
+    case OutcomeStatus::kOk: return "ok";
+    case OutcomeStatus::kRefused: return "refused";
+    case OutcomeStatus::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
+namespace {
+
+bool Fail(std::string* why, const std::string& m) {
+  if (why) *why = m;
+  return false;
+}
+
+bool Positive(double v) { return std::isfinite(v) && v > 0; }
+
+}  // namespace
+
+bool ValidateAction(const Action& action, std::string* why) {
+  if (const auto* p = std::get_if<PullAction>(&action)) {
+    if (!p->grasp_point.allFinite()) return Fail(why, "pull: grasp_point must be finite");
+    if (!p->displacement.allFinite()) return Fail(why, "pull: displacement must be finite");
+    if (!Positive(p->speed)) return Fail(why, "pull: speed must be positive");
+    if (!Positive(p->grasp_radius)) return Fail(why, "pull: grasp_radius must be positive");
+  } else if (const auto* g = std::get_if<GraspLiftDropAction>(&action)) {
+    if (!g->grasp_point.allFinite()) return Fail(why, "grasp_lift_drop: grasp_point must be finite");
+    if (!g->sideways.allFinite()) return Fail(why, "grasp_lift_drop: sideways must be finite");
+    if (!Positive(g->speed)) return Fail(why, "grasp_lift_drop: speed must be positive");
+    if (!Positive(g->grasp_radius)) return Fail(why, "grasp_lift_drop: grasp_radius must be positive");
+    if (!(std::isfinite(g->lift_height) && g->lift_height >= 0))
+      return Fail(why, "grasp_lift_drop: lift_height must be >= 0");
+  } else if (const auto* s = std::get_if<SettleAction>(&action)) {
+    if (!Positive(s->max_time)) return Fail(why, "settle: max_time must be positive");
+  }
+  return true;
+}
+
+Outcome Cell::Execute(const Action& action) {
+  std::string why;
+  if (!ValidateAction(action, &why)) return Outcome::Refused(why);
+  return DoExecute(action);
+}
+
+Frame DepthSensor::Capture() {
+  Frame f = DoCapture();
+  std::string why;
+  if (!f.IsValid(&why)) throw Error("depth sensor produced an invalid frame: " + why);
+  return f;
+}
+
+}  // namespace cb

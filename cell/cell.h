@@ -1,0 +1,46 @@
+#pragma once
+// The cell interface that both backends (simulation, hardware) implement.
+// Public non-virtual methods check preconditions, then call the protected virtual Do...().
+
+#include <string>
+
+#include "cell/action.h"
+#include "cell/frame.h"
+#include "cell/outcome.h"
+
+namespace cb {
+
+/// A depth sensor: captures a Frame (depth in metres, mask, camera model, optional RGB).
+class DepthSensor {
+ public:
+  virtual ~DepthSensor() = default;
+  /// Captures one frame. The result always passes Frame::IsValid; a backend that cannot produce
+  /// one throws cb::Error naming the device and the problem.
+  Frame Capture();
+  /// The camera model frames will carry.
+  virtual CameraModel Camera() const = 0;
+
+ protected:
+  virtual Frame DoCapture() = 0;
+};
+
+/// A manipulation cell: a depth sensor and the means to act on the cloth.
+class Cell {
+ public:
+  virtual ~Cell() = default;
+  /// Executes an action. Invalid parameters (non-finite numbers, non-positive speed or radius)
+  /// give a refused outcome without touching the cloth; never throws for a bad action.
+  Outcome Execute(const Action& action);
+  /// The cell's depth sensor.
+  virtual DepthSensor& Sensor() = 0;
+  /// A short name ("sim", "hardware").
+  virtual std::string Name() const = 0;
+
+ protected:
+  virtual Outcome DoExecute(const Action& action) = 0;
+};
+
+/// Checks an action's parameters; on failure `why` says which field and why.
+bool ValidateAction(const Action& action, std::string* why);
+
+}  // namespace cb

@@ -1,0 +1,46 @@
+#pragma once
+// Outcome of an executed action.
+
+#include <string>
+#include <utility>
+
+namespace cb {
+
+enum class OutcomeStatus {
+  kOk,       ///< carried out
+  kRefused,  ///< not carried out (unreachable, invalid parameters, ...): the state is unchanged
+  kFailed,   ///< attempted but went wrong (simulation exploded, lost connection, ...)
+};
+
+/// How the cloth came to rest after an action.
+struct SettleStatus {
+  bool settled = false;        ///< the rest criterion was met before the time cap
+  double time = 0.0;           ///< [s] simulated (or real) time spent settling
+  double max_speed = 0.0;      ///< [m/s] largest node speed when settling stopped
+};
+
+struct Outcome {
+ public:
+  OutcomeStatus status = OutcomeStatus::kOk;
+  std::string reason;       ///< why it was refused or failed; empty when ok
+  SettleStatus settle;
+  double action_time = 0.0;  ///< [s] simulated (or real) time of the action, settling included
+  double wall_time = 0.0;    ///< [s] wall-clock time to execute; for reports, never for decisions
+
+  bool ok() const { return status == OutcomeStatus::kOk; }
+  static Outcome Refused(std::string why) { return Make(OutcomeStatus::kRefused, std::move(why)); }
+  static Outcome Failed(std::string why) { return Make(OutcomeStatus::kFailed, std::move(why)); }
+
+ private:
+  static Outcome Make(OutcomeStatus s, std::string why) {
+    Outcome o;
+    o.status = s;
+    o.reason = std::move(why);
+    return o;
+  }
+};
+
+/// "ok", "refused" or "failed".
+const char* ToString(OutcomeStatus status);
+
+}  // namespace cb

@@ -1,0 +1,12 @@
+# One test executable per folder of the tree; tests mirror the source layout.
+function(cb_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    CB_SOURCE_DIR="${CB_SOURCE_ROOT}" CB_SHARED_DIR="${CB_SHARED_DIR}")
+  cb_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+cb_add_subdirs(cell sim sim/render perception perception/surface perception/wrinkles
+               perception/baseline perception/flatness policies benchmarks apps)

@@ -1,0 +1,129 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "cell/error.h"
+#include "cell/io/camera_yaml.h"
+#include "cell/io/depth_png.h"
+#include "cell/io/frame_io.h"
+#include "cell/io/ply.h"
+
+namespace cb::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+class IoTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("cb_io_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+Frame MakeFrame() {
+  Frame f;
+  f.camera = CameraModel::DefaultOverhead(64, 48);
+  f.depth = cv::Mat(48, 64, CV_32F, cv::Scalar(0.9876f));
+  f.depth.at<float>(3, 5) = std::numeric_limits<float>::quiet_NaN();
+  f.mask = cv::Mat::zeros(48, 64, CV_8U);
+  f.mask(cv::Rect(10, 10, 20, 15)).setTo(255);
+  return f;
+}
+
+TEST_F(IoTest, DepthPngRoundTripIsMillimetreExactAndKeepsHoles) {
+  const Frame f = MakeFrame();
+  WriteDepthPng16(Path("d.png"), f.depth);
+  const cv::Mat back = ReadDepthPng16(Path("d.png"));
+  ASSERT_EQ(back.size(), f.depth.size());
+  EXPECT_TRUE(std::isnan(back.at<float>(3, 5)));
+  EXPECT_FLOAT_EQ(back.at<float>(0, 0), 0.988f);  // rounded to the millimetre
+}
+
+TEST_F(IoTest, CameraYamlRoundTrip) {
+  CameraModel cam = CameraModel::LookAt(800, 600, 1.0, {0.1, -0.2, 1.1}, {0, 0, 0}, {0, 1, 0});
+  cam.dist = {0.1, -0.01, 0.001, 0.002, 0.0};
+  WriteCameraYaml(Path("cam.yaml"), cam);
+  const CameraModel back = ReadCameraYaml(Path("cam.yaml"));
+  EXPECT_EQ(back.width, 800);
+  EXPECT_EQ(back.height, 600);
+  EXPECT_DOUBLE_EQ(back.fx, cam.fx);
+  EXPECT_DOUBLE_EQ(back.cy, cam.cy);
+  EXPECT_DOUBLE_EQ(back.dist[1], -0.01);
+  EXPECT_TRUE(back.world_T_camera.isApprox(cam.world_T_camera, 1e-12));
+}
+
+TEST_F(IoTest, CameraYamlMissingFieldIsNamed) {
+  std::ofstream(Path("bad.yaml")) << "%YAML:1.0\n---\nwidth: 640\nheight: 480\n";
+  try {
+    ReadCameraYaml(Path("bad.yaml"));
+    FAIL() << "expected cb::Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), Path("bad.yaml") + ": missing field 'K'");
+  }
+}
+
+TEST_F(IoTest, MissingFileIsNamed) {
+  EXPECT_THROW(
+      {
+        try {
+          ReadDepthPng16(Path("nope.png"));
+        } catch (const Error& e) {
+          EXPECT_EQ(std::string(e.what()), Path("nope.png") + ": no such file");
+          throw;
+        }
+      },
+      Error);
+}
+
+TEST_F(IoTest, EightBitImageIsNotADepthMap) {
+  cv::imwrite(Path("rgb.png"), cv::Mat(4, 4, CV_8UC3, cv::Scalar(1, 2, 3)));
+  EXPECT_THROW(ReadDepthPng16(Path("rgb.png")), Error);
+}
+
+TEST_F(IoTest, FrameDirRoundTripAndSizeMismatch) {
+  const Frame f = MakeFrame();
+  SaveFrame(dir_.string(), f);
+  const Frame back = LoadFrameDir(dir_.string());
+  EXPECT_EQ(back.depth.size(), f.depth.size());
+  EXPECT_EQ(cv::countNonZero(back.mask), 20 * 15);
+  // A camera file that disagrees with the depth map's size is an error naming both files.
+  CameraModel other = f.camera;
+  other.width = 32;
+  WriteCameraYaml(Path("other.yaml"), other);
+  try {
+    LoadFrame(Path("depth.png"), Path("other.yaml"));
+    FAIL() << "expected cb::Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("depth is 64x48 but camera file"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(IoTest, PlyRoundTripAndTruncation) {
+  Frame f = MakeFrame();
+  f.rgb = cv::Mat(48, 64, CV_8UC3, cv::Scalar(10, 20, 30));
+  const PointCloud cloud = FrameToWorldCloud(f);
+  ASSERT_EQ(cloud.points.size(), 20u * 15u);
+  // Points on a plane 0.9876 m below a camera at 1 m: world z = 0.0124.
+  EXPECT_NEAR(cloud.points[0].z(), 1.0 - 0.9876, 1e-6);
+  EXPECT_EQ(cloud.colors[0][0], 30);  // red from BGR
+  WritePly(Path("c.ply"), cloud);
+  const PointCloud back = ReadPly(Path("c.ply"));
+  ASSERT_EQ(back.points.size(), cloud.points.size());
+  EXPECT_EQ(back.points[17], cloud.points[17]);
+  EXPECT_EQ(back.colors[17], cloud.colors[17]);
+  fs::resize_file(Path("c.ply"), fs::file_size(Path("c.ply")) - 7);
+  EXPECT_THROW(ReadPly(Path("c.ply")), Error);
+}
+
+}  // namespace
+}  // namespace cb::io
