@@ -5,4 +5,4 @@ function(cb_add_benchmark name)
   cb_warnings(${name})
 endfunction()
 
-cb_add_subdirs(speed/sim speed/render speed/perception)
+cb_add_subdirs(speed/sim speed/render speed/perception speed/perception_parse)
