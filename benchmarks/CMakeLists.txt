@@ -1,8 +1,13 @@
-# Google Benchmark programs (speed targets are met here, never in timed unit tests).
-function(cb_add_benchmark name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE benchmark::benchmark)
-  cb_warnings(${name})
-endfunction()
+# benchmarks/: the suites (flatten8, ...), the trial runner, statistics and report writers, and
+# the Google Benchmark speed programs under speed/ (speed targets are met there, never in tests).
+cb_add_subdirs(stats report flatten)
 
-cb_add_subdirs(speed/sim speed/render speed/perception speed/perception_parse)
+if(CB_BUILD_BENCHMARKS)
+  function(cb_add_benchmark name)
+    add_executable(${name} ${ARGN})
+    target_link_libraries(${name} PRIVATE benchmark::benchmark)
+    cb_warnings(${name})
+  endfunction()
+
+  cb_add_subdirs(speed/sim speed/render speed/perception speed/perception_parse)
+endif()
