@@ -1,0 +1,8 @@
+# cb_policies: manipulation policies. They see Frames and perception results, never Bullet.
+add_library(cb_policies
+  flattening/single_arm.cpp
+  flattening/table_geometry.cpp
+)
+target_include_directories(cb_policies PUBLIC ${CB_SOURCE_ROOT})
+target_link_libraries(cb_policies PUBLIC cb_cell opencv_imgproc)
+cb_warnings(cb_policies)

@@ -1,0 +1,2 @@
+cb_add_test(policies_test single_arm_test.cpp)
+target_link_libraries(policies_test PRIVATE cb_policies)
