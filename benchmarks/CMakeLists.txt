@@ -1,6 +1,6 @@
 # benchmarks/: the suites (flatten8, ...), the trial runner, statistics and report writers, and
 # the Google Benchmark speed programs under speed/ (speed targets are met there, never in tests).
-cb_add_subdirs(stats report flatten)
+cb_add_subdirs(stats report runner flatten)
 
 if(CB_BUILD_BENCHMARKS)
   function(cb_add_benchmark name)

@@ -9,4 +9,5 @@ function(cb_add_test name)
 endfunction()
 
 cb_add_subdirs(cell sim sim/render perception perception/surface perception/wrinkles
-               perception/baseline perception/flatness policies benchmarks apps)
+               perception/baseline perception/flatness policies benchmarks benchmarks/runner
+               benchmarks/flatten apps)

@@ -1,0 +1,135 @@
+#include "benchmarks/runner/trial_runner.h"
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "cell/error.h"
+
+namespace cb::bench {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void OnSignal(int sig) {
+  if (g_stop.exchange(true)) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
+
+}  // namespace
+
+void InstallStopHandler() {
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+}
+
+bool StopRequested() { return g_stop.load(); }
+
+std::set<std::string> FinishedTrialIds(const std::string& trials_path) {
+  std::set<std::string> ids;
+  std::ifstream in(trials_path);
+  if (!in) return ids;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    try {
+      const auto j = nlohmann::json::parse(line);
+      if (j.contains("trial_id")) ids.insert(j["trial_id"].get<std::string>());
+    } catch (const nlohmann::json::exception&) {
+      // A line cut by a crash mid-write: that trial did not finish, so it runs again.
+    }
+  }
+  return ids;
+}
+
+RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& trials_path,
+                        const RunnerOptions& options) {
+  std::set<std::string> ids;
+  for (const auto& j : jobs)
+    if (!ids.insert(j.trial_id).second) throw Error("duplicate trial id '" + j.trial_id + "'");
+
+  const std::set<std::string> done =
+      options.resume ? FinishedTrialIds(trials_path) : std::set<std::string>{};
+  std::vector<const TrialJob*> todo;
+  RunnerSummary summary;
+  for (const auto& j : jobs) {
+    if (done.count(j.trial_id)) {
+      ++summary.skipped;
+    } else {
+      todo.push_back(&j);
+    }
+  }
+  if (!options.resume) {
+    // A fresh run starts a fresh file: never mix two runs' trials.
+    std::ofstream truncate(trials_path, std::ios::trunc);
+    if (!truncate) throw Error(trials_path + ": cannot open for writing");
+  } else {
+    // A crash may have left a cut last line: end it so the next record starts on its own line.
+    std::ifstream in(trials_path, std::ios::binary | std::ios::ate);
+    if (in && in.tellg() > 0) {
+      in.seekg(-1, std::ios::end);
+      char last = 0;
+      in.get(last);
+      if (last != '\n') std::ofstream(trials_path, std::ios::app) << "\n";
+    }
+  }
+  std::ofstream out(trials_path, std::ios::app);
+  if (!out) throw Error(trials_path + ": cannot open for appending");
+
+  std::mutex mu;  // guards out, summary, progress
+  std::atomic<size_t> next{0};
+  int finished = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&]() {
+    for (;;) {
+      if (StopRequested()) return;
+      const size_t k = next.fetch_add(1);
+      if (k >= todo.size()) return;
+      const TrialJob& job = *todo[k];
+      nlohmann::json rec;
+      bool failed = false;
+      try {
+        rec = job.run();
+        if (!rec.contains("trial_id")) rec["trial_id"] = job.trial_id;
+        failed = rec.value("status", "ok") != "ok";
+      } catch (const std::exception& e) {
+        rec = job.failure_fields;
+        rec["trial_id"] = job.trial_id;
+        rec["status"] = "failed";
+        rec["halt"] = "error";
+        rec["failure"] = e.what();
+        rec["iterations"] = nlohmann::json::array();
+        failed = true;
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      out << rec.dump() << "\n";
+      out.flush();
+      ++summary.run;
+      if (failed) ++summary.failed;
+      ++finished;
+      const double el =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double eta = el / finished * static_cast<double>(todo.size() - finished);
+      spdlog::info("{} {}/{} {} done{} ({:.0f} s, ETA {:.0f} s)", options.label, finished,
+                   todo.size(), job.trial_id, failed ? " [FAILED]" : "", el, eta);
+    }
+  };
+  const int n = std::max(1, std::min<int>(options.jobs, static_cast<int>(todo.size())));
+  std::vector<std::thread> threads;
+  for (int i = 1; i < n; ++i) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (StopRequested())
+    spdlog::warn("stopped on request: {} of {} trials finished; rerun with --resume", finished,
+                 todo.size());
+  return summary;
+}
+
+}  // namespace cb::bench

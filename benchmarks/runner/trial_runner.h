@@ -1,0 +1,48 @@
+#pragma once
+// The trial runner: runs independent trials on N threads, appends each finished trial to a JSON
+// Lines file (flushed at once, so a crash or Ctrl-C loses no finished trial), skips trials already
+// in the file when resuming, and turns a trial's exception into a failed record.
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace cb::bench {
+
+/// One trial: a unique id and the work, which returns the trial's record (a JSON object; the
+/// runner adds "trial_id" if missing). The work must be self-contained (own cell, own seed) so
+/// that results do not depend on which thread or in which order it runs.
+struct TrialJob {
+  std::string trial_id;
+  std::function<nlohmann::json()> run;
+  /// Extra fields for the failed record written when `run` throws (config, method, ...).
+  nlohmann::json failure_fields = nlohmann::json::object();
+};
+
+struct RunnerOptions {
+  int jobs = 1;              ///< threads; results do not depend on it
+  bool resume = false;       ///< skip trials whose id is already in the file
+  std::string label = "trial";  ///< for progress messages
+};
+
+struct RunnerSummary {
+  int run = 0, skipped = 0, failed = 0;
+};
+
+/// The trial ids already present in a trials.jsonl file (an incomplete last line is ignored);
+/// an absent file gives an empty set.
+std::set<std::string> FinishedTrialIds(const std::string& trials_path);
+
+/// Runs the jobs, appending records to `trials_path` (created if absent). Stops starting new
+/// trials once `StopRequested()` is true (set by SIGINT/SIGTERM through InstallStopHandler()).
+RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& trials_path,
+                        const RunnerOptions& options);
+
+/// Makes the first SIGINT/SIGTERM request a stop (finished trials are kept, running ones finish
+/// or are abandoned at exit); a second one terminates at once.
+void InstallStopHandler();
+bool StopRequested();
+
+}  // namespace cb::bench

@@ -1,0 +1,2 @@
+cb_add_test(runner_test trial_runner_test.cpp)
+target_link_libraries(runner_test PRIVATE cb_runner)
