@@ -1,0 +1,558 @@
+#include "sim/cloth_world.h"
+
+#include <BulletSoftBody/btSoftBody.h>
+#include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
+#include <BulletSoftBody/btSoftRigidDynamicsWorld.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "cell/error.h"
+
+namespace cb::sim {
+namespace {
+
+bool Fail(std::string* why, const std::string& m) {
+  if (why) *why = m;
+  return false;
+}
+
+bool Positive(double v) { return std::isfinite(v) && v > 0; }
+
+// Table slab thickness [m]: only its top face matters; thick enough that the sparse SDF sees a
+// solid below the cloth.
+constexpr double kTableThickness = 0.1;
+
+// A link's length beyond this multiple of its rest length means the solver blew up (cloth
+// stretches a few per cent in normal use, issue item 3).
+constexpr double kTornStretch = 3.0;
+
+// Fraction of nodes far below the table top at which the cloth counts as having left the table.
+constexpr double kOffTableFraction = 0.25;
+
+TriangleMesh MakeBox(const Eigen::Vector3f& c, const Eigen::Vector3f& s, MeshLabel label) {
+  TriangleMesh m;
+  m.label = label;
+  const Eigen::Vector3f h = s / 2;
+  for (int k = 0; k < 8; ++k)
+    m.vertices.emplace_back(c.x() + ((k & 1) ? h.x() : -h.x()), c.y() + ((k & 2) ? h.y() : -h.y()),
+                            c.z() + ((k & 4) ? h.z() : -h.z()));
+  // Counter-clockwise seen from outside.
+  m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                 {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return m;
+}
+
+}  // namespace
+
+bool ClothWorldOptions::IsValid(std::string* why) const {
+  if (!Positive(time_step) || time_step > 0.02)
+    return Fail(why, "world: time_step must be in (0, 0.02] s");
+  if (solver_iterations < 1 || solver_iterations > 100)
+    return Fail(why, "world: solver_iterations must be in [1, 100]");
+  if (!(contact_hardness > 0 && contact_hardness <= 1))
+    return Fail(why, "world: contact_hardness must be in (0, 1]");
+  if (!Positive(sdf_cell)) return Fail(why, "world: sdf_cell must be positive");
+  if (!(std::isfinite(gravity) && gravity >= 0)) return Fail(why, "world: gravity must be >= 0");
+  if (!Positive(table_size_x) || !Positive(table_size_y))
+    return Fail(why, "world: table size must be positive");
+  if (!Positive(max_node_speed)) return Fail(why, "world: max_node_speed must be positive");
+  if (!Positive(below_table)) return Fail(why, "world: below_table must be positive");
+  return true;
+}
+
+bool SettleOptions::IsValid(std::string* why) const {
+  if (!Positive(speed)) return Fail(why, "settle: speed must be positive");
+  if (!(std::isfinite(hold) && hold >= 0)) return Fail(why, "settle: hold must be >= 0");
+  if (!Positive(max_time)) return Fail(why, "settle: max_time must be positive");
+  return true;
+}
+
+struct ClothWorld::Impl {
+  ClothMaterial mat;
+  ClothWorldOptions opt;
+  std::unique_ptr<btSoftBodyRigidBodyCollisionConfiguration> config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<btSoftRigidDynamicsWorld> world;
+  std::unique_ptr<btBoxShape> table_shape;
+  std::unique_ptr<btDefaultMotionState> table_motion;
+  std::unique_ptr<btRigidBody> table;
+  btSoftBody* cloth = nullptr;  // owned; removed from the world before deletion
+  double time = 0.0;
+  float node_im = 0.f;      // 1 / node mass
+  int structural_links = 0; // the first links are the structural ones
+  std::vector<int> held;
+  ClothHealth health;
+  double max_speed = 0.0;
+  // self-collision scratch, reused between steps
+  std::vector<int> cell_start, cell_of, order;
+
+  ~Impl() {
+    if (world && cloth) world->removeSoftBody(cloth);
+    delete cloth;
+    if (world && table) world->removeRigidBody(table.get());
+  }
+
+  int Idx(int i, int j) const { return j * mat.nodes_x + i; }
+
+  void Build(double drop_height) {
+    config = std::make_unique<btSoftBodyRigidBodyCollisionConfiguration>();
+    dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
+    broadphase = std::make_unique<btDbvtBroadphase>();
+    solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+    world = std::make_unique<btSoftRigidDynamicsWorld>(dispatcher.get(), broadphase.get(),
+                                                       solver.get(), config.get());
+    const btVector3 g(0, 0, static_cast<btScalar>(-opt.gravity));
+    world->setGravity(g);
+    btSoftBodyWorldInfo& wi = world->getWorldInfo();
+    wi.m_gravity = g;  // soft bodies read gravity here (defaults to -10 on y, DESIGN.md 7)
+    wi.air_density = 0;
+    wi.water_density = 0;
+    wi.m_dispatcher = dispatcher.get();
+    wi.m_broadphase = broadphase.get();
+    wi.m_sparsesdf.Initialize();
+    wi.m_sparsesdf.setDefaultVoxelsz(static_cast<btScalar>(opt.sdf_cell));
+    wi.m_sparsesdf.Reset();
+
+    // table: a static slab whose top face is z = 0
+    table_shape = std::make_unique<btBoxShape>(
+        btVector3(opt.table_size_x / 2, opt.table_size_y / 2, kTableThickness / 2));
+    table_motion = std::make_unique<btDefaultMotionState>(
+        btTransform(btQuaternion::getIdentity(), btVector3(0, 0, -kTableThickness / 2)));
+    btRigidBody::btRigidBodyConstructionInfo info(0, table_motion.get(), table_shape.get());
+    info.m_friction = 1.0;  // the soft body's kDF is the whole cloth-table coefficient
+    table = std::make_unique<btRigidBody>(info);
+    world->addRigidBody(table.get());
+
+    // cloth: nodes on a grid in the plane z = drop_height, centred on the origin
+    const int nx = mat.nodes_x, ny = mat.nodes_y, n = nx * ny;
+    const btScalar margin = static_cast<btScalar>(mat.thickness / 2);
+    std::vector<btVector3> x(n);
+    std::vector<btScalar> m(n, static_cast<btScalar>(mat.mass / n));
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        x[Idx(i, j)] = btVector3(static_cast<btScalar>(-mat.size_x / 2 + i * mat.SpacingX()),
+                                 static_cast<btScalar>(-mat.size_y / 2 + j * mat.SpacingY()),
+                                 static_cast<btScalar>(drop_height + margin));
+    cloth = new btSoftBody(&wi, n, x.data(), m.data());
+    node_im = cloth->m_nodes[0].m_im;
+    // the default margin is 0.25 m (DESIGN.md 7): the cloth would float 25 cm up
+    cloth->getCollisionShape()->setMargin(margin);
+    btSoftBody::Material* structural = cloth->m_materials[0];
+    structural->m_kLST = static_cast<btScalar>(mat.stretch_stiffness);
+    btSoftBody::Material* shear = cloth->appendMaterial();
+    shear->m_kLST = static_cast<btScalar>(mat.shear_stiffness);
+    btSoftBody::Material* bend = cloth->appendMaterial();
+    bend->m_kLST = static_cast<btScalar>(mat.bending_stiffness);
+    // structural links first (health checks read them), then shear, then bending (thesis 3.3:
+    // structural, shear and bending constraints [Lander 1999])
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        if (i + 1 < nx) cloth->appendLink(Idx(i, j), Idx(i + 1, j), structural, false);
+        if (j + 1 < ny) cloth->appendLink(Idx(i, j), Idx(i, j + 1), structural, false);
+      }
+    structural_links = cloth->m_links.size();
+    if (mat.shear_stiffness > 0)
+      for (int j = 0; j + 1 < ny; ++j)
+        for (int i = 0; i + 1 < nx; ++i) {
+          cloth->appendLink(Idx(i, j), Idx(i + 1, j + 1), shear, false);
+          cloth->appendLink(Idx(i + 1, j), Idx(i, j + 1), shear, false);
+        }
+    if (mat.bending_stiffness > 0)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          if (i + 2 < nx) cloth->appendLink(Idx(i, j), Idx(i + 2, j), bend, false);
+          if (j + 2 < ny) cloth->appendLink(Idx(i, j), Idx(i, j + 2), bend, false);
+        }
+    for (int k = structural_links; k < cloth->m_links.size(); ++k)
+      cloth->m_links[k].m_bbending = 1;
+    // Rest lengths are the flat lengths. Compute them and the link constants now, while the
+    // cloth is flat, and clear the "update runtime constants" flag: predictMotion would
+    // otherwise reset the rest lengths to whatever shape the cloth has at its first step
+    // (e.g. a crumpled state after SetState).
+    cloth->updateConstants();
+    cloth->m_bUpdateRtCst = false;
+
+    btSoftBody::Config& cfg = cloth->m_cfg;
+    cfg.piterations = opt.solver_iterations;
+    cfg.kDP = static_cast<btScalar>(mat.damping);
+    cfg.kDF = static_cast<btScalar>(mat.friction_kinetic);
+    cfg.kKHR = static_cast<btScalar>(opt.contact_hardness);
+    cfg.kCHR = static_cast<btScalar>(opt.contact_hardness);
+    cfg.kDG = 0;
+    cfg.kLF = 0;
+    cfg.collisions = btSoftBody::fCollision::SDF_RS;
+    cloth->setActivationState(DISABLE_DEACTIVATION);
+    world->addSoftBody(cloth);
+  }
+
+  // Our own layer-separation pass (issue item 4): node pairs that are not grid neighbours
+  // (more than two rings apart) and closer than the self-collision distance are pushed apart
+  // symmetrically and their approach velocity removed. A uniform grid with cell = distance
+  // finds candidates; cells and pairs are visited in a fixed order (deterministic).
+  void SelfCollide() {
+    const int n = cloth->m_nodes.size();
+    const float d = static_cast<float>(mat.self_collision_distance);
+    const float d2 = d * d;
+    btVector3 lo = cloth->m_nodes[0].m_x, hi = lo;
+    for (int k = 1; k < n; ++k) {
+      lo.setMin(cloth->m_nodes[k].m_x);
+      hi.setMax(cloth->m_nodes[k].m_x);
+    }
+    const int gx = static_cast<int>((hi.x() - lo.x()) / d) + 1;
+    const int gy = static_cast<int>((hi.y() - lo.y()) / d) + 1;
+    const int gz = static_cast<int>((hi.z() - lo.z()) / d) + 1;
+    const int64_t cells = int64_t{gx} * gy * gz;
+    if (cells > 8'000'000) return;  // spread over metres: no folds to separate; health decides
+    cell_start.assign(cells + 1, 0);
+    cell_of.resize(n);
+    order.resize(n);
+    auto cell_xyz = [&](const btVector3& p, int* cx, int* cy, int* cz) {
+      *cx = std::min(gx - 1, static_cast<int>((p.x() - lo.x()) / d));
+      *cy = std::min(gy - 1, static_cast<int>((p.y() - lo.y()) / d));
+      *cz = std::min(gz - 1, static_cast<int>((p.z() - lo.z()) / d));
+    };
+    for (int k = 0; k < n; ++k) {
+      int cx, cy, cz;
+      cell_xyz(cloth->m_nodes[k].m_x, &cx, &cy, &cz);
+      cell_of[k] = (cz * gy + cy) * gx + cx;
+      ++cell_start[cell_of[k] + 1];
+    }
+    for (int64_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
+    {
+      std::vector<int> fill(cell_start.begin(), cell_start.end() - 1);
+      for (int k = 0; k < n; ++k) order[fill[cell_of[k]]++] = k;  // node order within a cell
+    }
+    const int nx = mat.nodes_x;
+    const float ground = static_cast<float>(mat.thickness / 2);
+    for (int a = 0; a < n; ++a) {
+      btSoftBody::Node& na = cloth->m_nodes[a];
+      int cx, cy, cz;
+      cell_xyz(na.m_x, &cx, &cy, &cz);
+      const int ai = a % nx, aj = a / nx;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int x = cx + dx, y = cy + dy, z = cz + dz;
+            if (x < 0 || y < 0 || z < 0 || x >= gx || y >= gy || z >= gz) continue;
+            const int c = (z * gy + y) * gx + x;
+            for (int s = cell_start[c]; s < cell_start[c + 1]; ++s) {
+              const int b = order[s];
+              if (b <= a) continue;  // each pair once, a < b
+              const int bi = b % nx, bj = b / nx;
+              if (std::abs(ai - bi) <= 2 && std::abs(aj - bj) <= 2) continue;
+              btSoftBody::Node& nb = cloth->m_nodes[b];
+              btVector3 del = nb.m_x - na.m_x;
+              const btScalar len2 = del.length2();
+              if (len2 >= d2) continue;
+              const float wa = na.m_im > 0 ? 1.f : 0.f, wb = nb.m_im > 0 ? 1.f : 0.f;
+              if (wa + wb == 0) continue;
+              const btScalar len = std::sqrt(len2);
+              // coincident nodes: separate along z (the usual stacking direction)
+              const btVector3 nrm = len > 1e-7f ? del / len : btVector3(0, 0, 1);
+              const btScalar corr = (d - len) / (wa + wb);
+              na.m_x -= nrm * (corr * wa);
+              nb.m_x += nrm * (corr * wb);
+              const btScalar vn = btDot(nb.m_v - na.m_v, nrm);
+              if (vn < 0) {
+                na.m_v += nrm * (vn * wa / (wa + wb));
+                nb.m_v -= nrm * (vn * wb / (wa + wb));
+              }
+            }
+          }
+    }
+    // never push a node into the table top
+    const float hx = static_cast<float>(opt.table_size_x / 2), hy = static_cast<float>(
+                                                                  opt.table_size_y / 2);
+    for (int k = 0; k < n; ++k) {
+      btVector3& p = cloth->m_nodes[k].m_x;
+      if (p.z() < ground && p.z() > -0.01f && std::abs(p.x()) < hx && std::abs(p.y()) < hy)
+        p.setZ(ground);
+    }
+  }
+
+  ClothHealth CheckHealth() {
+    ClothHealth h;
+    const int n = cloth->m_nodes.size();
+    double vmax2 = 0;
+    int below = 0;
+    for (int k = 0; k < n; ++k) {
+      const btSoftBody::Node& nd = cloth->m_nodes[k];
+      if (!std::isfinite(nd.m_x.x()) || !std::isfinite(nd.m_x.y()) || !std::isfinite(nd.m_x.z()) ||
+          !std::isfinite(nd.m_v.x()) || !std::isfinite(nd.m_v.y()) || !std::isfinite(nd.m_v.z())) {
+        h.ok = false;
+        h.reason = "nan position or velocity at node " + std::to_string(k);
+        max_speed = std::numeric_limits<double>::infinity();
+        return h;
+      }
+      vmax2 = std::max(vmax2, static_cast<double>(nd.m_v.length2()));
+      if (nd.m_x.z() < -opt.below_table) ++below;
+    }
+    max_speed = std::sqrt(vmax2);
+    if (max_speed > opt.max_node_speed) {
+      h.ok = false;
+      h.reason = "exploding velocity: a node moves at " + std::to_string(max_speed) +
+                 " m/s (limit " + std::to_string(opt.max_node_speed) + ")";
+      return h;
+    }
+    for (int k = 0; k < structural_links; ++k) {
+      const btSoftBody::Link& l = cloth->m_links[k];
+      const btScalar len = (l.m_n[1]->m_x - l.m_n[0]->m_x).length();
+      if (len > kTornStretch * l.m_rl) {
+        h.ok = false;
+        h.reason = "exploding energy: a link is stretched to " + std::to_string(len / l.m_rl) +
+                   " times its rest length";
+        return h;
+      }
+    }
+    if (below > kOffTableFraction * n) {
+      h.ok = false;
+      h.reason = "cloth left the table: " + std::to_string(below) + " of " + std::to_string(n) +
+                 " nodes are more than " + std::to_string(opt.below_table) +
+                 " m below the table top";
+      return h;
+    }
+    return h;
+  }
+};
+
+ClothWorld::ClothWorld(const ClothMaterial& material, const ClothWorldOptions& options,
+                       double drop_height)
+    : impl_(std::make_unique<Impl>()) {
+  std::string why;
+  if (!material.IsValid(&why)) throw Error(why);
+  if (!options.IsValid(&why)) throw Error(why);
+  if (!std::isfinite(drop_height) || drop_height < 0)
+    throw Error("world: drop_height must be finite and >= 0");
+  impl_->mat = material;
+  impl_->opt = options;
+  impl_->Build(drop_height);
+  impl_->health = impl_->CheckHealth();
+}
+
+ClothWorld::~ClothWorld() = default;
+
+const ClothMaterial& ClothWorld::material() const { return impl_->mat; }
+const ClothWorldOptions& ClothWorld::options() const { return impl_->opt; }
+
+ClothHealth ClothWorld::Step(int steps) {
+  Impl& w = *impl_;
+  if (!w.health.ok) return w.health;  // a broken state is not stepped any further
+  const btScalar dt = static_cast<btScalar>(w.opt.time_step);
+  for (int s = 0; s < steps; ++s) {
+    // maxSubSteps = 0: exactly one step of dt, no interpolation, no accumulator
+    w.world->stepSimulation(dt, 0, dt);
+    if (w.opt.self_collision) w.SelfCollide();
+    w.time += w.opt.time_step;
+    w.health = w.CheckHealth();
+    if (!w.health.ok) break;
+    // held nodes stop unless MoveGrasped is called again before the next step
+    for (int k : w.held) w.cloth->m_nodes[k].m_v.setZero();
+  }
+  return w.health;
+}
+
+SettleStatus ClothWorld::Settle(const SettleOptions& options, ClothHealth* health) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(why);
+  SettleStatus st;
+  const double t0 = Time();
+  const int need = static_cast<int>(std::ceil(options.hold / impl_->opt.time_step));
+  int calm = 0;
+  ClothHealth h = impl_->health;
+  while (h.ok && Time() - t0 < options.max_time - 1e-9) {
+    h = Step(1);
+    calm = impl_->max_speed < options.speed ? calm + 1 : 0;
+    if (calm >= need) {
+      st.settled = true;
+      break;
+    }
+  }
+  st.time = Time() - t0;
+  st.max_speed = impl_->max_speed;
+  if (health) *health = h;
+  return st;
+}
+
+double ClothWorld::Time() const { return impl_->time; }
+int ClothWorld::NodeCount() const { return impl_->cloth->m_nodes.size(); }
+
+std::vector<Eigen::Vector3f> ClothWorld::NodePositions() const {
+  std::vector<Eigen::Vector3f> p;
+  p.reserve(NodeCount());
+  for (int k = 0; k < NodeCount(); ++k) {
+    const btVector3& x = impl_->cloth->m_nodes[k].m_x;
+    p.emplace_back(x.x(), x.y(), x.z());
+  }
+  return p;
+}
+
+std::vector<Eigen::Vector3f> ClothWorld::NodeVelocities() const {
+  std::vector<Eigen::Vector3f> p;
+  p.reserve(NodeCount());
+  for (int k = 0; k < NodeCount(); ++k) {
+    const btVector3& v = impl_->cloth->m_nodes[k].m_v;
+    p.emplace_back(v.x(), v.y(), v.z());
+  }
+  return p;
+}
+
+double ClothWorld::MaxNodeSpeed() const { return impl_->max_speed; }
+ClothHealth ClothWorld::Health() const { return impl_->health; }
+
+std::vector<std::array<uint32_t, 3>> ClothWorld::Triangles() const {
+  const int nx = impl_->mat.nodes_x, ny = impl_->mat.nodes_y;
+  std::vector<std::array<uint32_t, 3>> t;
+  t.reserve(2 * (nx - 1) * (ny - 1));
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const uint32_t a = j * nx + i, b = a + 1, c = a + nx, d = c + 1;
+      t.push_back({a, b, d});  // counter-clockwise seen from +z when flat
+      t.push_back({a, d, c});
+    }
+  return t;
+}
+
+TriangleMesh ClothWorld::ClothMesh() const {
+  TriangleMesh m;
+  m.label = MeshLabel::kCloth;
+  m.color = {70, 110, 200};
+  m.vertices = NodePositions();
+  m.triangles = Triangles();
+  return m;
+}
+
+TriangleMesh ClothWorld::TableMesh() const {
+  const auto& o = impl_->opt;
+  TriangleMesh m = MakeBox(Eigen::Vector3f(0, 0, -kTableThickness / 2),
+                           Eigen::Vector3f(o.table_size_x, o.table_size_y, kTableThickness),
+                           MeshLabel::kTable);
+  m.color = {150, 120, 90};
+  return m;
+}
+
+int ClothWorld::Grasp(const Eigen::Vector2d& xy, double radius) {
+  Impl& w = *impl_;
+  Release();
+  const int n = NodeCount();
+  int top = -1;
+  const double r2 = radius * radius;
+  for (int k = 0; k < n; ++k) {
+    const btVector3& x = w.cloth->m_nodes[k].m_x;
+    const double dx = x.x() - xy.x(), dy = x.y() - xy.y();
+    if (dx * dx + dy * dy <= r2 && (top < 0 || x.z() > w.cloth->m_nodes[top].m_x.z())) top = k;
+  }
+  if (top < 0) return 0;
+  const btVector3 c = w.cloth->m_nodes[top].m_x;
+  for (int k = 0; k < n; ++k)
+    if ((w.cloth->m_nodes[k].m_x - c).length2() <= r2) w.held.push_back(k);
+  for (int k : w.held) {
+    w.cloth->m_nodes[k].m_im = 0;  // kinematic: follows the gripper exactly
+    w.cloth->m_nodes[k].m_v.setZero();
+  }
+  w.cloth->updateLinkConstants();
+  return static_cast<int>(w.held.size());
+}
+
+void ClothWorld::MoveGrasped(const Eigen::Vector3d& delta) {
+  Impl& w = *impl_;
+  const btVector3 v(delta.x() / w.opt.time_step, delta.y() / w.opt.time_step,
+                    delta.z() / w.opt.time_step);
+  for (int k : w.held) w.cloth->m_nodes[k].m_v = v;
+}
+
+void ClothWorld::Release() {
+  Impl& w = *impl_;
+  if (w.held.empty()) return;
+  for (int k : w.held) {
+    w.cloth->m_nodes[k].m_im = w.node_im;
+    w.cloth->m_nodes[k].m_v.setZero();
+  }
+  w.held.clear();
+  w.cloth->updateLinkConstants();
+}
+
+bool ClothWorld::Holding() const { return !impl_->held.empty(); }
+
+ClothState ClothWorld::State() const {
+  ClothState s;
+  s.time = Time();
+  s.positions = NodePositions();
+  s.velocities = NodeVelocities();
+  return s;
+}
+
+void ClothWorld::SetState(const ClothState& s) {
+  Impl& w = *impl_;
+  const size_t n = NodeCount();
+  if (s.positions.size() != n || s.velocities.size() != n)
+    throw Error("cloth state has " + std::to_string(s.positions.size()) + " positions and " +
+                std::to_string(s.velocities.size()) + " velocities; the material has " +
+                std::to_string(n) + " nodes");
+  Release();
+  const btScalar margin = w.cloth->getCollisionShape()->getMargin();
+  for (size_t k = 0; k < n; ++k) {
+    btSoftBody::Node& nd = w.cloth->m_nodes[k];
+    nd.m_x = btVector3(s.positions[k].x(), s.positions[k].y(), s.positions[k].z());
+    nd.m_q = nd.m_x;
+    nd.m_v = btVector3(s.velocities[k].x(), s.velocities[k].y(), s.velocities[k].z());
+    nd.m_f.setZero();
+    btDbvtVolume vol = btDbvtVolume::FromCR(nd.m_x, margin);
+    w.cloth->m_ndbvt.update(nd.m_leaf, vol);
+  }
+  w.cloth->updateBounds();
+  w.time = s.time;
+  w.health = w.CheckHealth();
+}
+
+double LayerPenetration(const ClothMaterial& m, const std::vector<Eigen::Vector3f>& p,
+                        double distance) {
+  const int n = static_cast<int>(p.size());
+  if (n != m.NodeCount() || n == 0) return 0.0;
+  // sort by x so that candidate pairs are a sliding window (n log n, fine for a metric)
+  std::vector<int> idx(n);
+  for (int k = 0; k < n; ++k) idx[k] = k;
+  std::sort(idx.begin(), idx.end(), [&p](int a, int b) {
+    return p[a].x() < p[b].x() || (p[a].x() == p[b].x() && a < b);
+  });
+  std::vector<char> hit(n, 0);
+  const float d = static_cast<float>(distance), d2 = d * d;
+  for (int s = 0; s < n; ++s) {
+    const int a = idx[s];
+    for (int t = s + 1; t < n && p[idx[t]].x() - p[a].x() < d; ++t) {
+      const int b = idx[t];
+      if (std::abs(a % m.nodes_x - b % m.nodes_x) <= 3 &&
+          std::abs(a / m.nodes_x - b / m.nodes_x) <= 3)
+        continue;
+      if ((p[a] - p[b]).squaredNorm() < d2) hit[a] = hit[b] = 1;
+    }
+  }
+  int count = 0;
+  for (char h : hit) count += h;
+  return static_cast<double>(count) / n;
+}
+
+double MeanStretch(const ClothMaterial& m, const std::vector<Eigen::Vector3f>& p) {
+  if (static_cast<int>(p.size()) != m.NodeCount()) return 0.0;
+  double sum = 0;
+  int links = 0;
+  for (int j = 0; j < m.nodes_y; ++j)
+    for (int i = 0; i < m.nodes_x; ++i) {
+      const int a = j * m.nodes_x + i;
+      if (i + 1 < m.nodes_x) {
+        sum += std::max(0.0, (p[a + 1] - p[a]).norm() / m.SpacingX() - 1.0);
+        ++links;
+      }
+      if (j + 1 < m.nodes_y) {
+        sum += std::max(0.0, (p[a + m.nodes_x] - p[a]).norm() / m.SpacingY() - 1.0);
+        ++links;
+      }
+    }
+  return links ? sum / links : 0.0;
+}
+
+}  // namespace cb::sim

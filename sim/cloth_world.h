@@ -1,0 +1,130 @@
+#pragma once
+// ClothWorld: a Bullet soft-body cloth on a static table under gravity. Bullet stays behind a
+// pimpl: nothing here includes a Bullet header. One world per trial; worlds share no state, so
+// trials may run in parallel threads.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cell/outcome.h"
+#include "sim/cloth_material.h"
+#include "sim/render/triangle_mesh.h"
+
+namespace cb::sim {
+
+/// Numerical and scene options of the world (not properties of the cloth).
+struct ClothWorldOptions {
+  double time_step = 1.0 / 240.0;  ///< [s] fixed step (DESIGN.md 7: 240 Hz classic world)
+  /// Bullet position-solver iterations. 4 keeps stretch under 10 % at 1.9 ms/step (DESIGN.md 7;
+  /// measured again in docs/simulation.md).
+  int solver_iterations = 4;
+  /// Keep fold layers apart (our node-node pass after each Bullet step; Bullet 3.24's classic
+  /// CL_SELF had no effect, DESIGN.md 7). Costs extra per step: docs/simulation.md.
+  bool self_collision = true;
+  /// Bullet kKHR, contact hardness against static bodies; 1.0 jitters +-0.5 mm forever,
+  /// ~0.1 rests cleanly (DESIGN.md 7).
+  double contact_hardness = 0.1;
+  /// [m] sparse SDF cell; Bullet's 0.25 m default lets nodes sink ~2 cm (DESIGN.md 7).
+  double sdf_cell = 0.05;
+  double gravity = 9.81;        ///< [m/s^2] along -z
+  double table_size_x = 1.6;    ///< [m] table top, centred at the origin (camera sees 1.15 m)
+  double table_size_y = 1.2;    ///< [m]
+  /// Health limits (issue item 9): any node faster than this means the solver exploded.
+  double max_node_speed = 30.0;  ///< [m/s]; a dropped cloth reaches ~2.5 m/s from 0.3 m
+  /// Nodes this far below the table top have left the table (fell over its edge or through it).
+  double below_table = 0.05;  ///< [m]
+
+  bool IsValid(std::string* why) const;
+};
+
+/// Health of the cloth after a step (issue item 9).
+struct ClothHealth {
+  bool ok = true;
+  std::string reason;  ///< "nan position", "exploding velocity ...", "cloth left the table ..."
+};
+
+/// Rest criterion (docs/simulation.md): every node slower than `speed` for `hold` of simulated
+/// time, at most `max_time`.
+struct SettleOptions {
+  double speed = 0.005;  ///< [m/s] issue item 3: "every node slower than 5 mm/s"
+  double hold = 0.1;     ///< [s] the criterion must hold this long (filters bounces)
+  double max_time = 3.0; ///< [s] time cap
+  bool IsValid(std::string* why) const;
+};
+
+/// The mutable state of a cloth: enough to continue a simulation bit for bit.
+struct ClothState {
+  double time = 0.0;                        ///< [s] simulated
+  std::vector<Eigen::Vector3f> positions;   ///< [m] per node, row-major (x fastest)
+  std::vector<Eigen::Vector3f> velocities;  ///< [m/s]
+};
+
+/// The cloth world. Node (i, j), i along x, j along y, has index j * nodes_x + i.
+class ClothWorld {
+ public:
+  /// A flat cloth centred over the table origin at height `drop_height` [m] (of its mid-plane
+  /// above the table top). Throws cb::Error when the material or options are invalid.
+  explicit ClothWorld(const ClothMaterial& material, const ClothWorldOptions& options = {},
+                      double drop_height = 0.0);
+  ~ClothWorld();
+  ClothWorld(const ClothWorld&) = delete;
+  ClothWorld& operator=(const ClothWorld&) = delete;
+
+  const ClothMaterial& material() const;
+  const ClothWorldOptions& options() const;
+
+  /// Advances `steps` fixed steps. Returns the health after the last one; stops at the first
+  /// unhealthy step (the state is then not usable any more).
+  ClothHealth Step(int steps = 1);
+  /// Steps until the rest criterion holds or the cap is reached (or health fails: `health`).
+  SettleStatus Settle(const SettleOptions& options, ClothHealth* health = nullptr);
+
+  double Time() const;
+  int NodeCount() const;
+  std::vector<Eigen::Vector3f> NodePositions() const;
+  std::vector<Eigen::Vector3f> NodeVelocities() const;
+  double MaxNodeSpeed() const;
+  /// Health of the current state, without stepping.
+  ClothHealth Health() const;
+  /// The cloth as a triangle mesh in world coordinates, label kCloth (two triangles per cell).
+  TriangleMesh ClothMesh() const;
+  /// The table top as a box mesh, label kTable (top face at z = 0).
+  TriangleMesh TableMesh() const;
+  /// Triangles of the cloth grid (constant topology), as in ClothMesh().
+  std::vector<std::array<uint32_t, 3>> Triangles() const;
+
+  /// Grasps the nodes under (x, y): the highest node within `radius` in the table plane, and
+  /// every node within `radius` of it in 3D (a gripper pinches the top layer). Returns the
+  /// number held; 0 when no cloth is under the point (nothing is grasped then).
+  int Grasp(const Eigen::Vector2d& xy, double radius);
+  /// Moves the held nodes rigidly by `delta` [m] over the next step (exactly: held nodes are
+  /// kinematic, no anchor lag). Call once before each Step() while holding.
+  void MoveGrasped(const Eigen::Vector3d& delta);
+  /// Releases the held nodes at rest (the gripper stops, then opens).
+  void Release();
+  bool Holding() const;
+
+  /// The full mutable state; SetState continues from it bit for bit (no grasp may be held).
+  ClothState State() const;
+  /// Throws cb::Error when the node count does not match the material.
+  void SetState(const ClothState& state);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Fraction of nodes that have a node of another layer (grid distance > 3 rings) closer than
+/// `distance` [m]: the interpenetration measure of issue item 4.
+double LayerPenetration(const ClothMaterial& material,
+                        const std::vector<Eigen::Vector3f>& positions, double distance);
+
+/// Mean over all structural links of max(0, length / rest - 1): the average stretch (0 for an
+/// unstretched cloth; compressed links count as 0).
+double MeanStretch(const ClothMaterial& material, const std::vector<Eigen::Vector3f>& positions);
+
+}  // namespace cb::sim
