@@ -19,9 +19,14 @@ endfunction()
 
 # Adds each listed sub-folder that has a CMakeLists.txt, so that parts of the tree can grow
 # independently (each folder owns its own targets).
+# CB_SKIP_DIRS (paths relative to the source root) leaves folders out, e.g. while one is mid-edit.
+set(CB_SKIP_DIRS "" CACHE STRING "Folders (relative to the source root) to leave out")
 function(cb_add_subdirs)
   foreach(dir ${ARGN})
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    file(RELATIVE_PATH rel ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${dir})
+    if(rel IN_LIST CB_SKIP_DIRS)
+      message(STATUS "leaving out ${rel} (CB_SKIP_DIRS)")
+    elseif(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()
   endforeach()

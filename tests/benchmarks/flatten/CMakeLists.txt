@@ -1,0 +1,2 @@
+cb_add_test(flatten_loop_test flatten_loop_test.cpp)
+target_link_libraries(flatten_loop_test PRIVATE cb_flatten)
