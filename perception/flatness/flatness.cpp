@@ -1,0 +1,284 @@
+#include "perception/flatness/flatness.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <opencv2/core/persistence.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cell/error.h"
+#include "perception/baseline/clustering.h"
+
+namespace cb::perception {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = 3.14159265358979323846;
+
+double MedianDepth(const Frame& frame, const cv::Mat& support) {
+  // An even stride keeps this O(pixels / 16) at large resolutions.
+  const int stride = frame.depth.total() > 400000 ? 4 : 1;
+  std::vector<float> z;
+  for (int v = 0; v < frame.depth.rows; v += stride)
+    for (int u = 0; u < frame.depth.cols; u += stride)
+      if (support.at<uint8_t>(v, u)) z.push_back(frame.depth.at<float>(v, u));
+  if (z.empty()) return kNaN;
+  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+  return z[z.size() / 2];
+}
+
+}  // namespace
+
+bool FlatnessOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(window > 0 && window < 10)) return fail("window must be in (0, 10) m");
+  if (!(smoothing_sigma >= 0 && smoothing_sigma < 1)) return fail("smoothing_sigma must be in [0, 1) m");
+  if (!(normal_step > 0 && normal_step < 1)) return fail("normal_step must be in (0, 1) m");
+  if (!(inclination_bin > 0 && inclination_bin <= kPi / 2))
+    return fail("inclination_bin must be in (0, pi/2] rad");
+  if (azimuth_bins < 1 || azimuth_bins > 360) return fail("azimuth_bins must be in [1, 360]");
+  if (!(min_window_fill > 0 && min_window_fill <= 1)) return fail("min_window_fill must be in (0, 1]");
+  return true;
+}
+
+bool FlatnessCalibration::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!std::isfinite(global_flat) || !std::isfinite(global_worst) || !(global_worst > global_flat))
+    return fail("global_worst must be finite and greater than global_flat");
+  if (!std::isfinite(local_flat) || !std::isfinite(local_worst) || !(local_worst > local_flat))
+    return fail("local_worst must be finite and greater than local_flat");
+  if (!(flat_area >= 0 && std::isfinite(flat_area))) return fail("flat_area must be >= 0 m^2");
+  return true;
+}
+
+FlatnessCalibration DefaultFlatnessCalibration() {
+  // Keep in step with results/calibration/flatness.yaml (flatness_test checks they agree).
+  FlatnessCalibration c;
+  c.global_flat = 0.0;
+  c.global_worst = 1.9;
+  c.local_flat = 4.605170185988092;   // ln(10 mm x 10 mm)
+  c.local_worst = 10.572597051473935;  // ln(781 mm x 50 mm)
+  c.flat_area = 0.30;
+  c.provisional = true;
+  c.source = "provisional (no simulator yet), see results/calibration/flatness.yaml";
+  return c;
+}
+
+FlatnessCalibration ReadFlatnessCalibration(const std::string& path) {
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw Error(path + ": cannot parse flatness calibration: " + e.what());
+  }
+  if (!fs.isOpened()) throw Error(path + ": cannot open flatness calibration file");
+  FlatnessCalibration c;
+  auto num = [&](const char* key) {
+    const cv::FileNode n = fs[key];
+    if (n.empty() || (!n.isReal() && !n.isInt()))
+      throw Error(path + ": field '" + key + "' missing or not a number");
+    return double(n);
+  };
+  c.global_flat = num("global_flat");
+  c.global_worst = num("global_worst");
+  c.local_flat = num("local_flat");
+  c.local_worst = num("local_worst");
+  c.flat_area = num("flat_area");
+  c.provisional = fs["provisional"].empty() ? true : int(fs["provisional"]) != 0;
+  if (!fs["source"].empty()) c.source = std::string(fs["source"]);
+  std::string why;
+  if (!c.IsValid(&why)) throw Error(path + ": invalid flatness calibration: " + why);
+  return c;
+}
+
+void WriteFlatnessCalibration(const std::string& path, const FlatnessCalibration& c) {
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::WRITE);
+  } catch (const cv::Exception& e) {
+    throw Error(path + ": cannot write flatness calibration: " + e.what());
+  }
+  if (!fs.isOpened()) throw Error(path + ": cannot write flatness calibration file");
+  fs.writeComment(
+      "clothbench flatness calibration (thesis 3.7.2): 100 % at *_flat, 0 % at *_worst.\n"
+      "global: mean window entropy of normal (inclination, azimuth) histograms [nats];\n"
+      "local: ln(length_mm x height_mm) of the largest wrinkle; flat_area [m^2] for coverage.");
+  fs << "global_flat" << c.global_flat << "global_worst" << c.global_worst;
+  fs << "local_flat" << c.local_flat << "local_worst" << c.local_worst;
+  fs << "flat_area" << c.flat_area << "provisional" << int(c.provisional);
+  fs << "source" << c.source;
+}
+
+std::string Flatness::Summary() const {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf),
+                "global %.1f %% (%.3f nats), local %.1f %% (score %.2f), coverage %.1f %%",
+                global_percent, global_instability, local_percent, local_score, 100 * coverage);
+  return buf;
+}
+
+double ToPercent(double value, double flat, double worst) {
+  if (!std::isfinite(value)) return kNaN;
+  const double p = 100.0 * (worst - value) / (worst - flat);
+  return std::clamp(p, 0.0, 100.0);
+}
+
+double VisibleArea(const Frame& frame) {
+  const cv::Mat support = ClothSupport(frame);
+  double area = 0;
+  for (int v = 0; v < support.rows; ++v) {
+    const uint8_t* s = support.ptr<uint8_t>(v);
+    const float* d = frame.depth.ptr<float>(v);
+    for (int u = 0; u < support.cols; ++u)
+      if (s[u]) area += double(d[u]) * d[u];
+  }
+  return area / (frame.camera.fx * frame.camera.fy);
+}
+
+double GlobalInstability(const Frame& frame, const FlatnessOptions& opt, cv::Mat* window_entropy,
+                         int* windows) {
+  std::string why;
+  if (!opt.IsValid(&why)) throw Error("flatness: invalid options: " + why);
+  if (!frame.IsValid(&why)) throw Error("flatness: invalid frame: " + why);
+  const int rows = frame.depth.rows, cols = frame.depth.cols;
+  if (window_entropy) window_entropy->release();
+  if (windows) *windows = 0;
+  const cv::Mat support = ClothSupport(frame);
+  const double z_med = MedianDepth(frame, support);
+  if (!std::isfinite(z_med)) return kNaN;
+  const double pitch = z_med / frame.camera.fx;  // [m/px] at the cloth
+  const int win = std::max(3, int(std::lround(opt.window / pitch)));
+  const int step = std::max(1, int(std::lround(opt.normal_step / pitch)));
+
+  // Normalised Gaussian smoothing restricted to the cloth.
+  cv::Mat sup_f, z0;
+  support.convertTo(sup_f, CV_32F, 1.0 / 255.0);
+  frame.depth.copyTo(z0);
+  z0.setTo(0, ~support);
+  cv::Mat z = z0;
+  const double sigma_px = opt.smoothing_sigma / pitch;
+  if (sigma_px > 0.3) {
+    cv::Mat num, den;
+    cv::GaussianBlur(z0, num, cv::Size(0, 0), sigma_px, 0, cv::BORDER_CONSTANT);
+    cv::GaussianBlur(sup_f, den, cv::Size(0, 0), sigma_px, 0, cv::BORDER_CONSTANT);
+    cv::divide(num, cv::max(den, 1e-6f), z);
+  }
+
+  // Normals n = dP/dv x dP/du (towards the camera) from central differences of the points.
+  const double fx = frame.camera.fx, fy = frame.camera.fy, cx = frame.camera.cx,
+               cy = frame.camera.cy;
+  auto point = [&](int u, int v) {
+    const double d = z.at<float>(v, u);
+    return Eigen::Vector3d((u - cx) / fx * d, (v - cy) / fy * d, d);
+  };
+  cv::Mat normals(rows, cols, CV_32FC3, cv::Scalar::all(0));
+  cv::Mat has(rows, cols, CV_8U, cv::Scalar(0));
+  Eigen::Vector3d mean_n = Eigen::Vector3d::Zero();
+  for (int v = step; v < rows - step; ++v) {
+    const uint8_t* s = support.ptr<uint8_t>(v);
+    const uint8_t* sa = support.ptr<uint8_t>(v - step);
+    const uint8_t* sb = support.ptr<uint8_t>(v + step);
+    for (int u = step; u < cols - step; ++u) {
+      if (!s[u] || !s[u - step] || !s[u + step] || !sa[u] || !sb[u]) continue;
+      const Eigen::Vector3d pu = point(u + step, v) - point(u - step, v);
+      const Eigen::Vector3d pv = point(u, v + step) - point(u, v - step);
+      Eigen::Vector3d n = pv.cross(pu);
+      const double len = n.norm();
+      if (!(len > 0)) continue;
+      n /= len;
+      normals.at<cv::Vec3f>(v, u) = cv::Vec3f(float(n.x()), float(n.y()), float(n.z()));
+      has.at<uint8_t>(v, u) = 1;
+      mean_n += n;
+    }
+  }
+  if (!(mean_n.norm() > 0)) return kNaN;
+  // Inclination about the cloth's mean normal (invariant to camera tilt; the table normal for an
+  // overhead camera), azimuth in a fixed basis perpendicular to it.
+  const Eigen::Vector3d axis = mean_n.normalized();
+  const Eigen::Vector3d e1 = axis.unitOrthogonal();
+  const Eigen::Vector3d e2 = axis.cross(e1);
+  const int rings = int(std::ceil(kPi / 2 / opt.inclination_bin - 1e-9));
+  std::vector<double> ring_cos(rings);  // cos of each ring's lower edge
+  for (int r = 0; r < rings; ++r) ring_cos[r] = std::cos(r * opt.inclination_bin);
+  const int bins = 1 + (rings - 1) * opt.azimuth_bins;
+  const int tiles_x = (cols + win - 1) / win, tiles_y = (rows + win - 1) / win;
+  std::vector<int> hist(size_t(tiles_x) * tiles_y * bins, 0);
+  std::vector<int> filled(size_t(tiles_x) * tiles_y, 0);
+  const double az_scale = opt.azimuth_bins / (2 * kPi);
+  for (int v = 0; v < rows; ++v) {
+    const uint8_t* h = has.ptr<uint8_t>(v);
+    const cv::Vec3f* nr = normals.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < cols; ++u) {
+      if (!h[u]) continue;
+      const Eigen::Vector3d n(nr[u][0], nr[u][1], nr[u][2]);
+      const double c = n.dot(axis);
+      int ring = 0;
+      while (ring + 1 < rings && c < ring_cos[ring + 1]) ++ring;
+      int bin = 0;
+      if (ring > 0) {
+        const double az = std::atan2(n.dot(e2), n.dot(e1)) + kPi;  // [0, 2 pi]
+        const int sector = std::min(opt.azimuth_bins - 1, int(az * az_scale));
+        bin = 1 + (ring - 1) * opt.azimuth_bins + sector;
+      }
+      const size_t tile = size_t(v / win) * tiles_x + u / win;
+      ++hist[tile * bins + bin];
+      ++filled[tile];
+    }
+  }
+  if (window_entropy) *window_entropy = cv::Mat(rows, cols, CV_32F, cv::Scalar(kNaN));
+  double sum = 0;
+  long weight = 0;
+  int used = 0;
+  for (int ty = 0; ty < tiles_y; ++ty) {
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      const size_t tile = size_t(ty) * tiles_x + tx;
+      const int w = std::min(win, cols - tx * win), h = std::min(win, rows - ty * win);
+      const int n = filled[tile];
+      if (n == 0 || n < opt.min_window_fill * w * h) continue;
+      double entropy = 0;
+      for (int b = 0; b < bins; ++b) {
+        const int k = hist[tile * bins + b];
+        if (k > 0) {
+          const double p = double(k) / n;
+          entropy -= p * std::log(p);
+        }
+      }
+      sum += entropy * n;
+      weight += n;
+      ++used;
+      if (window_entropy)
+        (*window_entropy)(cv::Rect(tx * win, ty * win, w, h)).setTo(cv::Scalar(entropy));
+    }
+  }
+  if (windows) *windows = used;
+  if (used == 0) return kNaN;
+  return sum / double(weight);
+}
+
+Flatness ComputeFlatness(const Frame& frame, const std::vector<Wrinkle>& wrinkles,
+                         const FlatnessCalibration& cal, const FlatnessOptions& opt) {
+  std::string why;
+  if (!cal.IsValid(&why)) throw Error("flatness: invalid calibration: " + why);
+  Flatness f;
+  f.global_instability = GlobalInstability(frame, opt, nullptr, &f.windows);  // validates input
+  f.cloth_pixels = cv::countNonZero(ClothSupport(frame));
+  f.global_percent = ToPercent(f.global_instability, cal.global_flat, cal.global_worst);
+  f.local_score = cal.local_flat;
+  for (const Wrinkle& w : wrinkles) f.local_score = std::max(f.local_score, w.score);
+  f.local_percent = f.cloth_pixels > 0 ? ToPercent(f.local_score, cal.local_flat, cal.local_worst)
+                                       : kNaN;
+  if (f.cloth_pixels == 0) f.local_score = kNaN;
+  f.visible_area = VisibleArea(frame);
+  f.coverage = cal.flat_area > 0 ? f.visible_area / cal.flat_area : kNaN;
+  return f;
+}
+
+}  // namespace cb::perception

@@ -1,0 +1,2 @@
+cb_add_test(perception_baseline_test clustering_test.cpp)
+target_link_libraries(perception_baseline_test PRIVATE cb_perception_baseline)

@@ -1,0 +1,2 @@
+cb_add_test(perception_flatness_test flatness_test.cpp)
+target_link_libraries(perception_flatness_test PRIVATE cb_perception_flatness)
