@@ -18,9 +18,16 @@ struct TriangleMesh {
   MeshLabel label = MeshLabel::kOther;
   std::array<uint8_t, 3> color{200, 200, 200};  ///< RGB for the shaded image
 
-  /// An axis-aligned box centred at `centre` with full extents `size` (12 triangles).
+  /// An axis-aligned box centred at `centre` with full extents `size` (12 triangles, outward
+  /// counter-clockwise winding). Each face has its own 4 vertices (24 in all) so that per-vertex
+  /// normals stay those of the faces.
   static TriangleMesh Box(const Eigen::Vector3f& centre, const Eigen::Vector3f& size,
                           MeshLabel label);
+
+  /// A regular grid of nx x ny nodes spanning size_x x size_y in the plane z = 0, centred at the
+  /// origin; node (i, j) (i along x) is vertex j * nx + i; 2 (nx - 1)(ny - 1) triangles. This is
+  /// the topology of the thesis's 54 x 45-particle cloth (3.3, Fig. 3.3). Empty when nx or ny < 2.
+  static TriangleMesh Grid(int nx, int ny, float size_x, float size_y, MeshLabel label);
 };
 
 }  // namespace cb::sim

@@ -1,0 +1,2 @@
+cb_add_test(render_test geometry_test.cpp depth_renderer_test.cpp)
+target_link_libraries(render_test PRIVATE cb_render opencv_imgproc)
