@@ -41,6 +41,9 @@ struct SurfaceMaps {
   cv::Mat depth;   ///< [m] camera z-depth after pre-processing (holes filled), finite on `valid`
   cv::Mat height;  ///< [m] smoothed (B-spline fitted) height h = -z
   cv::Mat fx, fy, fxx, fyy, fxy;  ///< derivatives of h w.r.t. metric x, y ([-], [1/m])
+  /// CV_32FC4 (x_u, x_v, y_u, y_v) [m/px]: how the metric camera-plane coordinates of the surface
+  /// move per pixel step; maps metric directions to image directions and pixel steps to metres.
+  cv::Mat jacobian;
   cv::Mat mean_curvature, gaussian_curvature;  ///< [1/m], [1/m^2] (Eq. 3.2, 3.3)
   cv::Mat k_max, k_min;     ///< [1/m] principal curvatures (Eq. 3.4), k_max >= k_min
   /// [rad] direction of maximal curvature in the image: angle of the pixel-space direction

@@ -1,0 +1,267 @@
+// Piecewise cubic B-spline surface fit (thesis appendix A).
+#include "perception/surface/bspline.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "cell/error.h"
+#include "perception/surface/surface.h"
+
+namespace cb::perception {
+namespace {
+
+// The open cubic knot vector of appendix A: 4 = order (cubic), 5 basis functions, t in [0, 2].
+constexpr std::array<double, 9> kKnots = {0, 0, 0, 0, 1, 2, 2, 2, 2};
+constexpr int kOrder = 4;
+constexpr int kBasis = 5;
+
+// Fitted control net of one tiling, before evaluation. The image is accessed through a
+// replicate-padded copy with `pad` pixels on each side.
+BSplineTiling FitTilingPadded(const cv::Mat& padded, int pad, int rows, int cols,
+                              const PatchBasis& basis, int offset, bool c1) {
+  const int s = basis.patch_size;
+  BSplineTiling t;
+  t.patch_size = s;
+  t.origin_u = offset - s;
+  t.origin_v = offset - s;
+  // Half-open ownership [corner, corner + s) must reach the last pixel.
+  t.patches_u = (cols - t.origin_u + s - 1) / s;
+  t.patches_v = (rows - t.origin_v + s - 1) / s;
+  const int nr = 4 * t.patches_v + 1, nc = 4 * t.patches_u + 1;
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(nr, nc);
+  Eigen::MatrixXd count = Eigen::MatrixXd::Zero(nr, nc);
+
+  // Per-patch least squares (Eq. A.5) with the shared pseudo-inverse: for a full patch the
+  // basis matrix is the Kronecker product of the 1D bases, so is its pseudo-inverse, and
+  // Omega = P Z P^T (two small products instead of a 25 x (s+1)^2 one).
+  const Eigen::MatrixXd& p = basis.pinv;  // 5 x (s+1)
+  Eigen::MatrixXd z(s + 1, s + 1), a(s + 1, kBasis);
+  for (int pj = 0; pj < t.patches_v; ++pj) {
+    for (int pi = 0; pi < t.patches_u; ++pi) {
+      const int v0 = t.origin_v + pj * s + pad, u0 = t.origin_u + pi * s + pad;
+      for (int r = 0; r <= s; ++r) {
+        const float* row = padded.ptr<float>(v0 + r) + u0;
+        for (int c = 0; c <= s; ++c) z(r, c) = row[c];
+      }
+      a.noalias() = z * p.transpose();
+      const Eigen::Matrix<double, kBasis, kBasis> omega = p * a;
+      // C0 (Fig. A.1-a): border control points of neighbours coincide; accumulate to average.
+      sum.block<kBasis, kBasis>(4 * pj, 4 * pi) += omega;
+      count.block<kBasis, kBasis>(4 * pj, 4 * pi).array() += 1.0;
+    }
+  }
+  t.net = sum.cwiseQuotient(count);
+  if (!c1) return t;
+
+  Eigen::MatrixXd& g = t.net;
+  // Twist vectors (Eq. A.6) of the four patches around each interior corner, made equal to
+  // their mean by moving the four interior points diagonal to the corner (Eq. A.7, Fig. A.1-b).
+  for (int pj = 1; pj < t.patches_v; ++pj) {
+    for (int pi = 1; pi < t.patches_u; ++pi) {
+      const int r = 4 * pj, c = 4 * pi;
+      const double ta = g(r, c) - g(r - 1, c) - g(r, c - 1) + g(r - 1, c - 1);
+      const double tb = g(r, c + 1) - g(r - 1, c + 1) - g(r, c) + g(r - 1, c);
+      const double tc = g(r + 1, c) - g(r, c) - g(r + 1, c - 1) + g(r, c - 1);
+      const double td = g(r + 1, c + 1) - g(r, c + 1) - g(r + 1, c) + g(r, c);
+      const double tau = 0.25 * (ta + tb + tc + td);
+      g(r - 1, c - 1) = tau - g(r, c) + g(r - 1, c) + g(r, c - 1);
+      g(r - 1, c + 1) = -tau + g(r, c + 1) - g(r, c) + g(r - 1, c);
+      g(r + 1, c - 1) = -tau + g(r + 1, c) - g(r, c) + g(r, c - 1);
+      g(r + 1, c + 1) = tau + g(r, c + 1) + g(r + 1, c) - g(r, c);
+    }
+  }
+  // Border points become the midpoints of their neighbours across the border (Fig. A.1-c):
+  // with the double knot at a patch border this is exactly C1 across it.
+  auto interior_border = [](int idx, int n) { return idx % 4 == 0 && idx > 0 && idx < 4 * n; };
+  for (int pi = 1; pi < t.patches_u; ++pi) {
+    const int c = 4 * pi;
+    for (int r = 0; r < nr; ++r) {
+      if (interior_border(r, t.patches_v)) continue;
+      g(r, c) = 0.5 * (g(r, c - 1) + g(r, c + 1));
+    }
+  }
+  for (int pj = 1; pj < t.patches_v; ++pj) {
+    const int r = 4 * pj;
+    for (int c = 0; c < nc; ++c) {
+      if (interior_border(c, t.patches_u)) continue;
+      g(r, c) = 0.5 * (g(r - 1, c) + g(r + 1, c));
+    }
+  }
+  // Where four patches meet, the corner is the mean of its four neighbours (appendix A).
+  for (int pj = 1; pj < t.patches_v; ++pj) {
+    for (int pi = 1; pi < t.patches_u; ++pi) {
+      const int r = 4 * pj, c = 4 * pi;
+      g(r, c) = 0.25 * (g(r - 1, c) + g(r + 1, c) + g(r, c - 1) + g(r, c + 1));
+    }
+  }
+  return t;
+}
+
+cv::Mat PadReplicate(const cv::Mat& depth, int pad) {
+  cv::Mat padded;
+  cv::copyMakeBorder(depth, padded, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+  return padded;
+}
+
+void CheckDepth(const cv::Mat& depth, const char* who) {
+  if (depth.empty() || depth.type() != CV_32FC1)
+    throw Error(std::string(who) + ": depth must be a non-empty CV_32F map [m]");
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 5, 1> CubicOpenBasis(double t, int derivative) {
+  // Cox-de Boor (Eq. A.2-A.3) with the derivative recursion of [Rogers 2001]:
+  //   N'_{i,k} = (k-1) (N_{i,k-1} / (x_{i+k-1} - x_i) - N_{i+1,k-1} / (x_{i+k} - x_{i+1})),
+  // 0/0 taken as 0. n[k][i] holds order-k functions (k = 1..4), d1/d2 their derivatives.
+  t = std::clamp(t, kKnots.front(), kKnots.back());
+  double n[kOrder + 1][8] = {}, d1[kOrder + 1][8] = {}, d2[kOrder + 1][8] = {};
+  for (int i = 0; i < 8; ++i) {
+    const bool last_span = t == kKnots.back() && kKnots[i + 1] == kKnots.back() &&
+                           kKnots[i] < kKnots[i + 1];
+    n[1][i] = ((kKnots[i] <= t && t < kKnots[i + 1]) || last_span) ? 1.0 : 0.0;
+  }
+  auto div = [](double a, double b) { return b == 0 ? 0.0 : a / b; };
+  for (int k = 2; k <= kOrder; ++k) {
+    for (int i = 0; i + k < static_cast<int>(kKnots.size()); ++i) {
+      const double l = kKnots[i + k - 1] - kKnots[i], r = kKnots[i + k] - kKnots[i + 1];
+      n[k][i] = div((t - kKnots[i]) * n[k - 1][i], l) + div((kKnots[i + k] - t) * n[k - 1][i + 1], r);
+      d1[k][i] = (k - 1) * (div(n[k - 1][i], l) - div(n[k - 1][i + 1], r));
+      d2[k][i] = (k - 1) * (div(d1[k - 1][i], l) - div(d1[k - 1][i + 1], r));
+    }
+  }
+  Eigen::Matrix<double, 5, 1> out;
+  for (int i = 0; i < kBasis; ++i)
+    out(i) = derivative == 0 ? n[kOrder][i] : derivative == 1 ? d1[kOrder][i] : d2[kOrder][i];
+  return out;
+}
+
+PatchBasis PatchBasis::Make(int patch_size) {
+  if (patch_size < 4) throw Error("PatchBasis: patch_size must be >= 4 pixel intervals");
+  PatchBasis pb;
+  pb.patch_size = patch_size;
+  const double dt_du = 2.0 / patch_size;
+  for (int d = 0; d < 3; ++d) pb.b[d].resize(patch_size + 1, kBasis);
+  for (int i = 0; i <= patch_size; ++i) {
+    const double t = dt_du * i;
+    pb.b[0].row(i) = CubicOpenBasis(t, 0).transpose();
+    pb.b[1].row(i) = dt_du * CubicOpenBasis(t, 1).transpose();
+    pb.b[2].row(i) = dt_du * dt_du * CubicOpenBasis(t, 2).transpose();
+  }
+  // Eq. A.5 in 1D: (B^T B)^-1 B^T; B has full column rank for s + 1 >= 5 samples.
+  const Eigen::MatrixXd btb = pb.b[0].transpose() * pb.b[0];
+  pb.pinv = btb.ldlt().solve(pb.b[0].transpose());
+  return pb;
+}
+
+double BSplineTiling::Evaluate(double u, double v, int du_order, int dv_order, int pi,
+                               int pj) const {
+  const double u0 = origin_u + pi * patch_size, v0 = origin_v + pj * patch_size;
+  const double k = 2.0 / patch_size;
+  const Eigen::Matrix<double, 5, 1> bu =
+      std::pow(k, du_order) * CubicOpenBasis(k * (u - u0), du_order);
+  const Eigen::Matrix<double, 5, 1> bv =
+      std::pow(k, dv_order) * CubicOpenBasis(k * (v - v0), dv_order);
+  return bv.dot(net.block<5, 5>(4 * pj, 4 * pi) * bu);
+}
+
+BSplineTiling FitBSplineTiling(const cv::Mat& depth, int patch_size, int offset, bool c1) {
+  CheckDepth(depth, "FitBSplineTiling");
+  const PatchBasis basis = PatchBasis::Make(patch_size);
+  return FitTilingPadded(PadReplicate(depth, patch_size), patch_size, depth.rows, depth.cols,
+                         basis, offset, c1);
+}
+
+bool BSplineFitOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = "BSplineFitOptions: " + m;
+    return false;
+  };
+  if (patch_size < 4 || patch_size > 256) return fail("patch_size must be in [4, 256] px");
+  if (shifts < 1 || shifts > patch_size) return fail("shifts must be in [1, patch_size]");
+  return true;
+}
+
+PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions& options) {
+  CheckDepth(depth, "FitBSplineSurface");
+  std::string why;
+  if (!options.IsValid(&why)) throw Error("FitBSplineSurface: " + why);
+  const int s = options.patch_size, rows = depth.rows, cols = depth.cols;
+  const PatchBasis basis = PatchBasis::Make(s);
+  const cv::Mat padded = PadReplicate(depth, s);
+
+  // Evaluation tables in float: bv[a] is s x 5 (rows of a patch), but[b] is 5 x s (transposed
+  // so the innermost loop runs over contiguous columns).
+  std::vector<float> bv[3], but[3];
+  for (int d = 0; d < 3; ++d) {
+    bv[d].resize(s * kBasis);
+    but[d].resize(kBasis * s);
+    for (int i = 0; i < s; ++i) {
+      for (int j = 0; j < kBasis; ++j) {
+        bv[d][i * kBasis + j] = static_cast<float>(basis.b[d](i, j));
+        but[d][j * s + i] = static_cast<float>(basis.b[d](i, j));
+      }
+    }
+  }
+  // Output maps (a, b) = (v-order, u-order): z, zu, zv, zuu, zvv, zuv.
+  constexpr int kOut = 6;
+  constexpr int kVOrder[kOut] = {0, 0, 1, 0, 2, 1};
+  constexpr int kUOrder[kOut] = {0, 1, 0, 2, 0, 1};
+  cv::Mat acc[kOut];
+  for (auto& m : acc) m = cv::Mat::zeros(rows, cols, CV_32F);
+
+  std::vector<float> tv(3 * s * kBasis);  // T_a = Bv_a * Omega, a = 0..2
+  for (int k = 0; k < options.shifts; ++k) {
+    const int offset = k * s / options.shifts;
+    const BSplineTiling t = FitTilingPadded(padded, s, rows, cols, basis, offset, options.c1);
+    for (int pj = 0; pj < t.patches_v; ++pj) {
+      const int v0 = t.origin_v + pj * s;
+      const int r_begin = std::max(0, -v0), r_end = std::min(s, rows - v0);
+      if (r_begin >= r_end) continue;
+      for (int pi = 0; pi < t.patches_u; ++pi) {
+        const int u0 = t.origin_u + pi * s;
+        const int c_begin = std::max(0, -u0), c_end = std::min(s, cols - u0);
+        if (c_begin >= c_end) continue;
+        float om[kBasis][kBasis];
+        for (int i = 0; i < kBasis; ++i)
+          for (int j = 0; j < kBasis; ++j) om[i][j] = static_cast<float>(t.net(4 * pj + i, 4 * pi + j));
+        for (int a = 0; a < 3; ++a) {
+          for (int r = r_begin; r < r_end; ++r) {
+            const float* b = &bv[a][r * kBasis];
+            float* out = &tv[(a * s + r) * kBasis];
+            for (int j = 0; j < kBasis; ++j)
+              out[j] = b[0] * om[0][j] + b[1] * om[1][j] + b[2] * om[2][j] + b[3] * om[3][j] +
+                       b[4] * om[4][j];
+          }
+        }
+        for (int r = r_begin; r < r_end; ++r) {
+          for (int o = 0; o < kOut; ++o) {
+            float* dst = acc[o].ptr<float>(v0 + r) + u0;
+            const float* tr = &tv[(kVOrder[o] * s + r) * kBasis];
+            const float* b = but[kUOrder[o]].data();
+            const float w0 = tr[0], w1 = tr[1], w2 = tr[2], w3 = tr[3], w4 = tr[4];
+            for (int c = c_begin; c < c_end; ++c)
+              dst[c] += w0 * b[c] + w1 * b[s + c] + w2 * b[2 * s + c] + w3 * b[3 * s + c] +
+                        w4 * b[4 * s + c];
+          }
+        }
+      }
+    }
+  }
+  const double inv = 1.0 / options.shifts;
+  for (auto& m : acc) m *= inv;
+  PixelDerivatives d;
+  d.z = acc[0];
+  d.zu = acc[1];
+  d.zv = acc[2];
+  d.zuu = acc[3];
+  d.zvv = acc[4];
+  d.zuv = acc[5];
+  return d;
+}
+
+}  // namespace cb::perception
