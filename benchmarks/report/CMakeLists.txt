@@ -1,0 +1,10 @@
+# cb_report: reads flattening trial records and writes tables, CSVs, JSON and SVG plots.
+add_library(cb_report
+  flatten_report.cpp
+  flatten_report_plots.cpp
+  svg.cpp
+  trials.cpp
+)
+target_include_directories(cb_report PUBLIC ${CB_SOURCE_ROOT})
+target_link_libraries(cb_report PUBLIC cb_stats cb_cell nlohmann_json::nlohmann_json)
+cb_warnings(cb_report)
