@@ -111,13 +111,20 @@ uint64_t ClothMaterial::Fingerprint() const {
 }
 
 std::vector<std::string> CheckMaterialYaml(const std::string& path, ClothMaterial* out) {
-  std::vector<std::string> errors;
-  auto at = [&path](int line0) { return path + ":" + std::to_string(line0 + 1) + ": "; };
   std::ifstream in(path);
   if (!in) return {path + ": cannot open file"};
+  std::stringstream text;
+  text << in.rdbuf();
+  return CheckMaterialYamlText(text.str(), path, out);
+}
+
+std::vector<std::string> CheckMaterialYamlText(const std::string& text, const std::string& path,
+                                               ClothMaterial* out) {
+  std::vector<std::string> errors;
+  auto at = [&path](int line0) { return path + ":" + std::to_string(line0 + 1) + ": "; };
   YAML::Node root;
   try {
-    root = YAML::Load(in);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     return {at(e.mark.line) + "malformed YAML: " + e.msg};
   }

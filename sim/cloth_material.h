@@ -51,6 +51,10 @@ ClothMaterial LoadMaterialYaml(const std::string& path);
 std::vector<std::string> CheckMaterialYaml(const std::string& path,
                                            ClothMaterial* material = nullptr);
 
+/// As CheckMaterialYaml, for YAML text; `source` names it in messages (e.g. the snapshot file).
+std::vector<std::string> CheckMaterialYamlText(const std::string& text, const std::string& source,
+                                               ClothMaterial* material = nullptr);
+
 /// The material as YAML text (LoadMaterialYaml reads it back to an equal material).
 std::string MaterialToYaml(const ClothMaterial& material);
 

@@ -1,5 +1,6 @@
 #include "sim/cloth_world.h"
 
+#include <BulletSoftBody/btDefaultSoftBodySolver.h>
 #include <BulletSoftBody/btSoftBody.h>
 #include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
 #include <BulletSoftBody/btSoftRigidDynamicsWorld.h>
@@ -7,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "cell/error.h"
@@ -70,6 +72,20 @@ bool SettleOptions::IsValid(std::string* why) const {
   return true;
 }
 
+namespace {
+
+// Bullet's default soft-body solver with our position solve (Impl::SolvePositions).
+class ClothSolver : public btDefaultSoftBodySolver {
+ public:
+  explicit ClothSolver(std::function<void()> solve) : solve_(std::move(solve)) {}
+  void solveConstraints(btScalar /*solverdt*/) override { solve_(); }
+
+ private:
+  std::function<void()> solve_;
+};
+
+}  // namespace
+
 struct ClothWorld::Impl {
   ClothMaterial mat;
   ClothWorldOptions opt;
@@ -89,7 +105,11 @@ struct ClothWorld::Impl {
   ClothHealth health;
   double max_speed = 0.0;
   // self-collision scratch, reused between steps
-  std::vector<int> cell_start, cell_of, order;
+  std::vector<int> cell_start, cell_of, order, fill;
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<float> depth;
+  btAlignedObjectArray<btVector3> pushed;  // this step's layer-separation displacement
+  std::unique_ptr<btSoftBodySolver> soft_solver;
 
   ~Impl() {
     if (world && cloth) world->removeSoftBody(cloth);
@@ -104,8 +124,10 @@ struct ClothWorld::Impl {
     dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
     solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+    soft_solver = std::make_unique<ClothSolver>([this] { SolvePositions(); });
     world = std::make_unique<btSoftRigidDynamicsWorld>(dispatcher.get(), broadphase.get(),
-                                                       solver.get(), config.get());
+                                                       solver.get(), config.get(),
+                                                       soft_solver.get());
     const btVector3 g(0, 0, static_cast<btScalar>(-opt.gravity));
     world->setGravity(g);
     btSoftBodyWorldInfo& wi = world->getWorldInfo();
@@ -180,7 +202,9 @@ struct ClothWorld::Impl {
     btSoftBody::Config& cfg = cloth->m_cfg;
     cfg.piterations = opt.solver_iterations;
     cfg.kDP = static_cast<btScalar>(mat.damping);
-    cfg.kDF = static_cast<btScalar>(mat.friction_kinetic);
+    // Bullet's friction (kDF) removes a fixed fraction of the sliding per iteration, with no
+    // static regime; table friction is our Coulomb step in SolvePositions instead.
+    cfg.kDF = 0;
     cfg.kKHR = static_cast<btScalar>(opt.contact_hardness);
     cfg.kCHR = static_cast<btScalar>(opt.contact_hardness);
     cfg.kDG = 0;
@@ -190,13 +214,17 @@ struct ClothWorld::Impl {
     world->addSoftBody(cloth);
   }
 
-  // Our own layer-separation pass (issue item 4): node pairs that are not grid neighbours
-  // (more than two rings apart) and closer than the self-collision distance are pushed apart
-  // symmetrically and their approach velocity removed. A uniform grid with cell = distance
-  // finds candidates; cells and pairs are visited in a fixed order (deterministic).
-  void SelfCollide() {
+  // Our own layer separation (issue item 4; Bullet 3.24's classic CL_SELF had no effect,
+  // DESIGN.md 7). Once per step, candidate pairs are collected: nodes more than two grid rings
+  // apart (not neighbours in the cloth) closer than the self-collision distance plus a slack.
+  // Each position iteration then pushes pairs closer than the distance apart, inside Bullet's
+  // iteration loop (ClothSolver below), so that links, table contacts and layer separation
+  // converge together and velocities follow from positions. A uniform grid with cell =
+  // distance + slack finds candidates; cells and pairs are visited in a fixed order.
+  void CollectPairs() {
+    pairs.clear();
     const int n = cloth->m_nodes.size();
-    const float d = static_cast<float>(mat.self_collision_distance);
+    const float d = static_cast<float>(mat.self_collision_distance) * 1.5f;
     const float d2 = d * d;
     btVector3 lo = cloth->m_nodes[0].m_x, hi = lo;
     for (int k = 1; k < n; ++k) {
@@ -223,14 +251,11 @@ struct ClothWorld::Impl {
       ++cell_start[cell_of[k] + 1];
     }
     for (int64_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
-    {
-      std::vector<int> fill(cell_start.begin(), cell_start.end() - 1);
-      for (int k = 0; k < n; ++k) order[fill[cell_of[k]]++] = k;  // node order within a cell
-    }
+    fill.assign(cell_start.begin(), cell_start.end() - 1);
+    for (int k = 0; k < n; ++k) order[fill[cell_of[k]]++] = k;  // node order within a cell
     const int nx = mat.nodes_x;
-    const float ground = static_cast<float>(mat.thickness / 2);
     for (int a = 0; a < n; ++a) {
-      btSoftBody::Node& na = cloth->m_nodes[a];
+      const btSoftBody::Node& na = cloth->m_nodes[a];
       int cx, cy, cz;
       cell_xyz(na.m_x, &cx, &cy, &cz);
       const int ai = a % nx, aj = a / nx;
@@ -243,36 +268,130 @@ struct ClothWorld::Impl {
             for (int s = cell_start[c]; s < cell_start[c + 1]; ++s) {
               const int b = order[s];
               if (b <= a) continue;  // each pair once, a < b
-              const int bi = b % nx, bj = b / nx;
-              if (std::abs(ai - bi) <= 2 && std::abs(aj - bj) <= 2) continue;
-              btSoftBody::Node& nb = cloth->m_nodes[b];
-              btVector3 del = nb.m_x - na.m_x;
-              const btScalar len2 = del.length2();
-              if (len2 >= d2) continue;
-              const float wa = na.m_im > 0 ? 1.f : 0.f, wb = nb.m_im > 0 ? 1.f : 0.f;
-              if (wa + wb == 0) continue;
-              const btScalar len = std::sqrt(len2);
-              // coincident nodes: separate along z (the usual stacking direction)
-              const btVector3 nrm = len > 1e-7f ? del / len : btVector3(0, 0, 1);
-              const btScalar corr = (d - len) / (wa + wb);
-              na.m_x -= nrm * (corr * wa);
-              nb.m_x += nrm * (corr * wb);
-              const btScalar vn = btDot(nb.m_v - na.m_v, nrm);
-              if (vn < 0) {
-                na.m_v += nrm * (vn * wa / (wa + wb));
-                nb.m_v -= nrm * (vn * wb / (wa + wb));
-              }
+              if (std::abs(ai - b % nx) <= 2 && std::abs(aj - b / nx) <= 2) continue;
+              if ((cloth->m_nodes[b].m_x - na.m_x).length2() < d2) pairs.emplace_back(a, b);
             }
           }
     }
-    // never push a node into the table top
-    const float hx = static_cast<float>(opt.table_size_x / 2), hy = static_cast<float>(
-                                                                  opt.table_size_y / 2);
-    for (int k = 0; k < n; ++k) {
-      btVector3& p = cloth->m_nodes[k].m_x;
-      if (p.z() < ground && p.z() > -0.01f && std::abs(p.x()) < hx && std::abs(p.y()) < hy)
-        p.setZ(ground);
+    // grid cells were visited per node a in a fixed order: sort for a canonical pair order
+    std::sort(pairs.begin(), pairs.end());
+  }
+
+  // One Gauss-Seidel sweep over the candidate pairs (positions only).
+  void SeparateLayers() {
+    const float d = static_cast<float>(mat.self_collision_distance);
+    const float d2 = d * d;
+    const float floor = static_cast<float>(mat.thickness / 2) + 0.0005f;  // resting on table
+    const float mu_s = static_cast<float>(mat.friction_static);
+    const float mu_k = static_cast<float>(mat.friction_kinetic);
+    for (const auto& [a, b] : pairs) {
+      btSoftBody::Node& na = cloth->m_nodes[a];
+      btSoftBody::Node& nb = cloth->m_nodes[b];
+      const btVector3 del = nb.m_x - na.m_x;
+      const btScalar len2 = del.length2();
+      if (len2 >= d2) continue;
+      const btScalar len = std::sqrt(len2);
+      // coincident nodes: separate along z (the usual stacking direction)
+      const btVector3 nrm = len > 1e-7f ? del / len : btVector3(0, 0, 1);
+      // held nodes do not move; a node lying on the table is not pushed into it (the table
+      // carries the stack)
+      const float wa = na.m_im > 0 && !(na.m_x.z() <= floor && nrm.z() > 0) ? 1.f : 0.f;
+      const float wb = nb.m_im > 0 && !(nb.m_x.z() <= floor && nrm.z() < 0) ? 1.f : 0.f;
+      if (wa + wb == 0) continue;
+      const btScalar pen = d - len;
+      const btScalar corr = pen / (wa + wb);
+      na.m_x -= nrm * (corr * wa);
+      nb.m_x += nrm * (corr * wb);
+      pushed[a] -= nrm * (corr * wa);
+      pushed[b] += nrm * (corr * wb);
+      // position-based Coulomb friction between layers (the material's coefficients): cancel
+      // the relative sliding of this step if it is small (static), else shorten it (kinetic)
+      btVector3 slide = (nb.m_x - nb.m_q) - (na.m_x - na.m_q);
+      slide -= nrm * btDot(slide, nrm);
+      const btScalar sl = slide.length();
+      if (sl <= 1e-9f) continue;
+      const btScalar keep =
+          sl < mu_s * pen ? 0 : std::max<btScalar>(0, 1 - mu_k * pen / sl);
+      const btVector3 fix = slide * ((1 - keep) / (wa + wb));
+      na.m_x += fix * wa;
+      nb.m_x -= fix * wb;
     }
+  }
+
+  // Inelastic layer contacts: removes the approach velocity of every pair in contact.
+  void RemoveApproach() {
+    const float d = static_cast<float>(mat.self_collision_distance) * 1.05f;
+    for (const auto& [a, b] : pairs) {
+      btSoftBody::Node& na = cloth->m_nodes[a];
+      btSoftBody::Node& nb = cloth->m_nodes[b];
+      const btVector3 del = nb.m_x - na.m_x;
+      const btScalar len2 = del.length2();
+      if (len2 >= d * d || len2 < 1e-14f) continue;
+      const btVector3 nrm = del / std::sqrt(len2);
+      const float wa = na.m_im > 0 ? 1.f : 0.f, wb = nb.m_im > 0 ? 1.f : 0.f;
+      if (wa + wb == 0) continue;
+      const btScalar vn = btDot(nb.m_v - na.m_v, nrm);
+      if (vn >= 0) continue;
+      na.m_v += nrm * (vn * wa / (wa + wb));
+      nb.m_v -= nrm * (vn * wb / (wa + wb));
+    }
+  }
+
+  // Bullet's position solve (btSoftBody::solveConstraints with viterations = 0, diterations =
+  // 0, no clusters), with the layer separation inside the iteration loop.
+  void SolvePositions() {
+    btSoftBody* psb = cloth;
+    if (opt.self_collision) CollectPairs();
+    // predicted depth below the contact height, for table friction (Coulomb: the friction
+    // bound is proportional to the normal correction, thesis 3.3 / Bridson et al. 2002)
+    const int n = psb->m_nodes.size();
+    const float ground = static_cast<float>(mat.thickness / 2);
+    const float hx = static_cast<float>(opt.table_size_x / 2);
+    const float hy = static_cast<float>(opt.table_size_y / 2);
+    depth.resize(n);
+    for (int k = 0; k < n; ++k) {
+      const btVector3& p = psb->m_nodes[k].m_x;
+      const bool over = std::abs(p.x()) < hx && std::abs(p.y()) < hy && p.z() > -0.01f;
+      depth[k] = over ? std::max(0.f, ground - p.z()) : 0.f;
+    }
+    pushed.resize(n);
+    for (int k = 0; k < n; ++k) pushed[k].setZero();
+    const int iters = psb->m_cfg.piterations;
+    for (int it = 0; it < iters; ++it) {
+      const btScalar ti = it / static_cast<btScalar>(iters);
+      for (int q = 0; q < psb->m_cfg.m_psequence.size(); ++q)
+        btSoftBody::getSolver(psb->m_cfg.m_psequence[q])(psb, 1, ti);
+      if (!pairs.empty()) SeparateLayers();
+    }
+    const float mu_s = static_cast<float>(mat.friction_static);
+    const float mu_k = static_cast<float>(mat.friction_kinetic);
+    for (int k = 0; k < n; ++k) {
+      btSoftBody::Node& nd = psb->m_nodes[k];
+      btVector3& p = nd.m_x;
+      const bool over = std::abs(p.x()) < hx && std::abs(p.y()) < hy && p.z() > -0.01f;
+      if (!over || nd.m_im == 0) continue;
+      // never leave a node inside the table top (the separation pass may push one down)
+      if (p.z() < ground) p.setZ(ground);
+      // table friction on the step's sliding: static below mu_s * depth, else kinetic
+      if (depth[k] <= 0) continue;
+      const float sx = p.x() - nd.m_q.x(), sy = p.y() - nd.m_q.y();
+      const float sl = std::sqrt(sx * sx + sy * sy);
+      if (sl <= 0) continue;
+      const float keep = sl < mu_s * depth[k] ? 0.f : std::max(0.f, 1 - mu_k * depth[k] / sl);
+      p.setX(nd.m_q.x() + sx * keep);
+      p.setY(nd.m_q.y() + sy * keep);
+    }
+    // Velocities follow from positions (position-based dynamics), except the layer
+    // separation's pushes: a pile landing at 2 m/s overlaps by several mm in one step, and
+    // turning that push into velocity throws the cloth across the table. The separation is
+    // inelastic instead: pushes move nodes, and the approach velocity of each pair is removed.
+    const btScalar vc = psb->m_sst.isdt * (1 - psb->m_cfg.kDP);
+    for (int k = 0; k < n; ++k) {
+      btSoftBody::Node& nd = psb->m_nodes[k];
+      nd.m_v = (nd.m_x - nd.m_q - (pairs.empty() ? btVector3(0, 0, 0) : pushed[k])) * vc;
+      nd.m_f.setZero();
+    }
+    if (!pairs.empty()) RemoveApproach();
   }
 
   ClothHealth CheckHealth() {
@@ -346,7 +465,6 @@ ClothHealth ClothWorld::Step(int steps) {
   for (int s = 0; s < steps; ++s) {
     // maxSubSteps = 0: exactly one step of dt, no interpolation, no accumulator
     w.world->stepSimulation(dt, 0, dt);
-    if (w.opt.self_collision) w.SelfCollide();
     w.time += w.opt.time_step;
     w.health = w.CheckHealth();
     if (!w.health.ok) break;
@@ -361,19 +479,32 @@ SettleStatus ClothWorld::Settle(const SettleOptions& options, ClothHealth* healt
   if (!options.IsValid(&why)) throw Error(why);
   SettleStatus st;
   const double t0 = Time();
-  const int need = static_cast<int>(std::ceil(options.hold / impl_->opt.time_step));
-  int calm = 0;
+  // The speed is measured as each node's displacement over a window of `hold` divided by
+  // `hold`: nodes resting on the table or on another layer jitter by one step's fall
+  // (g dt^2 = 0.17 mm at 240 Hz) and back, which a per-step velocity reads as 4 cm/s.
+  const int window = std::max(1, static_cast<int>(std::lround(options.hold / impl_->opt.time_step)));
+  const int max_steps = static_cast<int>(std::ceil(options.max_time / impl_->opt.time_step - 1e-9));
   ClothHealth h = impl_->health;
-  while (h.ok && Time() - t0 < options.max_time - 1e-9) {
-    h = Step(1);
-    calm = impl_->max_speed < options.speed ? calm + 1 : 0;
-    if (calm >= need) {
+  std::vector<Eigen::Vector3f> start = NodePositions();
+  double speed = std::numeric_limits<double>::infinity();
+  for (int s = 0; h.ok && s < max_steps;) {
+    const int n = std::min(window, max_steps - s);
+    h = Step(n);
+    s += n;
+    if (!h.ok) break;
+    const std::vector<Eigen::Vector3f> now = NodePositions();
+    double d2 = 0;
+    for (size_t k = 0; k < now.size(); ++k)
+      d2 = std::max(d2, static_cast<double>((now[k] - start[k]).squaredNorm()));
+    speed = std::sqrt(d2) / (n * impl_->opt.time_step);
+    start = now;
+    if (n == window && speed < options.speed) {
       st.settled = true;
       break;
     }
   }
   st.time = Time() - t0;
-  st.max_speed = impl_->max_speed;
+  st.max_speed = h.ok ? speed : impl_->max_speed;
   if (health) *health = h;
   return st;
 }

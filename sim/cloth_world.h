@@ -22,9 +22,10 @@ struct ClothWorldOptions {
   /// Bullet position-solver iterations. 4 keeps stretch under 10 % at 1.9 ms/step (DESIGN.md 7;
   /// measured again in docs/simulation.md).
   int solver_iterations = 4;
-  /// Keep fold layers apart (our node-node pass after each Bullet step; Bullet 3.24's classic
-  /// CL_SELF had no effect, DESIGN.md 7). Costs extra per step: docs/simulation.md.
-  bool self_collision = true;
+  /// Keep fold layers apart (our node-node pass inside the position iterations; Bullet 3.24's
+  /// classic CL_SELF had no effect, DESIGN.md 7). Off by default: it removes interpenetration
+  /// but piles of layers then creep across the table and do not settle (docs/simulation.md).
+  bool self_collision = false;
   /// Bullet kKHR, contact hardness against static bodies; 1.0 jitters +-0.5 mm forever,
   /// ~0.1 rests cleanly (DESIGN.md 7).
   double contact_hardness = 0.1;
@@ -47,11 +48,11 @@ struct ClothHealth {
   std::string reason;  ///< "nan position", "exploding velocity ...", "cloth left the table ..."
 };
 
-/// Rest criterion (docs/simulation.md): every node slower than `speed` for `hold` of simulated
-/// time, at most `max_time`.
+/// Rest criterion (docs/simulation.md): every node's displacement over a window of `hold`
+/// seconds, divided by `hold`, is below `speed`; at most `max_time` of simulated time.
 struct SettleOptions {
   double speed = 0.005;  ///< [m/s] issue item 3: "every node slower than 5 mm/s"
-  double hold = 0.1;     ///< [s] the criterion must hold this long (filters bounces)
+  double hold = 0.1;     ///< [s] window over which node speed is averaged
   double max_time = 3.0; ///< [s] time cap
   bool IsValid(std::string* why) const;
 };

@@ -228,6 +228,16 @@ struct DepthRenderer::Impl {
   std::vector<float> positions, normals;
   std::vector<uint32_t> indices;
   std::vector<uint8_t> finite;
+  // Output images of the previous frame, reused when the caller has let go of them: a fresh
+  // 1-10 MB allocation per frame is returned to the OS by free() and page-faulted back in by the
+  // next readback, which measured 9 ms of a 10 ms frame at 640 x 480 (docs/rendering.md).
+  cv::Mat pool_depth, pool_mask, pool_rgb;
+
+  static cv::Mat Acquire(cv::Mat* pool, int rows, int cols, int type) {
+    if (pool->empty() || pool->u == nullptr || pool->u->refcount != 1)
+      *pool = cv::Mat(rows, cols, type);
+    return *pool;  // shares the data; refcount 2 until the caller drops the frame
+  }
 
   ~Impl() {
     if (context != nullptr) {
@@ -464,8 +474,8 @@ struct DepthRenderer::Impl {
     Frame frame;
     frame.camera = camera;
     frame.timestamp = timestamp;
-    frame.depth.create(h, w, CV_32F);
-    frame.mask.create(h, w, CV_8U);
+    frame.depth = Acquire(&pool_depth, h, w, CV_32F);
+    frame.mask = Acquire(&pool_mask, h, w, CV_8U);
     constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
     if (options.depth_source == DepthSource::kEyeZFloat) {
       gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
@@ -486,7 +496,7 @@ struct DepthRenderer::Impl {
     gl.glReadBuffer(GL_COLOR_ATTACHMENT1);
     gl.glReadPixels(0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, frame.mask.data);
     if (options.render_rgb) {
-      frame.rgb.create(h, w, CV_8UC3);
+      frame.rgb = Acquire(&pool_rgb, h, w, CV_8UC3);
       gl.glReadBuffer(GL_COLOR_ATTACHMENT2);
       gl.glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, frame.rgb.data);
     }

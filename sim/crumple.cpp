@@ -1,0 +1,66 @@
+#include "sim/crumple.h"
+
+#include <cmath>
+#include <random>
+
+#include "cell/error.h"
+
+namespace cb::sim {
+namespace {
+
+// Uniform double in [lo, hi) from 53 random bits: std::uniform_real_distribution's algorithm is
+// implementation-defined, this is the same on every standard library.
+double Uniform(std::mt19937_64& rng, double lo, double hi) {
+  const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  return lo + (hi - lo) * u;
+}
+
+}  // namespace
+
+bool CrumpleOptions::IsValid(std::string* why) const {
+  auto fail = [why](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (drops < 0 || drops > 50) return fail("crumple: drops must be in [0, 50]");
+  if (!(lift_min >= 0 && lift_max >= lift_min && lift_max < 2))
+    return fail("crumple: need 0 <= lift_min <= lift_max < 2 m");
+  if (!(sideways_max >= 0 && sideways_max < 1)) return fail("crumple: sideways_max in [0, 1) m");
+  if (!(recentre >= 0 && recentre <= 1)) return fail("crumple: recentre must be in [0, 1]");
+  if (!(grasp_radius > 0 && speed > 0)) return fail("crumple: grasp_radius, speed must be > 0");
+  return action.IsValid(why);
+}
+
+CrumpleResult Crumple(ClothWorld* world, const CrumpleOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw Error(why);
+  std::mt19937_64 rng(o.seed);
+  CrumpleResult result;
+  const double t0 = world->Time();
+  for (int d = 0; d < o.drops; ++d) {
+    const std::vector<Eigen::Vector3f> p = world->NodePositions();
+    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+    for (const auto& x : p) centroid += x.head<2>().cast<double>();
+    centroid /= static_cast<double>(p.size());
+    const size_t node = static_cast<size_t>(rng() % p.size());
+    GraspLiftDropAction a;
+    a.grasp_point = p[node].cast<double>();
+    a.grasp_radius = o.grasp_radius;
+    a.speed = o.speed;
+    a.lift_height = Uniform(rng, o.lift_min, o.lift_max);
+    const double angle = Uniform(rng, 0, 2 * M_PI);
+    const double dist = Uniform(rng, 0, o.sideways_max);
+    a.sideways = Eigen::Vector2d(std::cos(angle), std::sin(angle)) * dist - o.recentre * centroid;
+    const Outcome out = ExecuteGraspLiftDrop(world, a, o.action);
+    result.drops.push_back(a);
+    if (out.status == OutcomeStatus::kFailed) {
+      result.ok = false;
+      result.reason = "drop " + std::to_string(d + 1) + ": " + out.reason;
+      break;
+    }
+  }
+  result.sim_time = world->Time() - t0;
+  return result;
+}
+
+}  // namespace cb::sim
