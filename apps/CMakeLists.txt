@@ -1,6 +1,8 @@
 # The clothbench command line: one file per command group, each registering its sub-commands.
 add_executable(clothbench
   clothbench/main.cpp
+  clothbench/report_commands.cpp
 )
 target_link_libraries(clothbench PRIVATE cb_cell CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(clothbench PRIVATE cb_report)
 cb_warnings(clothbench)

@@ -9,4 +9,7 @@ namespace cb::app {
 // Add one line per command group here and in main.cpp.
 // void RegisterSimCommands(CLI::App& app);
 
+/// clothbench report (report_commands.cpp).
+void RegisterReportCommands(CLI::App& app);
+
 }  // namespace cb::app
