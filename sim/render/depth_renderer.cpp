@@ -121,19 +121,22 @@ void main() {
 }
 )";
 
-// Outputs: 0 camera z [m] (R32F), 1 cloth flag (R8: 1 -> 255), 2 shaded colour in B, G, R order
-// (RGBA8) so that reading GL_RGB gives OpenCV's BGR without a swizzle.
-constexpr const char* kFragmentShader = R"(#version 330 core
+// Output 0 (R32F): camera z [m], negated on kCloth meshes, so that one float target carries both
+// depth and mask (z > near > 0 on every visible fragment; 0 = cleared = no surface). Output 1
+// (RGBA8, only in the RGB variant): the shaded colour in B, G, R order, so that reading GL_RGB
+// gives OpenCV's BGR without a swizzle. The depth-only variant has no colour maths at all.
+constexpr const char* kFragmentShaderBody = R"(
 in vec3 v_position;
 in vec3 v_normal;
 uniform vec3 u_bgr;       // mesh colour, BGR in [0, 1]
 uniform float u_is_cloth; // 1 for kCloth meshes, else 0
 layout(location = 0) out float o_z;
-layout(location = 1) out float o_cloth;
-layout(location = 2) out vec4 o_bgr;
+#ifdef CB_RGB
+layout(location = 1) out vec4 o_bgr;
+#endif
 void main() {
-  o_z = v_position.z;
-  o_cloth = u_is_cloth;
+  o_z = u_is_cloth > 0.5 ? -v_position.z : v_position.z;
+#ifdef CB_RGB
   // Lambert with a headlight at the camera centre, two-sided (cloth has two faces), plus a
   // constant ambient term so that grazing surfaces stay visible.
   float lambert = 1.0;
@@ -142,6 +145,7 @@ void main() {
   if (nn > 1e-30 && pp > 1e-30)
     lambert = abs(dot(v_normal, v_position)) * inversesqrt(nn * pp);
   o_bgr = vec4(u_bgr * (0.25 + 0.75 * lambert), 1.0);
+#endif
 }
 )";
 
@@ -221,13 +225,14 @@ struct DepthRenderer::Impl {
   OSMesaContext context = nullptr;
   GlFunctions gl;
   GLuint program = 0, fbo = 0;
-  GLuint rb_z = 0, rb_cloth = 0, rb_bgr = 0, rb_depth = 0;
+  GLuint rb_z = 0, rb_bgr = 0, rb_depth = 0;
   GLint loc_bgr = -1, loc_is_cloth = -1;
   std::vector<Slot> slots;
   // Per-frame scratch, kept to avoid allocations.
   std::vector<float> positions, normals;
   std::vector<uint32_t> indices;
   std::vector<uint8_t> finite;
+  std::vector<float> scratch_z;  // signed eye z when the depth comes from the depth buffer
   // Output images of the previous frame, reused when the caller has let go of them: a fresh
   // 1-10 MB allocation per frame is returned to the OS by free() and page-faulted back in by the
   // next readback, which measured 9 ms of a 10 ms frame at 640 x 480 (docs/rendering.md).
@@ -309,7 +314,10 @@ struct DepthRenderer::Impl {
                   std::to_string(limit_w) + "x" + std::to_string(limit_h));
 
     const GLuint vs = Compile(GL_VERTEX_SHADER, kVertexShader);
-    const GLuint fs = Compile(GL_FRAGMENT_SHADER, kFragmentShader);
+    const std::string fs_source = std::string("#version 330 core\n") +
+                                  (options.render_rgb ? "#define CB_RGB 1\n" : "") +
+                                  kFragmentShaderBody;
+    const GLuint fs = Compile(GL_FRAGMENT_SHADER, fs_source.c_str());
     program = gl.glCreateProgram();
     gl.glAttachShader(program, vs);
     gl.glAttachShader(program, fs);
@@ -338,8 +346,7 @@ struct DepthRenderer::Impl {
       gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, *rb);
     };
     attach(&rb_z, GL_R32F, GL_COLOR_ATTACHMENT0);
-    attach(&rb_cloth, GL_R8, GL_COLOR_ATTACHMENT1);
-    if (options.render_rgb) attach(&rb_bgr, GL_RGBA8, GL_COLOR_ATTACHMENT2);
+    if (options.render_rgb) attach(&rb_bgr, GL_RGBA8, GL_COLOR_ATTACHMENT1);
     attach(&rb_depth,
            options.depth_source == DepthSource::kDepthBuffer24 ? GL_DEPTH_COMPONENT24
                                                                : GL_DEPTH_COMPONENT32F,
@@ -348,9 +355,8 @@ struct DepthRenderer::Impl {
     const GLenum status = gl.glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE)
       throw Error("DepthRenderer: framebuffer incomplete (status " + std::to_string(status) + ")");
-    const GLenum draw[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1,
-                            options.render_rgb ? GLenum{GL_COLOR_ATTACHMENT2} : GLenum{GL_NONE}};
-    gl.glDrawBuffers(3, draw);
+    const GLenum draw[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    gl.glDrawBuffers(options.render_rgb ? 2 : 1, draw);
     gl.glViewport(0, 0, w, h);
     gl.glEnable(GL_DEPTH_TEST);
     gl.glDepthFunc(GL_LESS);
@@ -464,11 +470,22 @@ struct DepthRenderer::Impl {
     gl.glUseProgram(program);
     const GLfloat zero[4] = {0, 0, 0, 0}, black[4] = {0, 0, 0, 1}, far_depth[1] = {1};
     gl.glClearBufferfv(GL_COLOR, 0, zero);  // z = 0 marks "no surface" (NaN after readback)
-    gl.glClearBufferfv(GL_COLOR, 1, zero);
-    if (options.render_rgb) gl.glClearBufferfv(GL_COLOR, 2, black);
+    if (options.render_rgb) gl.glClearBufferfv(GL_COLOR, 1, black);
     gl.glClearBufferfv(GL_DEPTH, 0, far_depth);
-    for (size_t i = 0; i < meshes.size(); ++i)
-      if (meshes[i] != nullptr) DrawMesh(i, *meshes[i]);
+    // Near-to-far by kind (cloth and robots lie on the table), so that the early depth test
+    // rejects the table's hidden fragments before shading; ties at exactly equal depth go to
+    // the earlier drawn mesh (GL_LESS).
+    for (MeshLabel label :
+         {MeshLabel::kCloth, MeshLabel::kRobot, MeshLabel::kOther, MeshLabel::kTable}) {
+      for (size_t i = 0; i < meshes.size(); ++i)
+        if (meshes[i] != nullptr && meshes[i]->label == label) DrawMesh(i, *meshes[i]);
+    }
+    for (size_t i = 0; i < meshes.size(); ++i) {  // labels outside the enum, last
+      const TriangleMesh* m = meshes[i];
+      if (m != nullptr && m->label != MeshLabel::kCloth && m->label != MeshLabel::kRobot &&
+          m->label != MeshLabel::kOther && m->label != MeshLabel::kTable)
+        DrawMesh(i, *m);
+    }
     gl.glBindVertexArray(0);
 
     Frame frame;
@@ -476,33 +493,43 @@ struct DepthRenderer::Impl {
     frame.timestamp = timestamp;
     frame.depth = Acquire(&pool_depth, h, w, CV_32F);
     frame.mask = Acquire(&pool_mask, h, w, CV_8U);
+    const size_t count = frame.depth.total();
     constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+    // Signed eye z: negative on cloth, 0 where nothing was drawn.
+    float* signed_z = frame.depth.ptr<float>();
+    if (options.depth_source != DepthSource::kEyeZFloat) {
+      scratch_z.resize(count);
+      signed_z = scratch_z.data();
+    }
+    gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl.glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, signed_z);
+    uint8_t* mask = frame.mask.ptr<uint8_t>();
+    float* z = frame.depth.ptr<float>();
     if (options.depth_source == DepthSource::kEyeZFloat) {
-      gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
-      gl.glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, frame.depth.data);
-      float* z = frame.depth.ptr<float>();
-      for (size_t i = 0, n = frame.depth.total(); i < n; ++i)
-        if (!(z[i] > 0.0f)) z[i] = kNaN;
+      for (size_t i = 0; i < count; ++i) {
+        const float s = signed_z[i];
+        mask[i] = s < 0.0f ? 255 : 0;
+        z[i] = s != 0.0f ? std::abs(s) : kNaN;
+      }
     } else {
-      gl.glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, frame.depth.data);
+      for (size_t i = 0; i < count; ++i) mask[i] = signed_z[i] < 0.0f ? 255 : 0;
+      gl.glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, z);
       const double n = options.near_clip, f = options.far_clip;
-      float* z = frame.depth.ptr<float>();
-      for (size_t i = 0, count = frame.depth.total(); i < count; ++i) {
+      for (size_t i = 0; i < count; ++i) {
         const double d = z[i];
-        z[i] =
-            d >= 1.0 ? kNaN : static_cast<float>(2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n)));
+        z[i] = d >= 1.0 ? kNaN
+                        : static_cast<float>(2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n)));
       }
     }
-    gl.glReadBuffer(GL_COLOR_ATTACHMENT1);
-    gl.glReadPixels(0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, frame.mask.data);
     if (options.render_rgb) {
       frame.rgb = Acquire(&pool_rgb, h, w, CV_8UC3);
-      gl.glReadBuffer(GL_COLOR_ATTACHMENT2);
+      gl.glReadBuffer(GL_COLOR_ATTACHMENT1);
       gl.glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, frame.rgb.data);
     }
     CheckGl("while rendering");
     return frame;
   }
+
 };
 
 DepthRenderer::DepthRenderer(const CameraModel& camera, const DepthRendererOptions& options)

@@ -417,6 +417,27 @@ TEST(DepthRendererTest, OnlyChangedVerticesAreUploaded) {
   EXPECT_LT(d.disagree, 10);
 }
 
+// The renderer recycles its output images only once the caller has let go of them.
+TEST(DepthRendererTest, FramesKeptByTheCallerAreNotOverwritten) {
+  DepthRenderer r(AwkwardOverhead());
+  const TriangleMesh near_plane = Quad(0.3, 4.0, MeshLabel::kCloth);
+  const TriangleMesh far_plane = Quad(-0.2, 4.0, MeshLabel::kTable);
+  const Frame a = r.Render({&near_plane});
+  const cv::Mat a_depth = a.depth.clone(), a_mask = a.mask.clone(), a_rgb = a.rgb.clone();
+  const Frame b = r.Render({&far_plane});
+  EXPECT_TRUE(SameBytes(a.depth, a_depth));
+  EXPECT_TRUE(SameBytes(a.mask, a_mask));
+  EXPECT_TRUE(SameBytes(a.rgb, a_rgb));
+  EXPECT_NEAR(b.depth.at<float>(10, 10), AnalyticPlaneDepth(b.camera, 10, 10, -0.2), 1e-5);
+  EXPECT_EQ(cv::countNonZero(b.mask), 0);
+  // Dropped frames are recycled: the next frame is right whatever memory it reuses.
+  for (int i = 0; i < 3; ++i) {
+    const Frame c = r.Render({i % 2 ? &near_plane : &far_plane});
+    EXPECT_NEAR(c.depth.at<float>(10, 10), i % 2 ? 0.7 : 1.2, 1e-5);
+  }
+  EXPECT_TRUE(SameBytes(a.depth, a_depth));
+}
+
 TEST(DepthRendererTest, SaveFrameLoadFrameDirRoundTrip) {
   const CameraModel cam = AwkwardOverhead();
   DepthRenderer r(cam);

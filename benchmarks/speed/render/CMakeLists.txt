@@ -1,0 +1,2 @@
+cb_add_benchmark(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE cb_render)
