@@ -15,10 +15,17 @@ namespace cb::perception {
 /// A ridge point with its two wrinkle-contour points on either side along the direction of
 /// maximal curvature (thesis Def. 3, Alg. 5, Fig. 3.5).
 struct Triplet {
-  Eigen::Vector2d ridge_px, contour_a_px, contour_b_px;  ///< pixel positions
-  Eigen::Vector3d ridge, contour_a, contour_b;           ///< camera frame [m]
+  Eigen::Vector2d ridge_px = Eigen::Vector2d::Zero();      ///< pixel position of the ridge point
+  Eigen::Vector2d contour_a_px = Eigen::Vector2d::Zero();  ///< pixel position, one side
+  Eigen::Vector2d contour_b_px = Eigen::Vector2d::Zero();  ///< pixel position, other side
+  Eigen::Vector3d ridge = Eigen::Vector3d::Zero();         ///< camera frame [m]
+  Eigen::Vector3d contour_a = Eigen::Vector3d::Zero();     ///< camera frame [m]
+  Eigen::Vector3d contour_b = Eigen::Vector3d::Zero();     ///< camera frame [m]
   double height = 0;  ///< [m] of the embedded triangle: 2 x area / |contour_a - contour_b|
   double width = 0;   ///< [m] |contour_a - contour_b|
+  /// [m] length of the surface path contour_a -> ridge -> contour_b along the search line (the
+  /// geodesic across a locally straight wrinkle; used by thesis Eq. 4.7). 0 if not measured.
+  double geodesic = 0;
 };
 
 /// One detected wrinkle.
@@ -35,6 +42,7 @@ struct Wrinkle {
   double volume = 0;        ///< thesis Eq. 4.6
   double flattening_distance = 0;  ///< [m] thesis Eq. 4.7 (x Coeff_spring)
   int pixel_count = 0;      ///< ridge pixels (geometry) or cluster pixels (clustering)
+  double fit_rmse_px = 0;   ///< [px] RMSE of the Eq. 4.1 polynomial fit (geometry only)
   std::vector<Triplet> triplets;
 };
 

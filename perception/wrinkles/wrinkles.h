@@ -1,0 +1,134 @@
+#pragma once
+// The high-level stages of the geometry-based parse (thesis 3.5, 4.4.4-4.4.5): ridge tracking
+// (Alg. 3) -> grouping into wrinkles (Alg. 4, Eq. 3.7) with the junction split (Fig. 4.5) ->
+// fifth-order curves (Eq. 4.1) with the Hough split (Alg. 6) -> triplets (Alg. 5, Eq. 4.2,
+// Eq. 3.8) -> wrinkle measures (Eq. 4.3, 3.9, 4.6, 4.7). Grasp candidates are in grasp.h.
+//
+// Units: every length, width, height and distance is metric (metres), measured in 3D on points
+// back-projected through the frame's camera model; pixel quantities say "_px".
+
+#include <string>
+#include <vector>
+
+#include "cell/frame.h"
+#include "perception/surface/surface_maps.h"
+#include "perception/types.h"
+#include "perception/wrinkles/curve_fit.h"
+#include "perception/wrinkles/ridge_tracking.h"
+
+namespace cb::perception {
+
+/// Wall-clock duration of each wrinkle stage [ms]; reported, never used in a decision.
+struct WrinkleTimings {
+  double tracking_ms = 0;  ///< junction cut + Alg. 3
+  double grouping_ms = 0;  ///< junction re-join + Alg. 4
+  double fitting_ms = 0;   ///< Eq. 4.1 fits + Alg. 6 splits + length filter
+  double triplets_ms = 0;  ///< Alg. 5 searches
+  double measures_ms = 0;  ///< Eq. 4.3, 3.9, 4.6, 4.7
+  double total_ms = 0;     ///< the whole ExtractWrinkles call
+  /// One line, e.g. "track 0.2 group 0.1 fit 0.4 trip 0.9 meas 0.1 total 1.8 ms".
+  std::string Summary() const;
+};
+
+/// Options of the triplet search (thesis Alg. 5, Eq. 4.2, Eq. 3.8).
+struct TripletOptions {
+  /// [m] longest walk from the ridge point to a contour point on each side. The thesis bounds
+  /// the walk by the ridge region only; 5 cm is wider than half of any wrinkle we expect
+  /// (thesis 3.7.2: maximal wrinkle height 50 units ~ 6.5 cm on its simulated cloth).
+  double max_search_distance = 0.05;
+  double step_px = 0.5;  ///< [px] walk step (half a pixel: no one-pixel contour is skipped)
+  /// [px] the walk gives up after this much path through concave shape types (cup, trough, rut,
+  /// saddle rut: thesis 4.4.3) without meeting a contour: it has left the wrinkle ("not in the
+  /// same 'ridge' region", Alg. 5). A short run is tolerated because the contour map and the
+  /// shape types are computed at different scales.
+  double max_concave_px = 3.0;
+  /// [px] meeting another ridge pixel farther than this from the start ends the walk without a
+  /// contour (it crossed into a neighbouring wrinkle).
+  double ridge_exclusion_px = 3.0;
+  /// [px] triplets are searched only from curve samples that have one of the wrinkle's own
+  /// ridge pixels within this distance (the fitted curve interpolates gaps, e.g. at a cut
+  /// junction, where no ridge supports it).
+  double max_ridge_offset_px = 2.0;
+  /// Heights from the smoothed (B-spline fitted) surface of SurfaceMaps::height; false = raw
+  /// frame depth.
+  bool use_smoothed_height = true;
+
+  /// True when the values are usable; otherwise explains why in `why` (if not null).
+  bool IsValid(std::string* why) const;
+};
+
+/// Options of the per-wrinkle measures and the final selection.
+struct MeasureOptions {
+  /// Eq. 4.7: "Coeff_spring is set as 1.10 in the experiments of this work" (thesis 4.5.2).
+  double coeff_spring = 1.10;
+  /// Wrinkles with fewer valid triplets are dropped (thesis 3.5: only triplets with both contour
+  /// points quantify a wrinkle; one without triplets cannot be measured). 0 keeps them all
+  /// (their mean width, height, volume, score and flattening distance are then 0).
+  int min_triplets = 1;
+  /// [m] wrinkles whose mean triplet height is lower are dropped. Not a thesis figure in metres
+  /// (its simulator's 10-15 'units' are ~1.3-2 mm on a 0.6 x 0.5 m cloth): 2 mm, above four times
+  /// the 0.5 mm depth noise of our flat-cloth test, below real wrinkles (1-5 cm).
+  double min_mean_height = 0.002;
+  /// Sort the wrinkles by volume (Eq. 4.6) largest first, the thesis's ranking (4.5.2).
+  bool sort_by_volume = true;
+
+  /// True when the values are usable; otherwise explains why in `why` (if not null).
+  bool IsValid(std::string* why) const;
+};
+
+/// All options of ExtractWrinkles.
+struct WrinkleOptions {
+  JunctionOptions junction;  ///< Fig. 4.5
+  GroupingOptions grouping;  ///< Alg. 4, Eq. 3.7
+  CurveOptions curve;        ///< Eq. 4.1, Alg. 6, minimum length
+  TripletOptions triplets;   ///< Alg. 5
+  MeasureOptions measure;    ///< Eq. 4.3-4.7
+
+  /// True when every part is usable; otherwise explains why in `why` (if not null).
+  bool IsValid(std::string* why) const;
+};
+
+/// Reads 3D points of the surface: camera-frame point at a sub-pixel position, from the smoothed
+/// height (z = -h) or the raw depth, bilinear over the valid neighbours.
+class SurfaceSampler {
+ public:
+  /// `maps.valid` (or, if empty, mask and finite depth of `frame`) decides validity.
+  SurfaceSampler(const Frame& frame, const SurfaceMaps& maps, bool use_smoothed_height);
+  /// True if pixel (u, v) is inside the image and valid.
+  bool Valid(int u, int v) const;
+  /// Camera-frame point [m] at (u, v) [px]; false where no valid neighbour has a depth.
+  bool Point(double u, double v, Eigen::Vector3d* p) const;
+  /// Camera z-depth [m] at pixel (u, v), NaN if invalid.
+  double Depth(int u, int v) const;
+
+ private:
+  const Frame& frame_;
+  cv::Mat valid_;  // CV_8U
+  cv::Mat z_;      // CV_32F depth used for the points
+};
+
+/// Alg. 5 with the curve normal of Eq. 4.2: for each sample of `piece` supported by one of its
+/// ridge pixels (`own_label` in `wrinkle_labels`, CV_32S), walks both ways along the normal
+/// until a contour pixel; returns the triplets with both contour points. Height = 2 x area / c
+/// of the 3D triangle (the geometry Eq. 3.8 intends), width = c = |contour_a - contour_b| [m],
+/// geodesic = surface path length through the ridge point [m].
+std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler& sampler,
+                                   const CurvePiece& piece, const cv::Mat& wrinkle_labels,
+                                   int own_label, const Eigen::Vector3d& up_camera,
+                                   const TripletOptions& options, double sample_step_px);
+
+/// Fills the measures of `w` from its polyline and triplets: length (3D along the polyline),
+/// mean width / height (Eq. 4.3), score (Eq. 3.9: ln(length [mm] x mean height [mm]), i.e.
+/// ln(N_r h) with lengths in millimetres, so the thesis's calibration bounds ln(10 x 10) and
+/// ln(600 x 50) of 3.7.2 keep their meaning in mm), volume (Eq. 4.6 [m^3]), flattening distance
+/// (Eq. 4.7 [m]: mean over triplets of geodesic - Euclidean contour distance, x coeff_spring).
+void MeasureWrinkle(const MeasureOptions& options, Wrinkle* w);
+
+/// The whole chain of this header on one frame and its surface maps. Returns no wrinkle (never
+/// throws) for empty maps or frames without valid pixels; throws cb::Error for invalid options
+/// or maps whose size disagrees with the frame. `timings` (optional) receives stage times.
+std::vector<Wrinkle> ExtractWrinkles(const Frame& frame, const SurfaceMaps& maps,
+                                     const WrinkleOptions& options,
+                                     WrinkleTimings* timings = nullptr);
+
+}  // namespace cb::perception

@@ -1,0 +1,167 @@
+// End to end: synthetic depth (exact ray casting of analytic height fields) -> ComputeSurfaceMaps
+// -> ExtractWrinkles / ComputeGraspCandidates, against the analytic truth of ridge_scene.h:
+//
+//   true triplet height = A (1 - e^{-1/2}): the contours (convex/concave boundary, h'' = 0) of
+//   a Gaussian ridge lie at s = +-sigma, at height base + A e^{-1/2}, the crest at base + A;
+//   true width = 2 sigma (both contour points at the same height);
+//   true length = the crest's length inside the cloth rectangle;
+//   true direction = the ridge's direction (image right = world +x, image up = world +y).
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "perception/surface/surface.h"
+#include "perception/wrinkles/grasp.h"
+#include "perception/wrinkles/wrinkles.h"
+#include "ridge_scene.h"
+
+namespace cb::perception {
+namespace {
+
+using testing::RidgeScene;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+double AxisAngle(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized()))));
+}
+
+struct Case {
+  double height, sigma, angle_deg;
+  int width_px;  // image width (4:3)
+};
+
+void PrintCase(const Case& c, const RidgeScene& sc, const std::vector<Wrinkle>& w,
+               const WrinkleTimings& tm, const SurfaceMaps& maps) {
+  std::printf("A %.3f sigma %.3f angle %.0f @%d: %zu wrinkle(s)", c.height, c.sigma, c.angle_deg,
+              c.width_px, w.size());
+  if (!w.empty()) {
+    std::printf(" | h %.2f mm (true %.2f) w %.2f mm (true %.2f) len %.1f mm (true %.1f) "
+                "flat %.2f mm (true %.2f) triplets %zu rmse %.2f px",
+                w[0].mean_height * 1e3, sc.TrueTripletHeight() * 1e3, w[0].mean_width * 1e3,
+                sc.TrueWidth() * 1e3, w[0].length * 1e3, sc.TrueLength(0) * 1e3,
+                w[0].flattening_distance * 1e3,
+                1.1e3 * (sc.TrueContourGeodesic() - sc.TrueWidth()), w[0].triplets.size(),
+                w[0].fit_rmse_px);
+  }
+  std::printf("\n  surface: %s\n  wrinkles: %s\n", maps.timings.Summary().c_str(),
+              tm.Summary().c_str());
+}
+
+class GaussianRidgeE2E : public ::testing::TestWithParam<Case> {};
+
+TEST_P(GaussianRidgeE2E, OneWrinkleWithTheTrueHeightWidthLengthAndDirection) {
+  const Case c = GetParam();
+  RidgeScene sc;
+  sc.height = c.height;
+  sc.sigma = c.sigma;
+  sc.angle = c.angle_deg * kDeg;
+  const Frame f = sc.Render(CameraModel::DefaultOverhead(c.width_px, c.width_px * 3 / 4));
+  const SurfaceMaps maps = ComputeSurfaceMaps(f);
+  WrinkleTimings tm;
+  const auto w = ExtractWrinkles(f, maps, WrinkleOptions{}, &tm);
+  PrintCase(c, sc, w, tm, maps);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NEAR(w[0].mean_height, sc.TrueTripletHeight(), 0.10 * sc.TrueTripletHeight());
+  EXPECT_NEAR(w[0].mean_width, sc.TrueWidth(), 0.15 * sc.TrueWidth());
+  EXPECT_NEAR(w[0].length, sc.TrueLength(0), 0.10 * sc.TrueLength(0));
+  EXPECT_LT(AxisAngle(w[0].direction_px, sc.ImageDir()), 3 * kDeg);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    HeightsWidthsAngles, GaussianRidgeE2E,
+    ::testing::Values(Case{0.03, 0.02, 20, 640}, Case{0.02, 0.015, 0, 640},
+                      Case{0.04, 0.025, 60, 320}, Case{0.015, 0.02, 90, 320},
+                      Case{0.03, 0.02, 135, 320}));
+
+TEST(WrinklesE2E, FlatteningDistanceMatchesTheArcLengthExcess) {
+  RidgeScene sc;  // A 3 cm, sigma 2 cm
+  sc.angle = 30 * kDeg;
+  const Frame f = sc.Render(CameraModel::DefaultOverhead(640, 480));
+  const SurfaceMaps maps = ComputeSurfaceMaps(f);
+  const auto w = ExtractWrinkles(f, maps, WrinkleOptions{});
+  ASSERT_EQ(w.size(), 1u);
+  // Eq. 4.7: 1.10 (G - E), G the arc length of the cross-section between the contours.
+  const double truth = 1.10 * (sc.TrueContourGeodesic() - sc.TrueWidth());
+  std::printf("flattening distance %.3f mm, analytic %.3f mm\n", w[0].flattening_distance * 1e3,
+              truth * 1e3);
+  EXPECT_NEAR(w[0].flattening_distance, truth, 0.25 * truth);
+}
+
+TEST(WrinklesE2E, TwoCrossingRidgesGiveTwoWrinkles) {
+  const double a1 = 10 * kDeg, a2 = 75 * kDeg, amp = 0.03, sigma = 0.015;
+  const auto r1 = cb::testing::GaussianRidge(amp, sigma, a1, 0, 0, 0.0);
+  const auto r2 = cb::testing::GaussianRidge(amp, sigma, a2, 0, 0, 0.0);
+  const Frame f = cb::testing::RenderHeightField(
+      CameraModel::DefaultOverhead(640, 480),
+      [&](double x, double y) { return 0.005 + r1(x, y) + r2(x, y); },
+      cb::testing::Rectangle(0.5, 0.4));
+  const SurfaceMaps maps = ComputeSurfaceMaps(f);
+  WrinkleTimings tm;
+  const auto w = ExtractWrinkles(f, maps, WrinkleOptions{}, &tm);
+  std::printf("crossing: %zu wrinkle(s); %s\n", w.size(), tm.Summary().c_str());
+  for (const auto& k : w)
+    std::printf("  dir %.1f deg len %.1f mm h %.2f mm rmse %.2f px\n",
+                std::atan2(-k.direction_px.y(), k.direction_px.x()) / kDeg, k.length * 1e3,
+                k.mean_height * 1e3, k.fit_rmse_px);
+  ASSERT_EQ(w.size(), 2u);
+  const Eigen::Vector2d d1(std::cos(a1), -std::sin(a1)), d2(std::cos(a2), -std::sin(a2));
+  const bool first_is_1 = AxisAngle(w[0].direction_px, d1) < AxisAngle(w[0].direction_px, d2);
+  EXPECT_LT(AxisAngle(w[first_is_1 ? 0 : 1].direction_px, d1), 3 * kDeg);
+  EXPECT_LT(AxisAngle(w[first_is_1 ? 1 : 0].direction_px, d2), 3 * kDeg);
+}
+
+TEST(WrinklesE2E, NoisyPlaneHasNoWrinkle) {
+  cb::testing::SyntheticOptions opt;
+  opt.noise_sigma = 0.0005;  // 0.5 mm
+  opt.seed = 7;
+  const Frame f = cb::testing::RenderHeightField(
+      CameraModel::DefaultOverhead(640, 480), [](double, double) { return 0.005; },
+      cb::testing::Rectangle(0.5, 0.4), opt);
+  const SurfaceMaps maps = ComputeSurfaceMaps(f);
+  WrinkleTimings tm;
+  const auto w = ExtractWrinkles(f, maps, WrinkleOptions{}, &tm);
+  std::printf("noisy plane: %d ridge px, %zu wrinkle(s); %s\n", cv::countNonZero(maps.ridges),
+              w.size(), tm.Summary().c_str());
+  EXPECT_TRUE(w.empty());
+  EXPECT_TRUE(ComputeGraspCandidates(f, maps, w, GraspOptions{}).empty());
+}
+
+TEST(WrinklesE2E, GraspCandidatesOnARidgeSitOnItsCrest) {
+  RidgeScene sc;
+  sc.angle = 50 * kDeg;
+  const Frame f = sc.Render(CameraModel::DefaultOverhead(320, 240));
+  const SurfaceMaps maps = ComputeSurfaceMaps(f);
+  const auto w = ExtractWrinkles(f, maps, WrinkleOptions{});
+  ASSERT_EQ(w.size(), 1u);
+  double ms = 0;
+  const auto g = ComputeGraspCandidates(f, maps, w, GraspOptions{}, &ms);
+  std::printf("grasp: %zu candidates from %zu triplets in %.2f ms\n", g.size(),
+              w[0].triplets.size(), ms);
+  ASSERT_GT(g.size(), 10u);
+  const Eigen::Vector3d up =
+      f.camera.world_T_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
+  for (const auto& c : g) {
+    const Eigen::Vector3d pw = f.camera.world_T_camera * c.position;
+    const double s = pw.head<2>().dot(sc.Normal());
+    EXPECT_LT(std::abs(s), 0.2 * sc.sigma);  // on the crest
+    EXPECT_NEAR(pw.z(), sc.base + sc.height, 0.1 * sc.height);
+    EXPECT_LT(std::acos(std::min(1.0, c.normal.dot(up))), 5 * kDeg);
+  }
+}
+
+TEST(WrinklesE2E, EmptyMaskGivesNothing) {
+  Frame f = RidgeScene{}.Render(CameraModel::DefaultOverhead(160, 120));
+  f.mask.setTo(0);
+  const SurfaceMaps maps = ComputeSurfaceMaps(f);
+  const auto w = ExtractWrinkles(f, maps, WrinkleOptions{});
+  EXPECT_TRUE(w.empty());
+  EXPECT_TRUE(ComputeGraspCandidates(f, maps, w, GraspOptions{}).empty());
+}
+
+}  // namespace
+}  // namespace cb::perception
