@@ -183,8 +183,7 @@ std::vector<Wrinkle> DetectWrinklesClustering(const Frame& frame, const Clusteri
   if (opt.fit_reference_plane) {
     plane = FitReferencePlane(frame.depth, support);
   } else {
-    plane.a = cv::mean(frame.depth, support)[0];
-    plane.valid = true;
+    plane = ReferencePlane::Constant(cv::mean(frame.depth, support)[0]);
   }
   if (!plane.valid) return out;
 
@@ -194,9 +193,8 @@ std::vector<Wrinkle> DetectWrinklesClustering(const Frame& frame, const Clusteri
     const float* d = frame.depth.ptr<float>(v);
     const uint8_t* s = support.ptr<uint8_t>(v);
     float* o = dev.ptr<float>(v);
-    const double row0 = plane.a + plane.c * v;
     for (int u = 0; u < cols; ++u)
-      if (s[u]) o[u] = std::abs(d[u] - float(row0 + plane.b * u));
+      if (s[u]) o[u] = std::abs(d[u] - float(plane.At(u, v)));
   }
   cv::Mat support_f;
   support.convertTo(support_f, CV_32F, 1.0 / 255.0);

@@ -21,20 +21,20 @@ bool Solve(const std::vector<Sample>& s, const std::vector<char>& use, Reference
     if (!use[i]) continue;
     const Eigen::Vector3d row(1.0, s[i].u, s[i].v);
     ata += row * row.transpose();
-    atb += row * double(s[i].z);
+    atb += row * (1.0 / double(s[i].z));
     ++n;
   }
   if (n < 3) return false;
   Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
   Eigen::Vector3d x = ldlt.solve(atb);
   if (!x.allFinite() || ldlt.info() != Eigen::Success) {
-    // Degenerate support (all pixels on one line): fall back to the mean depth (Eq. 3.1).
+    // Degenerate support (all pixels on one line): fall back to the mean (Eq. 3.1).
     x = Eigen::Vector3d(atb(0) / n, 0, 0);
   }
   p->a = x(0);
   p->b = x(1);
   p->c = x(2);
-  p->valid = std::isfinite(p->a);
+  p->valid = std::isfinite(p->a) && p->a > 0;
   return p->valid;
 }
 

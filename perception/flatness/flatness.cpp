@@ -63,7 +63,7 @@ FlatnessCalibration DefaultFlatnessCalibration() {
   // Keep in step with results/calibration/flatness.yaml (flatness_test checks they agree).
   FlatnessCalibration c;
   c.global_flat = 0.0;
-  c.global_worst = 1.9;
+  c.global_worst = 1.08;  // synthetic crumpled cloth, see the YAML
   c.local_flat = 4.605170185988092;   // ln(10 mm x 10 mm)
   c.local_worst = 10.572597051473935;  // ln(781 mm x 50 mm)
   c.flat_area = 0.30;

@@ -32,11 +32,13 @@ struct FlatnessOptions {
   /// [m] side of the square entropy windows (Ramisa et al. 2012 use local neighbourhoods; 2 cm
   /// holds a few normals across a 1-2 cm wide wrinkle flank: 11 px at VGA from 1 m).
   double window = 0.02;
-  /// [m] Gaussian sigma of the depth smoothing before normals (Kinect disparity steps of ~3 mm
-  /// at 1 m would otherwise dominate the normals; 3 mm ~ 1.7 px at VGA from 1 m).
-  double smoothing_sigma = 0.003;
-  /// [m] half baseline of the central differences giving the tangents (2 px at VGA from 1 m).
-  double normal_step = 0.0035;
+  /// [m] Gaussian sigma of the depth smoothing before normals. Real depth sensors need it: the
+  /// three CTU Kinect maps (garments spread flat, 1.0-1.3 m) give 1.4-1.7 nats with 3 mm
+  /// (disparity steps of 3-4 mm and sigma 1.5-3 mm noise dominate the normals), 0.15-0.3 nats
+  /// with 10 mm. A 1 cm sigma still leaves a 1 cm x 6 cm wrinkle's flanks steeper than the cap.
+  double smoothing_sigma = 0.01;
+  /// [m] half baseline of the central differences giving the tangents (3 px at VGA from 1 m).
+  double normal_step = 0.005;
   /// [rad] inclination bin width; the first bin is the azimuth-free cap (see above).
   double inclination_bin = 10.0 * 3.14159265358979323846 / 180.0;
   /// Azimuth sectors per inclination ring (45 deg each).

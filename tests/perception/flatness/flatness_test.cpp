@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <random>
 
 #include "cell/error.h"
 #include "perception/baseline/clustering.h"
@@ -16,9 +17,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Frame Render(const testing::HeightField& h, double z_max = 0.05, int width = 640) {
+// The measures are metric, so a 320 x 240 image (3.5 mm pixels on the cloth) keeps tests fast.
+Frame Render(const testing::HeightField& h, double z_max = 0.05, int width = 320) {
   testing::SyntheticOptions o;
   o.z_max = z_max;
+  o.march_step = 0.001;  // finer than every feature here (sigma >= 2 cm), refined by bisection
   return testing::RenderHeightField(CameraModel::DefaultOverhead(width, width * 3 / 4), h,
                                     testing::Rectangle(0.5, 0.4), o);
 }
@@ -32,13 +35,16 @@ TEST(FlatnessTest, PlaneIsPerfectlyFlat) {
   const Frame f = Render([](double, double) { return 0.005; });
   int windows = 0;
   EXPECT_EQ(GlobalInstability(f, {}, nullptr, &windows), 0.0);
-  EXPECT_GE(windows, 24 * 19);  // 0.5 x 0.4 m in 2 cm windows: at least 24 x 19 lie inside
+  // Windows of round(2 cm / pitch) px; at least (n - 1) x (m - 1) of them lie inside the cloth.
+  const double pitch = 0.995 / f.camera.fx;
+  const double win = std::round(0.02 / pitch) * pitch;
+  EXPECT_GE(windows, (std::floor(0.5 / win) - 1) * (std::floor(0.4 / win) - 1));
   const Flatness fl = ComputeFlatness(f, {}, DefaultFlatnessCalibration());
   EXPECT_EQ(fl.global_percent, 100.0);
   EXPECT_EQ(fl.local_percent, 100.0);
   // Coverage: 0.5 x 0.4 m = 0.2 m^2 seen; pixel quantisation of the outline (perimeter 1.8 m x
-  // half a 1.74 mm pixel) bounds the error by ~0.0016 m^2.
-  EXPECT_NEAR(fl.visible_area, 0.2, 0.0016);
+  // half a 3.47 mm pixel) bounds the error by ~0.0031 m^2.
+  EXPECT_NEAR(fl.visible_area, 0.2, 0.0031);
   EXPECT_NEAR(fl.coverage, fl.visible_area / 0.30, 1e-12);
 }
 
@@ -48,15 +54,27 @@ TEST(FlatnessTest, TiltedPlaneIsFlatToo) {
   EXPECT_EQ(GlobalInstability(f, {}), 0.0);
 }
 
+// Four Gaussian ridges (sigma 2 cm) of amplitude a at different orientations across the cloth.
+testing::HeightField Ridges(double a) {
+  return [a](double x, double y) {
+    const double angle[4] = {0.3, 1.2, 2.0, 2.7}, offset[4] = {-0.1, 0.05, 0.12, -0.02};
+    double h = 0.005;
+    for (int k = 0; k < 4; ++k) {
+      const double s = -std::sin(angle[k]) * x + std::cos(angle[k]) * y - offset[k];
+      h += a * std::exp(-0.5 * s * s / (0.02 * 0.02));
+    }
+    return h;
+  };
+}
+
 TEST(FlatnessTest, GlobalFlatnessFallsMonotonicallyWithWrinkleAmplitude) {
-  const FlatnessCalibration cal = DefaultFlatnessCalibration();
   // Slopes below the 10 deg cap bin count as flat by design: a 2 mm wave rises at most
-  // atan(0.001 x 2 pi / 0.08) = 4.5 deg.
+  // atan(0.001 x 2 pi / 0.08) = 4.5 deg (less after the 1 cm smoothing).
   EXPECT_EQ(GlobalInstability(Render(Waves(0.002)), {}), 0.0);
-  // From 6 mm (max slope 13 deg) up, instability grows with the amplitude.
+  const FlatnessCalibration cal = DefaultFlatnessCalibration();
   double last_instability = 0, last_percent = 100;
-  for (double a : {0.006, 0.01, 0.02, 0.04}) {
-    const Frame f = Render(Waves(a));
+  for (double a : {0.005, 0.01, 0.02, 0.04}) {
+    const Frame f = Render(Ridges(a), 0.1);
     const Flatness fl = ComputeFlatness(f, {}, cal);
     SCOPED_TRACE(a);
     EXPECT_GT(fl.global_instability, last_instability);
@@ -65,6 +83,39 @@ TEST(FlatnessTest, GlobalFlatnessFallsMonotonicallyWithWrinkleAmplitude) {
     last_instability = fl.global_instability;
     last_percent = fl.global_percent;
   }
+}
+
+// The provisional global_worst of results/calibration/flatness.yaml is, by its documented
+// recipe, the instability of this synthetic crumpled cloth: 40 Gaussian bumps (heights 1-5 cm,
+// sigma 1-4 cm, uniform over the 0.5 x 0.4 m cloth, std::mt19937_64 seed 1, heights capped at
+// 9.9 cm) seen by the default camera at 320 x 240. Fails if the measure changes without a new
+// calibration.
+TEST(FlatnessTest, ProvisionalCalibrationFollowsItsRecipe) {
+  std::mt19937_64 rng(1);
+  auto uniform = [&](double a, double b) { return a + (b - a) * double(rng() >> 11) * 0x1.0p-53; };
+  struct Bump {
+    double x, y, h, s;
+  };
+  std::vector<Bump> bumps;
+  for (int i = 0; i < 40; ++i) {
+    const double x = uniform(-0.25, 0.25), y = uniform(-0.2, 0.2);
+    const double h = uniform(0.01, 0.05), s = uniform(0.01, 0.04);
+    bumps.push_back({x, y, h, s});
+  }
+  auto field = [&](double x, double y) {
+    double z = 0.005;
+    for (const Bump& b : bumps)
+      z += b.h * std::exp(-0.5 * ((x - b.x) * (x - b.x) + (y - b.y) * (y - b.y)) / (b.s * b.s));
+    return std::min(z, 0.099);
+  };
+  testing::SyntheticOptions o;
+  o.z_max = 0.1;
+  o.march_step = 0.001;
+  const Frame f = testing::RenderHeightField(CameraModel::DefaultOverhead(320, 240), field,
+                                             testing::Rectangle(0.5, 0.4), o);
+  const FlatnessCalibration cal = DefaultFlatnessCalibration();
+  ASSERT_TRUE(cal.provisional);
+  EXPECT_NEAR(GlobalInstability(f, {}), cal.global_worst, 0.02 * cal.global_worst);
 }
 
 TEST(FlatnessTest, LocalFlatnessIsTheLargestWrinkleScore) {
