@@ -517,8 +517,8 @@ struct DepthRenderer::Impl {
       const double n = options.near_clip, f = options.far_clip;
       for (size_t i = 0; i < count; ++i) {
         const double d = z[i];
-        z[i] = d >= 1.0 ? kNaN
-                        : static_cast<float>(2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n)));
+        z[i] =
+            d >= 1.0 ? kNaN : static_cast<float>(2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n)));
       }
     }
     if (options.render_rgb) {
@@ -529,7 +529,6 @@ struct DepthRenderer::Impl {
     CheckGl("while rendering");
     return frame;
   }
-
 };
 
 DepthRenderer::DepthRenderer(const CameraModel& camera, const DepthRendererOptions& options)
