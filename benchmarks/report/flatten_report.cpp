@@ -264,7 +264,11 @@ FlattenReport BuildFlattenReport(TrialsFile data, json run, const FlattenReportO
     for (const TrialRecord& t : r.data.trials) {
       if (t.method != m) continue;
       for (const IterationRecord& it : t.iterations) {
-        for (const auto& [name, ms] : it.timings_ms) timings[name].push_back(ms);
+        for (const auto& [name, ms] : it.timings_ms) {
+          // the runner writes act = 0 where no action was taken: not a measurement
+          if (name == "act" && !it.has_action) continue;
+          timings[name].push_back(ms);
+        }
         for (const auto& [name, ms] : it.stage_timings_ms) timings["stage:" + name].push_back(ms);
       }
     }

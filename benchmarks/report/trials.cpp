@@ -97,7 +97,13 @@ TrialRecord ParseTrialRecord(const json& j, const std::string& where) {
   t.trial_id = GetString(j, "trial_id", where, "", true);
   t.config = GetString(j, "config", where, "", true);
   t.config_index = static_cast<int>(GetInt(j, "config_index", where, "", true));
-  t.config_seed = GetInt(j, "config_seed", where, "", false);
+  // seeds are unsigned 64-bit (std::mt19937_64): read them without a signed detour
+  if (const json* seed = Find(j, "config_seed"); seed != nullptr && !seed->is_null()) {
+    if (!seed->is_number_unsigned()) {
+      Fail(where, "config_seed", "expected a non-negative integer, got " + seed->dump());
+    }
+    t.config_seed = seed->get<std::uint64_t>();
+  }
   t.method = GetString(j, "method", where, "", true);
   t.status = GetString(j, "status", where, "", true);
   if (t.status != "ok" && t.status != "failed") {

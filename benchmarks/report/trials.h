@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -35,7 +36,7 @@ struct TrialRecord {
   std::string trial_id;                   ///< "<config>/<method>"
   std::string config;                     ///< cloth state name
   int config_index = 0;                   ///< 1-based state index in the run
-  long long config_seed = 0;              ///< crumpling seed of the state
+  std::uint64_t config_seed = 0;          ///< crumpling seed of the state
   std::string method;                     ///< "geometry", "clustering", ...
   std::string status;                     ///< "ok" or "failed"
   std::string failure;                    ///< why it failed ("" when ok)

@@ -34,7 +34,8 @@ std::string TrialLine(const std::string& config, int index, const std::string& m
                     {"flatness", 2.0},
                     {"decide", 0.5},
                     {"stages", {{"fit", 8.0}, {"ridges", 5.0}}}};
-    if (!last) timings["act"] = 3000.0;
+    // as the runner: act = 0 where the loop halted without acting
+    timings["act"] = last ? 0.0 : 3000.0 + 100.0 * i;
     its.push_back({{"iter", static_cast<int>(i)},
                    {"global_flatness_raw", 3.0 - 0.02 * global[i]},
                    {"global_flatness", global[i]},
@@ -221,6 +222,20 @@ TEST(TrialsReaderTest, MalformedLineNamesFileAndLine) {
   status["status"] = "maybe";
   Write(file, status.dump() + "\n");
   EXPECT_THROW(ReadTrialsJsonl(file), cb::Error);
+  // seeds are unsigned 64-bit: the largest one survives, a negative one is refused
+  json seed = json::parse(ok);
+  seed["config_seed"] = 18446744073709551615ull;
+  Write(file, seed.dump() + "\n");
+  EXPECT_EQ(ReadTrialsJsonl(file).trials[0].config_seed, 18446744073709551615ull);
+  seed["config_seed"] = -3;
+  Write(file, seed.dump() + "\n");
+  try {
+    ReadTrialsJsonl(file);
+    FAIL() << "expected cb::Error";
+  } catch (const cb::Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              file.string() + ":1: field 'config_seed': expected a non-negative integer, got -3");
+  }
   // no file at all
   try {
     ReadTrialsJsonl(dir / "absent.jsonl");
@@ -308,9 +323,10 @@ TEST(FlattenReportTest, WritesEveryFileWithTheExpectedNumbers) {
   // W- = 1, exact p = 2 * P(W <= 0) = 2 * 1/2 = 1
   EXPECT_THAT(md, HasSubstr("| RNI to global threshold | 1 | 0 | 0.0 | 1.0 | 1.0000 | exact |"));
   // median timings: capture 4 + i over 4 + 2 iterations of geometry (4 5 6 7 4 5) -> 5;
-  // act only where an action was taken (3000)
+  // act only where an action was taken: geometry 3000 3100 3200 | 3000 -> 3050 (the zeros
+  // of the halting iterations would make it 3000); clustering 3000..3400 | 3000 -> 3150
   EXPECT_THAT(md, HasSubstr("| capture | 5.00 |"));
-  EXPECT_THAT(md, HasSubstr("| act | 3000.00 | 3000.00 |"));
+  EXPECT_THAT(md, HasSubstr("| act | 3050.00 | 3150.00 |"));
   EXPECT_THAT(md, HasSubstr("| stage:fit | 8.00 | 8.00 |"));
   EXPECT_THAT(md, HasSubstr("PNG copies of the plots: not requested."));
 
@@ -337,7 +353,7 @@ TEST(FlattenReportTest, WritesEveryFileWithTheExpectedNumbers) {
                              "stage_ridges_ms\n"));
   // exp1/geometry iter 2: raw 3 - 0.02 * 55 = 1.9, local raw 10 - 0.05 * 60 = 7, coverage 0.72
   EXPECT_THAT(its, HasSubstr("exp1/geometry,exp1,1,geometry,ok,2,1.9,55,7,60,0.72,3,6,20,2,0.5,"
-                             "3000,8,5\n"));
+                             "3200,8,5\n"));
 
   // plots: one panel per state, 4 curves per state (the failed trial's partial curves too),
   // clustering dashed
