@@ -2,6 +2,7 @@
 #include "perception/surface/bspline.h"
 
 #include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "cell/error.h"
+#include "perception/surface/internal.h"
 #include "perception/surface/surface.h"
 
 namespace cb::perception {
@@ -101,15 +103,21 @@ BSplineTiling FitTilingPadded(const cv::Mat& padded, int pad, int rows, int cols
   return t;
 }
 
-cv::Mat PadReplicate(const cv::Mat& depth, int pad) {
-  cv::Mat padded;
-  cv::copyMakeBorder(depth, padded, pad, pad, pad, pad, cv::BORDER_REPLICATE);
-  return padded;
-}
-
 void CheckDepth(const cv::Mat& depth, const char* who) {
   if (depth.empty() || depth.type() != CV_32FC1)
     throw Error(std::string(who) + ": depth must be a non-empty CV_32F map [m]");
+}
+
+// Adds w0 b[c] + ... + w4 b[4s + c] (+ base) to dst[c] for c in [c0, c1): the innermost loop of
+// the evaluation. Compiled twice (AVX2 and baseline) and picked at run time; every element is
+// computed by the same operations in the same order (ISO C++ mode: no FMA contraction), so
+// both versions give identical bits.
+__attribute__((target_clones("avx2", "default"))) void AccumulateRow(
+    float* dst, const float* b, int s, int c0, int c1, const float* w, float base) {
+  const float w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3], w4 = w[4];
+  for (int c = c0; c < c1; ++c)
+    dst[c] += base + (w0 * b[c] + w1 * b[s + c] + w2 * b[2 * s + c] + w3 * b[3 * s + c] +
+                      w4 * b[4 * s + c]);
 }
 
 }  // namespace
@@ -172,7 +180,7 @@ double BSplineTiling::Evaluate(double u, double v, int du_order, int dv_order, i
 BSplineTiling FitBSplineTiling(const cv::Mat& depth, int patch_size, int offset, bool c1) {
   CheckDepth(depth, "FitBSplineTiling");
   const PatchBasis basis = PatchBasis::Make(patch_size);
-  return FitTilingPadded(PadReplicate(depth, patch_size), patch_size, depth.rows, depth.cols,
+  return FitTilingPadded(internal::PadOddReflect(depth, patch_size), patch_size, depth.rows, depth.cols,
                          basis, offset, c1);
 }
 
@@ -186,13 +194,24 @@ bool BSplineFitOptions::IsValid(std::string* why) const {
   return true;
 }
 
-PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions& options) {
+PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions& options,
+                                   const cv::Mat& valid) {
   CheckDepth(depth, "FitBSplineSurface");
   std::string why;
   if (!options.IsValid(&why)) throw Error("FitBSplineSurface: " + why);
+  if (!valid.empty() && (valid.type() != CV_8UC1 || valid.size() != depth.size()))
+    throw Error("FitBSplineSurface: valid must be CV_8U of the depth's size");
+  // Integral image of `valid`: a patch is evaluated only if it owns a valid pixel.
+  cv::Mat count;
+  if (!valid.empty()) cv::integral(valid / 255, count, CV_32S);
+  auto has_valid = [&](int r0, int r1, int c0, int c1) {
+    if (count.empty()) return true;
+    return count.at<int>(r1, c1) - count.at<int>(r0, c1) - count.at<int>(r1, c0) +
+               count.at<int>(r0, c0) > 0;
+  };
   const int s = options.patch_size, rows = depth.rows, cols = depth.cols;
   const PatchBasis basis = PatchBasis::Make(s);
-  const cv::Mat padded = PadReplicate(depth, s);
+  const cv::Mat padded = internal::PadOddReflect(depth, s);
 
   // Evaluation tables in float: bv[a] is s x 5 (rows of a patch), but[b] is 5 x s (transposed
   // so the innermost loop runs over contiguous columns).
@@ -226,9 +245,15 @@ PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions
         const int u0 = t.origin_u + pi * s;
         const int c_begin = std::max(0, -u0), c_end = std::min(s, cols - u0);
         if (c_begin >= c_end) continue;
+        if (!has_valid(v0 + r_begin, v0 + r_end, u0 + c_begin, u0 + c_end)) continue;
+        // Control values relative to the patch's centre one: the derivative sums then add
+        // small numbers instead of cancelling ~1 m values in float (basis derivatives sum to 0;
+        // the values' basis sums to 1, so the reference is added back to z only).
+        const double ref = t.net(4 * pj + 2, 4 * pi + 2);
         float om[kBasis][kBasis];
         for (int i = 0; i < kBasis; ++i)
-          for (int j = 0; j < kBasis; ++j) om[i][j] = static_cast<float>(t.net(4 * pj + i, 4 * pi + j));
+          for (int j = 0; j < kBasis; ++j)
+            om[i][j] = static_cast<float>(t.net(4 * pj + i, 4 * pi + j) - ref);
         for (int a = 0; a < 3; ++a) {
           for (int r = r_begin; r < r_end; ++r) {
             const float* b = &bv[a][r * kBasis];
@@ -242,11 +267,8 @@ PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions
           for (int o = 0; o < kOut; ++o) {
             float* dst = acc[o].ptr<float>(v0 + r) + u0;
             const float* tr = &tv[(kVOrder[o] * s + r) * kBasis];
-            const float* b = but[kUOrder[o]].data();
-            const float w0 = tr[0], w1 = tr[1], w2 = tr[2], w3 = tr[3], w4 = tr[4];
-            for (int c = c_begin; c < c_end; ++c)
-              dst[c] += w0 * b[c] + w1 * b[s + c] + w2 * b[2 * s + c] + w3 * b[3 * s + c] +
-                        w4 * b[4 * s + c];
+            AccumulateRow(dst, but[kUOrder[o]].data(), s, c_begin, c_end, tr,
+                          o == 0 ? static_cast<float>(ref) : 0.0f);
           }
         }
       }

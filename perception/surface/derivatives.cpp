@@ -38,6 +38,15 @@ void GaussianKernels(double sigma, int size, cv::Mat* g0, cv::Mat* g1, cv::Mat* 
   }
 }
 
+cv::Mat PadOddReflect(const cv::Mat& image, int pad) {
+  cv::Mat rep, ref;
+  cv::copyMakeBorder(image, rep, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+  if (image.rows < 2 || image.cols < 2) return rep;  // no slope to continue
+  cv::copyMakeBorder(image, ref, pad, pad, pad, pad, cv::BORDER_REFLECT_101);
+  // 2 f(edge) - f(edge + k): inside the image both terms equal f, so f is unchanged.
+  return 2 * rep - ref;
+}
+
 }  // namespace internal
 
 bool GaussianDerivativeOptions::IsValid(std::string* why) const {
@@ -57,14 +66,22 @@ PixelDerivatives GaussianDerivatives(const cv::Mat& depth, const GaussianDerivat
   cv::Mat g0, g1, g2;
   internal::GaussianKernels(options.sigma, options.kernel_size, &g0, &g1, &g2);
   PixelDerivatives d;
-  const int border = cv::BORDER_REPLICATE;
-  // sepFilter2D(src, dst, depth, kernelX (along u), kernelY (along v)).
-  cv::sepFilter2D(depth, d.z, CV_32F, g0, g0, {-1, -1}, 0, border);
-  cv::sepFilter2D(depth, d.zu, CV_32F, g1, g0, {-1, -1}, 0, border);
-  cv::sepFilter2D(depth, d.zv, CV_32F, g0, g1, {-1, -1}, 0, border);
-  cv::sepFilter2D(depth, d.zuu, CV_32F, g2, g0, {-1, -1}, 0, border);
-  cv::sepFilter2D(depth, d.zvv, CV_32F, g0, g2, {-1, -1}, 0, border);
-  cv::sepFilter2D(depth, d.zuv, CV_32F, g1, g1, {-1, -1}, 0, border);
+  // Filter an odd-reflected copy and crop: planes stay exact up to the image border.
+  const int r = options.kernel_size / 2;
+  const cv::Mat padded = internal::PadOddReflect(depth, r);
+  const cv::Rect roi(r, r, depth.cols, depth.rows);
+  auto filter = [&](const cv::Mat& kx, const cv::Mat& ky) {
+    cv::Mat out;
+    // sepFilter2D(src, dst, depth, kernelX (along u), kernelY (along v)).
+    cv::sepFilter2D(padded, out, CV_32F, kx, ky, {-1, -1}, 0, cv::BORDER_REPLICATE);
+    return out(roi).clone();
+  };
+  d.z = filter(g0, g0);
+  d.zu = filter(g1, g0);
+  d.zv = filter(g0, g1);
+  d.zuu = filter(g2, g0);
+  d.zvv = filter(g0, g2);
+  d.zuv = filter(g1, g1);
   return d;
 }
 

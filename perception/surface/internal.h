@@ -10,6 +10,11 @@ namespace cb::perception::internal {
 /// parabola x^2 gives 2). The normalisation makes low-order polynomials exact despite truncation.
 void GaussianKernels(double sigma, int size, cv::Mat* g0, cv::Mat* g1, cv::Mat* g2);
 
+/// Pads a CV_32F map by `pad` pixels on each side with the odd (point) reflection
+/// f(-k) = 2 f(0) - f(k) about the border pixels, so that planes continue exactly and the fits
+/// near the image border see no artificial kink (replicate padding would flatten the surface).
+cv::Mat PadOddReflect(const cv::Mat& image, int pad);
+
 /// Thins a CV_8U binary map (non-zero = set) to one-pixel-wide 8-connected lines: Zhang-Suen
 /// thinning, then removal of staircase elbows (a pixel whose two set 4-neighbours touch
 /// diagonally and whose removal keeps its neighbours 8-connected). Deterministic (raster order).

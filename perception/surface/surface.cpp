@@ -48,6 +48,12 @@ std::string StageTimings::Summary() const {
   return buf;
 }
 
+SurfaceOptions SurfaceOptions::KinectVga() {
+  SurfaceOptions o;
+  o.bspline.patch_size = 46;
+  return o;
+}
+
 bool SurfaceOptions::IsValid(std::string* why) const {
   if (!preprocess.IsValid(why) || !bspline.IsValid(why) || !gaussian.IsValid(why) ||
       !curvature.IsValid(why) || !shape_index.IsValid(why) || !ridges.IsValid(why) ||
@@ -91,7 +97,7 @@ SurfaceMaps ComputeSurfaceMaps(const Frame& frame, const SurfaceOptions& options
 
   auto t = Clock::now();
   const PixelDerivatives d = options.derivatives == DerivativeMethod::kBSpline
-                                 ? FitBSplineSurface(pre.depth, options.bspline)
+                                 ? FitBSplineSurface(pre.depth, options.bspline, pre.valid)
                                  : GaussianDerivatives(pre.depth, options.gaussian);
   maps.timings.fit_ms = Ms(t, Clock::now());
   if (done(SurfaceStage::kFit)) return maps;

@@ -103,8 +103,11 @@ struct BSplineFitOptions {
 /// per-patch least squares with the patch's pseudo-inverse precomputed once, C0 then C1
 /// blending of the control points across patch borders, several shifted tilings averaged.
 /// Value and derivatives come from the control points and the basis-function derivatives
-/// (Eq. A.8-A.12). Throws cb::Error if `depth` is not CV_32F or options are invalid.
-PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions& options);
+/// (Eq. A.8-A.12). If `valid` (CV_8U) is given, only patches owning a valid pixel are
+/// evaluated (the others stay 0): the cloth usually covers a fraction of the image. Throws
+/// cb::Error if `depth` is not CV_32F, `valid` does not match, or options are invalid.
+PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions& options,
+                                   const cv::Mat& valid = cv::Mat());
 
 /// Options of GaussianDerivatives (thesis 3.5, footnote: sigma 0.8, 7 x 7 template).
 struct GaussianDerivativeOptions {
@@ -275,6 +278,12 @@ struct SurfaceOptions {
   RidgeOptions ridges;
   ContourOptions contours;
   SurfaceStage stop_after = SurfaceStage::kContours;  ///< the last stage to run
+
+  /// Defaults for a real Kinect-like VGA sensor about 1.2 m above the table (the CTU
+  /// spread-garment maps): its depth comes in ~4 mm steps at that range (disparity
+  /// quantisation), terraces that 22 px patches turn into curvature. 46 px patches (~9 cm) smooth
+  /// them (measured on the CTU maps: ridge pixels 4.2 % -> 0.6 % of the cloth).
+  static SurfaceOptions KinectVga();
   /// True when every sub-options struct is valid (why names the first bad field).
   bool IsValid(std::string* why) const;
 };
