@@ -90,6 +90,36 @@ TEST(DepthRendererTest, TiltedPlaneMatchesRayPlaneIntersectionAndCatchesHalfPixe
   }
 }
 
+// A low camera looking over the table towards the horizon: the plane reaches behind the camera
+// (GL must clip it at the near plane), the far part lies beyond far_clip, the sky is empty.
+TEST(DepthRendererTest, PlaneReachingBehindTheCameraAndBeyondFarClip) {
+  CameraModel cam =
+      CameraModel::LookAt(320, 240, 1.4, {0.1, -0.2, 0.3}, {0.4, 1.0, 0.0}, {0, 0, 1});
+  cam.cx += 3.3;
+  DepthRenderer r(cam, NoRgb());
+  const TriangleMesh plane = Quad(0.0, 6.0, MeshLabel::kTable);
+  const Frame f = r.Render({&plane});
+  int compared = 0, empty = 0;
+  double worst = 0;
+  for (int v = 0; v < cam.height; ++v) {
+    for (int u = 0; u < cam.width; ++u) {
+      const double expected = AnalyticPlaneDepth(cam, u, v, 0.0);
+      const float got = f.depth.at<float>(v, u);
+      if (std::isnan(expected) || expected > 5.01) {  // sky, or beyond far_clip = 5 m
+        EXPECT_TRUE(std::isnan(got)) << u << "," << v;
+        ++empty;
+      } else if (expected < 4.0) {  // well inside the clip range and the 12 m square
+        ASSERT_TRUE(std::isfinite(got)) << u << "," << v;
+        worst = std::max(worst, std::abs(got - expected) / expected);
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 20000);
+  EXPECT_GT(empty, 5000);
+  EXPECT_LT(worst, 2e-5) << "relative error";
+}
+
 // A flat cloth rectangle whose edges project to known fractional pixel coordinates must cover
 // exactly the pixels whose centres (integer coordinates) lie inside it.
 TEST(DepthRendererTest, EdgesAtFractionalPixelsCoverExactlyThePixelCentresInside) {
