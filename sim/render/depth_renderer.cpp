@@ -235,7 +235,7 @@ struct DepthRenderer::Impl {
   std::vector<float> scratch_z;  // signed eye z when the depth comes from the depth buffer
   // Output images of the previous frame, reused when the caller has let go of them: a fresh
   // 1-10 MB allocation per frame is returned to the OS by free() and page-faulted back in by the
-  // next readback, which measured 9 ms of a 10 ms frame at 640 x 480 (docs/rendering.md).
+  // next read-back; perf put that at 9 of 10 ms main-thread CPU per 640 x 480 frame.
   cv::Mat pool_depth, pool_mask, pool_rgb;
 
   static cv::Mat Acquire(cv::Mat* pool, int rows, int cols, int type) {
