@@ -21,12 +21,8 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-bool IsConcaveType(uint8_t t) {
-  return t == static_cast<uint8_t>(ShapeType::kCup) ||
-         t == static_cast<uint8_t>(ShapeType::kTrough) ||
-         t == static_cast<uint8_t>(ShapeType::kRut) ||
-         t == static_cast<uint8_t>(ShapeType::kSaddleRut);
-}
+// Concave types of thesis 4.4.3: cup, trough, rut, saddle rut, saddle.
+bool IsConcaveType(uint8_t t) { return t <= static_cast<uint8_t>(ShapeType::kSaddle); }
 
 void CheckSize(const cv::Mat& m, const cv::Size& size, const char* what) {
   if (!m.empty() && m.size() != size) {
@@ -57,8 +53,8 @@ bool TripletOptions::IsValid(std::string* why) const {
   if (!(max_search_distance > 0 && max_search_distance <= 1.0))
     return SetWhy(why, "triplets.max_search_distance must be in (0, 1] m");
   if (!(step_px > 0 && step_px <= 1.0)) return SetWhy(why, "triplets.step_px must be in (0, 1]");
-  if (!(max_concave_px >= 0 && std::isfinite(max_concave_px)))
-    return SetWhy(why, "triplets.max_concave_px must be finite and >= 0");
+  if (!(refine_window_px >= 0 && refine_window_px <= 20))
+    return SetWhy(why, "triplets.refine_window_px must be in [0, 20]");
   if (!(ridge_exclusion_px >= 0 && std::isfinite(ridge_exclusion_px)))
     return SetWhy(why, "triplets.ridge_exclusion_px must be finite and >= 0");
   if (!(max_ridge_offset_px >= 0.5 && max_ridge_offset_px <= 10))
@@ -155,60 +151,118 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
   auto is_contour = [&](int u, int v) {
     return u >= 0 && v >= 0 && u < w && v < h && maps.contours.at<uint8_t>(v, u) != 0;
   };
+  const bool have_d2 = !maps.fxx.empty() && !maps.fyy.empty() && !maps.fxy.empty() &&
+                       maps.fxx.type() == CV_32F && maps.fyy.type() == CV_32F &&
+                       maps.fxy.type() == CV_32F;
+  // Bilinear value of a CV_32F map over the valid neighbours; false if none.
+  auto sample = [&](const cv::Mat& m, const Eigen::Vector2d& q, double* out) {
+    const int u0 = static_cast<int>(std::floor(q.x())), v0 = static_cast<int>(std::floor(q.y()));
+    const double fu = q.x() - u0, fv = q.y() - v0;
+    double sw = 0, sv = 0;
+    for (int dv = 0; dv <= 1; ++dv) {
+      for (int du = 0; du <= 1; ++du) {
+        const double wgt = (du ? fu : 1 - fu) * (dv ? fv : 1 - fv);
+        if (wgt <= 0 || !sampler.Valid(u0 + du, v0 + dv)) continue;
+        sw += wgt;
+        sv += wgt * m.at<float>(v0 + dv, u0 + du);
+      }
+    }
+    if (sw < 1e-9) return false;
+    *out = sv / sw;
+    return true;
+  };
+  const int refine_steps = static_cast<int>(std::ceil(options.refine_window_px / options.step_px));
+  struct Step {
+    Eigen::Vector2d q;
+    double path = 0;
+    double d2 = 0;
+    bool has_d2 = false;
+    bool contour = false;
+  };
+  std::vector<Step> steps;
   auto walk = [&](const Eigen::Vector2d& start, const Eigen::Vector3d& start3,
                   const Eigen::Vector2d& dir) {
     WalkResult r;
+    // Second derivative of h along the (image = metric x-y) direction: h_nn = n^T H n.
+    auto d2_at = [&](const Eigen::Vector2d& q, double* d2) {
+      double xx, yy, xy;
+      if (!have_d2 || !sample(maps.fxx, q, &xx) || !sample(maps.fyy, q, &yy) ||
+          !sample(maps.fxy, q, &xy))
+        return false;
+      *d2 = xx * dir.x() * dir.x() + 2 * xy * dir.x() * dir.y() + yy * dir.y() * dir.y();
+      return true;
+    };
+    steps.clear();
+    Step s0;
+    s0.q = start;
+    s0.has_d2 = d2_at(start, &s0.d2);
+    steps.push_back(s0);
     Eigen::Vector3d prev3 = start3;
     int pu = static_cast<int>(std::lround(start.x())), pv = static_cast<int>(std::lround(start.y()));
-    double concave_run = 0;
+    int event = -1;
     for (int k = 1; k <= n_steps; ++k) {
-      const Eigen::Vector2d q = start + (k * options.step_px) * dir;
-      const int u = static_cast<int>(std::lround(q.x())), v = static_cast<int>(std::lround(q.y()));
-      if (!sampler.Valid(u, v)) return r;
+      Step st;
+      st.q = start + (k * options.step_px) * dir;
+      const int u = static_cast<int>(std::lround(st.q.x())), v = static_cast<int>(std::lround(st.q.y()));
+      if (!sampler.Valid(u, v)) break;
       Eigen::Vector3d q3;
-      if (!sampler.Point(q.x(), q.y(), &q3)) return r;
-      r.path += (q3 - prev3).norm();
+      if (!sampler.Point(st.q.x(), st.q.y(), &q3)) break;
+      st.path = steps.back().path + (q3 - prev3).norm();
       prev3 = q3;
+      st.has_d2 = d2_at(st.q, &st.d2);
+      st.contour = is_contour(u, v);
       // A diagonal move between pixels could slip through an 8-connected contour line: test
       // the two pixels beside the move too.
-      bool hit = is_contour(u, v);
-      if (!hit && u != pu && v != pv) hit = is_contour(pu, v) || is_contour(u, pv);
-      if (hit) {
-        // The contour point is the middle of the run of steps inside the contour line, so a
-        // one-pixel-wide line is not met half a pixel early on average.
-        int k_end = k;
-        Eigen::Vector3d last3 = q3;
-        double path_end = r.path;
-        while (k_end < n_steps) {
-          const Eigen::Vector2d q2 = start + ((k_end + 1) * options.step_px) * dir;
-          const int u2 = static_cast<int>(std::lround(q2.x()));
-          const int v2 = static_cast<int>(std::lround(q2.y()));
-          Eigen::Vector3d p2;
-          if (!is_contour(u2, v2) || !sampler.Valid(u2, v2) || !sampler.Point(q2.x(), q2.y(), &p2))
-            break;
-          path_end += (p2 - last3).norm();
-          last3 = p2;
-          ++k_end;
+      const bool hit = st.contour || (u != pu && v != pv && (is_contour(pu, v) || is_contour(u, pv)));
+      steps.push_back(st);
+      if (event < 0) {
+        if (hit || (!maps.shape_type.empty() && IsConcaveType(maps.shape_type.at<uint8_t>(v, u)))) {
+          event = k;
+        } else if (!maps.ridges.empty() && maps.ridges.at<uint8_t>(v, u) &&
+                   (st.q - start).squaredNorm() > excl2) {
+          break;  // crossed into a neighbouring wrinkle's crest
         }
-        const double k_mid = 0.5 * (k + k_end);
-        r.px = start + (k_mid * options.step_px) * dir;
-        if (!sampler.Point(r.px.x(), r.px.y(), &r.point)) return r;
-        r.path = 0.5 * (r.path + path_end);
-        r.found = true;
-        return r;
       }
-      if (!maps.shape_type.empty() && IsConcaveType(maps.shape_type.at<uint8_t>(v, u))) {
-        concave_run += options.step_px;
-        if (concave_run > options.max_concave_px) return r;
-      } else {
-        concave_run = 0;
-      }
-      if (!maps.ridges.empty() && maps.ridges.at<uint8_t>(v, u) &&
-          (q - start).squaredNorm() > excl2)
-        return r;
+      if (event >= 0 && k >= event + std::max(refine_steps, 1)) break;
       pu = u;
       pv = v;
     }
+    if (event < 0) return r;
+    const int last = static_cast<int>(steps.size()) - 1;
+    // The zero crossing nearest to the map event, within the refinement window.
+    double best_pos = -1, best_dist = 1e300;
+    for (int j = std::max(1, event - refine_steps); j <= std::min(last, event + refine_steps) &&
+                                                    refine_steps > 0;
+         ++j) {
+      const Step& a = steps[j - 1];
+      const Step& b = steps[j];
+      if (!a.has_d2 || !b.has_d2 || !(a.d2 < 0 && b.d2 >= 0)) continue;
+      const double lambda = a.d2 / (a.d2 - b.d2);
+      const double pos = j - 1 + lambda;
+      if (std::abs(pos - event) < best_dist) {
+        best_dist = std::abs(pos - event);
+        best_pos = pos;
+      }
+    }
+    double pos;
+    if (best_pos >= 0) {
+      pos = best_pos;
+    } else if (steps[event].contour) {
+      // The middle of the run of steps inside the contour line, so that a one-pixel-wide line
+      // is not met half a pixel early on average.
+      int k_end = event;
+      while (k_end + 1 <= last && steps[k_end + 1].contour) ++k_end;
+      pos = 0.5 * (event + k_end);
+    } else {
+      pos = event;
+    }
+    const int j0 = std::min(static_cast<int>(std::floor(pos)), last);
+    const int j1 = std::min(j0 + 1, last);
+    const double f = pos - j0;
+    r.px = start + (pos * options.step_px) * dir;
+    if (!sampler.Point(r.px.x(), r.px.y(), &r.point)) return r;
+    r.path = (1 - f) * steps[j0].path + f * steps[j1].path;
+    r.found = true;
     return r;
   };
   const int n = std::max(2, static_cast<int>(std::ceil((c.x_max - c.x_min) / sample_step_px)) + 1);

@@ -37,11 +37,14 @@ struct TripletOptions {
   /// (thesis 3.7.2: maximal wrinkle height 50 units ~ 6.5 cm on its simulated cloth).
   double max_search_distance = 0.05;
   double step_px = 0.5;  ///< [px] walk step (half a pixel: no one-pixel contour is skipped)
-  /// [px] the walk gives up after this much path through concave shape types (cup, trough, rut,
-  /// saddle rut: thesis 4.4.3) without meeting a contour: it has left the wrinkle ("not in the
-  /// same 'ridge' region", Alg. 5). A short run is tolerated because the contour map and the
-  /// shape types are computed at different scales.
-  double max_concave_px = 3.0;
+  /// The walk reaches the wrinkle's contour where the contour map says so or where it enters a
+  /// concave shape type (cup, trough, rut, saddle rut, saddle: thesis 4.4.3), whichever comes
+  /// first: the contour is by definition the boundary of that concave surface (Def. 2), and a
+  /// planar (kNone) band at the inflection can leave a gap in a one-pixel contour line.
+  /// [px] That map event is then refined to the zero crossing (convex to concave) of the
+  /// surface's second derivative along the walk (4.4.3: "zero-crossing of the second
+  /// derivatives"), sub-pixel, when one lies within this distance of it; 0 = no refinement.
+  double refine_window_px = 3.0;
   /// [px] meeting another ridge pixel farther than this from the start ends the walk without a
   /// contour (it crossed into a neighbouring wrinkle).
   double ridge_exclusion_px = 3.0;

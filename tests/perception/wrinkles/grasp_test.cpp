@@ -87,12 +87,7 @@ TEST_P(RidgeGrasp, NormalsPointUpAndFingersCloseAcrossTheRidge) {
     const Eigen::Vector3d pw = f.camera.world_T_camera * c.position;
     const double edge =
         std::min(0.5 * sc.size_x - std::abs(pw.x()), 0.5 * sc.size_y - std::abs(pw.y()));
-    const double s = pw.head<2>().dot(sc.Normal());
-    const double dh = -sc.height * s / (sc.sigma * sc.sigma) *
-                      std::exp(-0.5 * s * s / (sc.sigma * sc.sigma));
-    const Eigen::Vector3d n_world =
-        Eigen::Vector3d(-dh * sc.Normal().x(), -dh * sc.Normal().y(), 1.0).normalized();
-    const Eigen::Vector3d n_true = f.camera.world_T_camera.linear().transpose() * n_world;
+    const Eigen::Vector3d n_true = sc.TrueNormalCamera(f.camera, c.position);
     if (edge > 0.015) {
       EXPECT_LT(std::acos(std::min(1.0, c.normal.dot(n_true))), 3 * kDeg);
     }

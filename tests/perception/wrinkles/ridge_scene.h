@@ -44,6 +44,16 @@ struct RidgeScene {
     for (int i = 1; i < n; ++i) sum += (i % 2 ? 4 : 2) * f(sigma * i / n);
     return 2 * sum * (sigma / n) / 3;
   }
+  /// Unit surface normal (camera frame) at the surface point above `p_camera`'s world x-y:
+  /// world (-grad h, 1) normalised, grad h = h'(s) Normal(),
+  /// h'(s) = -A s / sigma^2 e^{-s^2 / (2 sigma^2)}.
+  Eigen::Vector3d TrueNormalCamera(const CameraModel& cam, const Eigen::Vector3d& p_camera) const {
+    const Eigen::Vector3d pw = cam.world_T_camera * p_camera;
+    const double s = pw.head<2>().dot(Normal());
+    const double dh = -height * s / (sigma * sigma) * std::exp(-0.5 * s * s / (sigma * sigma));
+    const Eigen::Vector3d nw = Eigen::Vector3d(-dh * Normal().x(), -dh * Normal().y(), 1.0);
+    return cam.world_T_camera.linear().transpose() * nw.normalized();
+  }
   /// Image direction of the ridge (image right = world +x, image up = world +y).
   Eigen::Vector2d ImageDir() const { return {std::cos(angle), -std::sin(angle)}; }
 

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cell/io/depth_png.h"
 #include "perception/surface/surface.h"
 #include "perception/wrinkles/grasp.h"
 #include "perception/wrinkles/wrinkles.h"
@@ -68,7 +69,15 @@ TEST_P(GaussianRidgeE2E, OneWrinkleWithTheTrueHeightWidthLengthAndDirection) {
   ASSERT_EQ(w.size(), 1u);
   EXPECT_NEAR(w[0].mean_height, sc.TrueTripletHeight(), 0.10 * sc.TrueTripletHeight());
   EXPECT_NEAR(w[0].mean_width, sc.TrueWidth(), 0.15 * sc.TrueWidth());
-  EXPECT_NEAR(w[0].length, sc.TrueLength(0), 0.10 * sc.TrueLength(0));
+  // Length: the surface stage finds no ridge within RidgeOptions::border px of the valid
+  // region's edge, and its majority filter (radius ShapeIndexOptions::majority_radius px) mixes
+  // in the filled-in surface beyond the edge, where the crest decays (a dome: a junction type,
+  // cut by Fig. 4.5). So the detectable crest ends border + radius px inside the cloth.
+  const SurfaceOptions so;
+  const double margin = (so.ridges.border + so.shape_index.majority_radius) * maps.pixel_pitch;
+  std::printf("  length %.1f mm, crest inside the cloth %.1f mm, %.1f mm with the edge margin\n",
+              w[0].length * 1e3, sc.TrueLength(0) * 1e3, sc.TrueLength(margin) * 1e3);
+  EXPECT_NEAR(w[0].length, sc.TrueLength(margin), 0.10 * sc.TrueLength(margin));
   EXPECT_LT(AxisAngle(w[0].direction_px, sc.ImageDir()), 3 * kDeg);
 }
 
@@ -89,7 +98,7 @@ TEST(WrinklesE2E, FlatteningDistanceMatchesTheArcLengthExcess) {
   const double truth = 1.10 * (sc.TrueContourGeodesic() - sc.TrueWidth());
   std::printf("flattening distance %.3f mm, analytic %.3f mm\n", w[0].flattening_distance * 1e3,
               truth * 1e3);
-  EXPECT_NEAR(w[0].flattening_distance, truth, 0.25 * truth);
+  EXPECT_NEAR(w[0].flattening_distance, truth, 0.10 * truth);
 }
 
 TEST(WrinklesE2E, TwoCrossingRidgesGiveTwoWrinkles) {
@@ -150,7 +159,11 @@ TEST(WrinklesE2E, GraspCandidatesOnARidgeSitOnItsCrest) {
     const double s = pw.head<2>().dot(sc.Normal());
     EXPECT_LT(std::abs(s), 0.2 * sc.sigma);  // on the crest
     EXPECT_NEAR(pw.z(), sc.base + sc.height, 0.1 * sc.height);
-    EXPECT_LT(std::acos(std::min(1.0, c.normal.dot(up))), 5 * kDeg);
+    // The normal of the surface at the candidate (the crest's slope is steep a millimetre
+    // off it: 0.1 rad per 1.3 mm here), from the raw depth of a 1 cm disc.
+    EXPECT_LT(std::acos(std::min(1.0, c.normal.dot(sc.TrueNormalCamera(f.camera, c.position)))),
+              3 * kDeg);
+    EXPECT_GT(c.normal.dot(up), 0.9);  // faces the camera
   }
 }
 
@@ -161,6 +174,49 @@ TEST(WrinklesE2E, EmptyMaskGivesNothing) {
   const auto w = ExtractWrinkles(f, maps, WrinkleOptions{});
   EXPECT_TRUE(w.empty());
   EXPECT_TRUE(ComputeGraspCandidates(f, maps, w, GraspOptions{}).empty());
+}
+
+}  // namespace
+}  // namespace cb::perception
+
+namespace cb::perception {
+namespace {
+
+// Real Kinect-like depth maps of garments spread flat (CTU, see the data README: nominal VGA
+// intrinsics assumed, no mask, so the table is part of the surface), through the surface stage's
+// Kinect profile: the wrinkle stages run, every number is finite and within its geometric
+// bounds, and no large wrinkle is reported on a spread garment.
+TEST(WrinklesE2E, RealSpreadGarmentsGiveSaneWrinkles) {
+  for (const char* name : {"cloD00023.png", "cloD01158.png", "cloD02321.png"}) {
+    Frame f;
+    f.depth = io::ReadDepthPng16(std::string(CB_SHARED_DIR) + "/data/ctu-spread-garments/" + name);
+    f.camera = CameraModel{};  // 640 x 480, fx = fy = 570.3 (assumed, see the README)
+    const SurfaceMaps maps = ComputeSurfaceMaps(f, SurfaceOptions::KinectVga());
+    WrinkleTimings tm;
+    const auto w = ExtractWrinkles(f, maps, WrinkleOptions{}, &tm);
+    double g_ms = 0;
+    const auto g = ComputeGraspCandidates(f, maps, w, GraspOptions{}, &g_ms);
+    double max_h = 0;
+    for (const Wrinkle& k : w) {
+      max_h = std::max(max_h, k.mean_height);
+      EXPECT_TRUE(std::isfinite(k.score) && std::isfinite(k.volume)) << name;
+      EXPECT_GE(k.length, WrinkleOptions{}.curve.min_length) << name;
+      EXPECT_GE(k.flattening_distance, 0.0) << name;  // a path is never shorter than its chord
+      for (const Triplet& t : k.triplets) {
+        EXPECT_GT(t.width, 0.0);
+        EXPECT_GT(t.height, 0.0);
+        EXPECT_GE(t.geodesic, t.width - 1e-12);
+      }
+    }
+    for (const GraspCandidate& c : g) {
+      EXPECT_NEAR(c.normal.norm(), 1.0, 1e-9);
+      EXPECT_TRUE(std::isfinite(c.gripper_rotation));
+    }
+    std::printf("%s: %zu wrinkle(s), largest mean height %.1f mm, %zu grasp candidates; %s, "
+                "grasps %.2f ms\n",
+                name, w.size(), max_h * 1e3, g.size(), tm.Summary().c_str(), g_ms);
+    EXPECT_LT(max_h, 0.02) << name;  // spread flat: no wrinkle 2 cm high
+  }
 }
 
 }  // namespace
