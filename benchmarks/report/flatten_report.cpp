@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -313,10 +314,11 @@ std::string FigureTitle(const std::string& fig) {
 
 int FigureDecimals(const std::string& fig) { return fig.rfind("rni", 0) == 0 ? 3 : 2; }
 
+constexpr size_t kMaxRunCell = 400;  // characters of a run.json value in one table row
+
 std::string RunValue(const json& v) {
   std::string s = v.is_string() ? v.get<std::string>() : v.dump();
-  constexpr size_t kMaxCell = 400;  // keep one table row readable
-  if (s.size() > kMaxCell) s = s.substr(0, kMaxCell) + " ...";
+  if (s.size() > kMaxRunCell) s = s.substr(0, kMaxRunCell) + " ...";
   return "`" + MdEscape(s) + "`";
 }
 
@@ -325,10 +327,21 @@ void HeaderSection(const FlattenReport& r, const std::string& png_note, std::ost
      << "\n\n## How this was produced\n\n";
   if (r.run.is_object() && !r.run.empty()) {
     md << "From `run.json` (the runner's record of the run):\n\n| field | value |\n| --- | --- |\n";
-    for (const auto& [key, value] : r.run.items()) {
-      md << "| " << MdEscape(key) << " | " << RunValue(value) << " |\n";
-    }
+    // nested objects become dotted keys (options.policy.speed); arrays stay compact JSON
+    bool cut = false;
+    std::function<void(const std::string&, const json&)> row = [&](const std::string& key,
+                                                                    const json& value) {
+      if (value.is_object() && !value.empty()) {
+        for (const auto& [k, v] : value.items()) row(key + "." + k, v);
+        return;
+      }
+      const std::string cell = RunValue(value);
+      cut = cut || cell.size() > kMaxRunCell;
+      md << "| " << MdEscape(key) << " | " << cell << " |\n";
+    };
+    for (const auto& [key, value] : r.run.items()) row(key, value);
     md << "\n";
+    if (cut) md << "(Long values are cut here; `summary.json` holds run.json in full.)\n\n";
   } else {
     md << "No `run.json` beside the records: suite, git revision, seeds, options, date and "
           "machine of the run are unknown.\n\n";

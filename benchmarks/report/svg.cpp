@@ -106,7 +106,7 @@ void SvgDocument::DrawMarker(Marker marker, double x, double y, double size,
                              const std::string& color, bool filled) {
   const double h = 0.5 * size;
   const Stroke outline{color, 1.0, ""};
-  const std::string fill = filled ? color : "#ffffff";
+  const std::string fill = filled ? color : "none";  // hollow: points beneath stay visible
   switch (marker) {
     case Marker::kNone:
       break;
@@ -148,11 +148,13 @@ std::vector<double> NiceTicks(double lo, double hi, int target, double min_step)
     if (step >= raw) break;
   }
   step = std::max(step, min_step);
+  // k * step carries rounding (3 * 0.2 = 0.6000000000000001): snap to the step's decimals
+  const double scale = std::pow(10.0, std::max(0.0, 1.0 - std::floor(std::log10(step))));
   const long long first = static_cast<long long>(std::ceil(lo / step - 1e-9));
   for (long long k = first;; ++k) {
-    const double v = k * step;
+    const double v = std::round(k * step * scale) / scale;
     if (v > hi + 1e-9 * step) break;
-    ticks.push_back(std::fabs(v) < 1e-12 * step ? 0.0 : v);
+    ticks.push_back(v == 0.0 ? 0.0 : v);  // no "-0"
   }
   return ticks;
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -291,6 +292,8 @@ TEST(FlattenReportTest, WritesEveryFileWithTheExpectedNumbers) {
   EXPECT_THAT(md, HasSubstr("| machine | `test-host (2 cores)` |"));
   EXPECT_THAT(md, HasSubstr("| seeds | `[1001,1002]` |"));
   EXPECT_THAT(md, HasSubstr("| date | `2026-12-13T23:00:00Z` |"));
+  EXPECT_THAT(md, HasSubstr("| options.max_iterations | `5` |"));
+  EXPECT_THAT(md, HasSubstr("| options.methods | `[\"geometry\",\"clustering\"]` |"));
   EXPECT_THAT(md, HasSubstr("4 trials (3 ok, 1 failed), 2 cloth states"));
   // Table 3.1: geometry global RNIs 2 and 1 -> mean 1.5, SD sqrt(0.5) = 0.707; clustering
   // exp1 censored (6 in the average), exp2 failed (left out)
@@ -420,6 +423,52 @@ TEST(FlattenReportTest, ManyStatesGetSummaryColumnsAndPairedTests) {
   EXPECT_THAT(curves, HasSubstr(">random-0008</text>"));
   EXPECT_THAT(curves, Not(HasSubstr(">random-0009</text>")));
   EXPECT_THAT(curves, HasSubstr(">mean of 10 states (ok trials)</text>"));
+}
+
+// Runs `body` with $PATH set to `path`, restoring it afterwards.
+template <typename F>
+void WithPath(const std::string& path, F body) {
+  const char* old = std::getenv("PATH");
+  const std::string saved = old ? old : "";
+  setenv("PATH", path.c_str(), 1);
+  body();
+  setenv("PATH", saved.c_str(), 1);
+}
+
+TEST(FlattenReportTest, PngCopiesOnlyWhenRsvgConvertIsOnPath) {
+  const fs::path dir = TestDir();
+  Write(dir / "trials.jsonl", SmallRun());
+  // no converter: SVGs only, and tables.md says so
+  const fs::path empty_bin = dir / "empty_bin";
+  fs::create_directories(empty_bin);
+  WithPath(empty_bin.string(), [&] {
+    const WrittenReport w = WriteFlattenReport(dir);
+    EXPECT_FALSE(w.png_written);
+    EXPECT_EQ(w.files.size(), 9u);
+  });
+  EXPECT_FALSE(fs::exists(dir / "quality.png"));
+  EXPECT_THAT(Read(dir / "tables.md"),
+              HasSubstr("PNG copies of the plots: not written (rsvg-convert, Debian package "
+                        "librsvg2-bin, is not installed)"));
+  // a stand-in converter called as `rsvg-convert -o OUT IN` (copies IN to OUT)
+  const fs::path fake_bin = dir / "fake_bin";
+  fs::create_directories(fake_bin);
+  Write(fake_bin / "rsvg-convert", "#!/bin/sh\n[ \"$1\" = -o ] && cp \"$3\" \"$2\"\n");
+  fs::permissions(fake_bin / "rsvg-convert", fs::perms::owner_all);
+  WithPath(fake_bin.string() + ":/bin:/usr/bin", [&] {
+    const WrittenReport w = WriteFlattenReport(dir);
+    EXPECT_TRUE(w.png_written);
+    EXPECT_EQ(w.files.size(), 12u);
+  });
+  EXPECT_EQ(Read(dir / "quality.png"), Read(dir / "quality.svg"));
+  EXPECT_THAT(Read(dir / "tables.md"),
+              HasSubstr("PNG copies of the plots written with rsvg-convert."));
+  // a converter that fails: the report still completes and says why
+  Write(fake_bin / "rsvg-convert", "#!/bin/sh\nexit 3\n");
+  WithPath(fake_bin.string() + ":/bin:/usr/bin", [&] {
+    EXPECT_FALSE(WriteFlattenReport(dir).png_written);
+  });
+  EXPECT_THAT(Read(dir / "tables.md"), HasSubstr("rsvg-convert failed on "));
 }
 
 TEST(FlattenReportTest, OptionsAreValidated) {
