@@ -42,8 +42,8 @@ void RegisterReportCommands(CLI::App& app) {
     args->options.write_png = !args->no_png;
     std::string why;
     if (!args->options.IsValid(&why)) throw cb::Error("report: " + why);
-    const cb::report::WrittenReport w = cb::report::WriteFlattenReport(args->run_dir,
-                                                                       args->options);
+    const cb::report::WrittenReport w =
+        cb::report::WriteFlattenReport(args->run_dir, args->options);
     for (const std::string& warning : w.warnings) spdlog::warn("{}", warning);
     spdlog::info("report of {} trials ({} failed){}", w.n_trials, w.n_failed,
                  w.png_written ? "" : "; no PNG copies");

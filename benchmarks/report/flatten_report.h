@@ -5,10 +5,9 @@
 // methods with a paired Wilcoxon signed-rank test, and writes tables.md, summary.json, CSVs and
 // SVG (optionally PNG) plots beside the records. See docs/reports.md.
 
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -37,28 +36,28 @@ struct FlattenReportOptions {
 
 /// The figures of one trial (docs/trials_format.md, "Derived figures").
 struct TrialFigures {
-  std::string trial_id;      ///< "<config>/<method>"
-  std::string config;        ///< cloth state name
-  int config_index = 0;      ///< 1-based state index
-  std::string method;        ///< perception method
-  std::string status;        ///< "ok" or "failed"
-  std::string failure;       ///< failure message ("" when ok)
-  std::string halt;          ///< halting reason
-  int max_iterations = 0;    ///< the loop's cap
-  int n_iterations = 0;      ///< iteration records (including iter 0)
+  std::string trial_id;    ///< "<config>/<method>"
+  std::string config;      ///< cloth state name
+  int config_index = 0;    ///< 1-based state index
+  std::string method;      ///< perception method
+  std::string status;      ///< "ok" or "failed"
+  std::string failure;     ///< failure message ("" when ok)
+  std::string halt;        ///< halting reason
+  int max_iterations = 0;  ///< the loop's cap
+  int n_iterations = 0;    ///< iteration records (including iter 0)
   /// Smallest iter with global_flatness >= threshold; max_iterations + 1 when censored.
   int rni_global = 0;
   bool rni_global_censored = false;  ///< the threshold was never reached
   /// Smallest iter with local_flatness >= threshold; max_iterations + 1 when censored.
   int rni_local = 0;
-  bool rni_local_censored = false;   ///< the threshold was never reached
-  int n_differences = 0;             ///< finite global_flatness[i+1] - global_flatness[i]
-  double sd_differences = 0;         ///< their sample SD (NaN when fewer than 2)
-  double best_global = 0;            ///< max global_flatness [%] (NaN when none)
-  double best_local = 0;             ///< max local_flatness [%] (NaN when none)
-  double final_global = 0;           ///< global_flatness of the last iteration (NaN when none)
-  double final_local = 0;            ///< local_flatness of the last iteration (NaN when none)
-  double wall_time_s = 0;            ///< trial wall time [s]
+  bool rni_local_censored = false;  ///< the threshold was never reached
+  int n_differences = 0;            ///< finite global_flatness[i+1] - global_flatness[i]
+  double sd_differences = 0;        ///< their sample SD (NaN when fewer than 2)
+  double best_global = 0;           ///< max global_flatness [%] (NaN when none)
+  double best_local = 0;            ///< max local_flatness [%] (NaN when none)
+  double final_global = 0;          ///< global_flatness of the last iteration (NaN when none)
+  double final_local = 0;           ///< local_flatness of the last iteration (NaN when none)
+  double wall_time_s = 0;           ///< trial wall time [s]
 };
 
 /// Per-trial figures; NaN flatness values (null in the file) are ignored.
@@ -76,37 +75,37 @@ double FigureValue(const TrialFigures& t, const std::string& figure);
 
 /// One method's figures over its successful trials.
 struct MethodFigures {
-  std::string method;                        ///< method name
-  int n_ok = 0;                              ///< trials with status ok (used below)
-  int n_failed = 0;                          ///< failed trials (listed, not used)
+  std::string method;                             ///< method name
+  int n_ok = 0;                                   ///< trials with status ok (used below)
+  int n_failed = 0;                               ///< failed trials (listed, not used)
   std::map<std::string, stats::Summary> summary;  ///< by figure name (FigureNames())
-  int censored_global = 0;                   ///< ok trials that never reached the threshold
-  int censored_local = 0;                    ///< same for local flatness
-  std::map<std::string, int> halts;          ///< halting reason -> trials (ok and failed)
+  int censored_global = 0;                        ///< ok trials that never reached the threshold
+  int censored_local = 0;                         ///< same for local flatness
+  std::map<std::string, int> halts;               ///< halting reason -> trials (ok and failed)
   /// Median timing [ms] over all iterations by name; perception stages as "stage:<name>".
   std::map<std::string, double> median_timings_ms;
 };
 
 /// A paired comparison of one figure between two methods over the states where both are ok.
 struct PairedComparison {
-  std::string figure;             ///< figure name
-  std::string method_a;           ///< first method (d = a - b)
-  std::string method_b;           ///< second method
-  stats::WilcoxonResult wilcoxon; ///< two-sided signed-rank test
+  std::string figure;              ///< figure name
+  std::string method_a;            ///< first method (d = a - b)
+  std::string method_b;            ///< second method
+  stats::WilcoxonResult wilcoxon;  ///< two-sided signed-rank test
 };
 
 /// Everything the writers need, derived from one run.
 struct FlattenReport {
-  FlattenReportOptions options;            ///< options used
-  nlohmann::json run;                      ///< run.json ({} when absent)
-  TrialsFile data;                         ///< the records read
-  std::string suite;                       ///< suite name (run.json, else the records)
-  std::vector<std::string> methods;        ///< display order: geometry, clustering, others
+  FlattenReportOptions options;      ///< options used
+  nlohmann::json run;                ///< run.json ({} when absent)
+  TrialsFile data;                   ///< the records read
+  std::string suite;                 ///< suite name (run.json, else the records)
+  std::vector<std::string> methods;  ///< display order: geometry, clustering, others
   std::vector<std::pair<int, std::string>> configs;  ///< (index, name) sorted by index
-  std::vector<TrialFigures> trials;        ///< by config index, then method order
-  std::vector<MethodFigures> per_method;   ///< in `methods` order
-  std::vector<PairedComparison> paired;    ///< methods[0] vs methods[1], each figure
-  bool per_experiment = true;              ///< configs.size() <= max_per_experiment_configs
+  std::vector<TrialFigures> trials;                  ///< by config index, then method order
+  std::vector<MethodFigures> per_method;             ///< in `methods` order
+  std::vector<PairedComparison> paired;              ///< methods[0] vs methods[1], each figure
+  bool per_experiment = true;  ///< configs.size() <= max_per_experiment_configs
   /// The figures of (config index, method), or null when that trial is absent.
   const TrialFigures* Find(int config_index, const std::string& method) const;
 };
@@ -125,14 +124,14 @@ nlohmann::json SummaryJson(const FlattenReport& report);
 /// rni.csv, sd_differences.csv, quality.csv, iterations.csv contents (one row per trial, one
 /// row per trial iteration for the last).
 std::string RniCsv(const FlattenReport& report);
-std::string SdDifferencesCsv(const FlattenReport& report);      ///< see RniCsv
-std::string QualityCsv(const FlattenReport& report);            ///< see RniCsv
-std::string IterationsCsv(const FlattenReport& report);         ///< see RniCsv
+std::string SdDifferencesCsv(const FlattenReport& report);  ///< see RniCsv
+std::string QualityCsv(const FlattenReport& report);        ///< see RniCsv
+std::string IterationsCsv(const FlattenReport& report);     ///< see RniCsv
 
 /// flatness_curves.svg (thesis Fig. 3.11), quality.svg (Fig. 3.12) and timings.svg texts.
 std::string FlatnessCurvesSvg(const FlattenReport& report);
-std::string QualitySvg(const FlattenReport& report);            ///< see FlatnessCurvesSvg
-std::string TimingsSvg(const FlattenReport& report);            ///< see FlatnessCurvesSvg
+std::string QualitySvg(const FlattenReport& report);  ///< see FlatnessCurvesSvg
+std::string TimingsSvg(const FlattenReport& report);  ///< see FlatnessCurvesSvg
 
 /// What WriteFlattenReport did.
 struct WrittenReport {

@@ -86,7 +86,8 @@ void Legend(SvgDocument* doc, const std::vector<std::string>& methods, double x,
 }  // namespace
 
 std::string FlatnessCurvesSvg(const FlattenReport& r) {
-  const int n_single = std::min<int>(static_cast<int>(r.configs.size()), r.options.max_curve_panels);
+  const int n_single =
+      std::min<int>(static_cast<int>(r.configs.size()), r.options.max_curve_panels);
   const bool mean_panel = static_cast<int>(r.configs.size()) > r.options.max_curve_panels;
   const int panels = n_single + (mean_panel ? 1 : 0);
   const int cols = std::min(4, std::max(1, panels));
@@ -145,8 +146,8 @@ std::string FlatnessCurvesSvg(const FlattenReport& r) {
         }
         const std::string color = g == 0 ? st.global_color : st.local_color;
         // markers only where they stay readable (thesis: circles global, triangles local)
-        const Marker marker = xs.size() <= 40 ? (g == 0 ? Marker::kCircle : Marker::kTriangle)
-                                              : Marker::kNone;
+        const Marker marker =
+            xs.size() <= 40 ? (g == 0 ? Marker::kCircle : Marker::kTriangle) : Marker::kNone;
         frame.Series(xs, ys, Stroke{color, 1.6, st.dash}, marker, 5);
       }
     }
@@ -187,8 +188,7 @@ std::string QualitySvg(const FlattenReport& r) {
     doc.Text(lx + 22, lyy + 24, r.methods[m] + " mean", 12);
   }
   if (label_points) {
-    doc.Text(kLeft + kW + 20, kTop + 20 + r.methods.size() * 44.0 + 10,
-             "numbers: state index", 11);
+    doc.Text(kLeft + kW + 20, kTop + 20 + r.methods.size() * 44.0 + 10, "numbers: state index", 11);
   }
   return doc.str();
 }
@@ -243,8 +243,8 @@ std::string TimingsSvg(const FlattenReport& r) {
            "middle");
   for (size_t c = 0; c < cats.size(); ++c) {
     const double y0 = kTop + c * row_h + 5;
-    const std::string label = cats[c].rfind("stage:", 0) == 0 ? "stage " + cats[c].substr(6)
-                                                               : cats[c];
+    const std::string label =
+        cats[c].rfind("stage:", 0) == 0 ? "stage " + cats[c].substr(6) : cats[c];
     doc.Text(kLabelW - 8, y0 + 0.5 * r.methods.size() * kBar + 4, label, 11, "end");
     for (size_t m = 0; m < r.per_method.size(); ++m) {
       const auto it = r.per_method[m].median_timings_ms.find(cats[c]);

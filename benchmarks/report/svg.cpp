@@ -27,11 +27,20 @@ std::string Escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -126,8 +135,7 @@ std::string SvgDocument::str() const {
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
          "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" +
          Num(width_) + "\" height=\"" + Num(height_) + "\" viewBox=\"0 0 " + Num(width_) + " " +
-         Num(height_) + "\" font-family=\"DejaVu Sans, Arial, sans-serif\">\n" + body_ +
-         "</svg>\n";
+         Num(height_) + "\" font-family=\"DejaVu Sans, Arial, sans-serif\">\n" + body_ + "</svg>\n";
 }
 
 void SvgDocument::Save(const std::filesystem::path& file) const {
@@ -212,7 +220,8 @@ void PlotFrame::DrawAxes(const std::string& x_label, const std::string& y_label,
     const double y = top_ + 0.5 * height_;
     doc_->Text(x, y, y_label, font, "middle", -90);
   }
-  if (!title.empty()) doc_->Text(left_ + 0.5 * width_, top_ - 6, title, font + 1, "middle", 0, true);
+  if (!title.empty())
+    doc_->Text(left_ + 0.5 * width_, top_ - 6, title, font + 1, "middle", 0, true);
 }
 
 void PlotFrame::Series(const std::vector<double>& xs, const std::vector<double>& ys,

@@ -141,8 +141,9 @@ TrialRecord ParseTrialRecord(const json& j, const std::string& where) {
     ReadTimings(ij, where, prefix, &it);
     t.iterations.push_back(std::move(it));
   }
-  std::stable_sort(t.iterations.begin(), t.iterations.end(),
-                   [](const IterationRecord& a, const IterationRecord& b) { return a.iter < b.iter; });
+  std::stable_sort(
+      t.iterations.begin(), t.iterations.end(),
+      [](const IterationRecord& a, const IterationRecord& b) { return a.iter < b.iter; });
   for (size_t k = 1; k < t.iterations.size(); ++k) {
     if (t.iterations[k].iter == t.iterations[k - 1].iter) {
       Fail(where, "iterations", "iter " + std::to_string(t.iterations[k].iter) + " appears twice");

@@ -36,13 +36,13 @@ double NormalCdf(double z);
 
 /// Descriptive summary of one sample, with a two-sided confidence interval of the mean.
 struct Summary {
-  int n = 0;                 ///< sample size
-  double mean = 0;           ///< arithmetic mean (NaN when n = 0)
-  double sd = 0;             ///< sample SD, n - 1 (NaN when n < 2)
-  double median = 0;         ///< median (NaN when n = 0)
-  double ci_level = 0.95;    ///< confidence level of [ci_low, ci_high]
-  double ci_low = 0;         ///< mean - t_{(1+level)/2, n-1} sd / sqrt(n) (NaN when n < 2)
-  double ci_high = 0;        ///< mean + t_{(1+level)/2, n-1} sd / sqrt(n) (NaN when n < 2)
+  int n = 0;               ///< sample size
+  double mean = 0;         ///< arithmetic mean (NaN when n = 0)
+  double sd = 0;           ///< sample SD, n - 1 (NaN when n < 2)
+  double median = 0;       ///< median (NaN when n = 0)
+  double ci_level = 0.95;  ///< confidence level of [ci_low, ci_high]
+  double ci_low = 0;       ///< mean - t_{(1+level)/2, n-1} sd / sqrt(n) (NaN when n < 2)
+  double ci_high = 0;      ///< mean + t_{(1+level)/2, n-1} sd / sqrt(n) (NaN when n < 2)
 };
 
 /// Mean, SD, median and the Student t confidence interval of the mean at `ci_level`
@@ -51,15 +51,15 @@ Summary Summarize(std::span<const double> values, double ci_level = 0.95);
 
 /// Result of a paired, two-sided Wilcoxon signed-rank test.
 struct WilcoxonResult {
-  int n_pairs = 0;         ///< pairs given
-  int n_zeros = 0;         ///< pairs with x == y, dropped (Wilcoxon's original treatment)
-  int n = 0;               ///< pairs used: n_pairs - n_zeros
-  bool has_ties = false;   ///< some non-zero |x - y| are equal (they get average ranks)
-  double w_plus = 0;       ///< sum of ranks of positive differences x - y
-  double w_minus = 0;      ///< sum of ranks of negative differences
-  bool exact = false;      ///< p from the exact null distribution (n <= 25, no ties)
-  double z = 0;            ///< normal-approximation z (continuity corrected); 0 when exact
-  double p_value = 0;      ///< two-sided p; NaN when n = 0
+  int n_pairs = 0;        ///< pairs given
+  int n_zeros = 0;        ///< pairs with x == y, dropped (Wilcoxon's original treatment)
+  int n = 0;              ///< pairs used: n_pairs - n_zeros
+  bool has_ties = false;  ///< some non-zero |x - y| are equal (they get average ranks)
+  double w_plus = 0;      ///< sum of ranks of positive differences x - y
+  double w_minus = 0;     ///< sum of ranks of negative differences
+  bool exact = false;     ///< p from the exact null distribution (n <= 25, no ties)
+  double z = 0;           ///< normal-approximation z (continuity corrected); 0 when exact
+  double p_value = 0;     ///< two-sided p; NaN when n = 0
   /// One line such as "n = 8, W+ = 30, W- = 6, p = 0.1484 (exact)".
   std::string Describe() const;
 };

@@ -114,7 +114,8 @@ std::string SmallRun() {
          "\n" + TrialLine("exp2", 2, "geometry", {30, 50}, {40, 100}, "no_wrinkle") + "\n";
 }
 
-const char* kRunJson = R"json({"suite": "flatten8", "git_revision": "abc1234", "seeds": [1001, 1002],
+const char* kRunJson =
+    R"json({"suite": "flatten8", "git_revision": "abc1234", "seeds": [1001, 1002],
   "date": "2026-12-13T23:00:00Z", "machine": "test-host (2 cores)",
   "options": {"max_iterations": 5, "methods": ["geometry", "clustering"]}})json";
 
@@ -346,8 +347,7 @@ TEST(FlattenReportTest, WritesEveryFileWithTheExpectedNumbers) {
   const std::string rni = Read(dir / "rni.csv");
   EXPECT_THAT(rni, HasSubstr("exp1/clustering,exp1,1,clustering,ok,5,6,1,4,0\n"));
   EXPECT_THAT(rni, HasSubstr("exp1/geometry,exp1,1,geometry,ok,5,2,0,2,0\n"));
-  EXPECT_THAT(Read(dir / "sd_differences.csv"),
-              HasSubstr("exp2/geometry,exp2,2,geometry,ok,1,\n"));
+  EXPECT_THAT(Read(dir / "sd_differences.csv"), HasSubstr("exp2/geometry,exp2,2,geometry,ok,1,\n"));
   EXPECT_THAT(Read(dir / "quality.csv"), HasSubstr("exp1/clustering,exp1,1,clustering,ok,6,48,50,"
                                                    "48,30\n"));
   const std::string its = Read(dir / "iterations.csv");
@@ -465,9 +465,8 @@ TEST(FlattenReportTest, PngCopiesOnlyWhenRsvgConvertIsOnPath) {
               HasSubstr("PNG copies of the plots written with rsvg-convert."));
   // a converter that fails: the report still completes and says why
   Write(fake_bin / "rsvg-convert", "#!/bin/sh\nexit 3\n");
-  WithPath(fake_bin.string() + ":/bin:/usr/bin", [&] {
-    EXPECT_FALSE(WriteFlattenReport(dir).png_written);
-  });
+  WithPath(fake_bin.string() + ":/bin:/usr/bin",
+           [&] { EXPECT_FALSE(WriteFlattenReport(dir).png_written); });
   EXPECT_THAT(Read(dir / "tables.md"), HasSubstr("rsvg-convert failed on "));
 }
 
@@ -481,8 +480,7 @@ TEST(FlattenReportTest, OptionsAreValidated) {
   o = {};
   o.rni_threshold = 150;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_THROW(WriteFlattenReport(fs::temp_directory_path() / "cb_no_such_run_dir_xyz"),
-               cb::Error);
+  EXPECT_THROW(WriteFlattenReport(fs::temp_directory_path() / "cb_no_such_run_dir_xyz"), cb::Error);
 }
 
 }  // namespace
