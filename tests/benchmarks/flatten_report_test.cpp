@@ -470,6 +470,30 @@ TEST(FlattenReportTest, PngCopiesOnlyWhenRsvgConvertIsOnPath) {
   EXPECT_THAT(Read(dir / "tables.md"), HasSubstr("rsvg-convert failed on "));
 }
 
+TEST(FlattenReportTest, OneMethodAndInconsistentStateNames) {
+  const fs::path dir = TestDir();
+  // one method only: tables without a paired test
+  Write(dir / "trials.jsonl",
+        TrialLine("exp1", 1, "geometry", {20, 60}, {10, 100}, "no_wrinkle") + "\n" +
+            TrialLine("exp2", 2, "geometry", {20, 40, 70}, {10, 30, 100}, "no_wrinkle") + "\n");
+  FlattenReportOptions options;
+  options.write_png = false;
+  WriteFlattenReport(dir, options);
+  const std::string md = Read(dir / "tables.md");
+  EXPECT_THAT(md, HasSubstr("| Geometry (global) | 1 | 2 | 1.500 | 0.707 |"));
+  EXPECT_THAT(md, Not(HasSubstr("Paired Wilcoxon")));
+  // two different names for state 1
+  Write(dir / "trials.jsonl",
+        TrialLine("exp1", 1, "geometry", {20, 60}, {10, 100}, "no_wrinkle") + "\n" +
+            TrialLine("expX", 1, "clustering", {20, 60}, {10, 100}, "no_wrinkle") + "\n");
+  try {
+    WriteFlattenReport(dir, options);
+    FAIL() << "expected cb::Error";
+  } catch (const cb::Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("trials.jsonl:2: config_index 1 names both 'exp1' and 'expX'"));
+  }
+}
+
 TEST(FlattenReportTest, OptionsAreValidated) {
   FlattenReportOptions o;
   std::string why;
