@@ -271,6 +271,38 @@ TEST(DepthRendererTest, ClothOnTableMaskAndDepthAgreeWithCpuRayCast) {
   EXPECT_LT(c.disagree, 0.001 * c.both) << c.disagree << " of " << c.both;
 }
 
+// The mask is the nearest visible surface: cloth under a robot arm is not in it, whatever order
+// the meshes come in.
+TEST(DepthRendererTest, RobotOverTheClothHidesItFromTheMask) {
+  const CameraModel cam = AwkwardOverhead();
+  DepthRenderer r(cam, NoRgb());
+  const TriangleMesh table = Quad(0.0, 4.0, MeshLabel::kTable);
+  const TriangleMesh cloth = Quad(0.01, 0.2, MeshLabel::kCloth);
+  const TriangleMesh arm = TriangleMesh::Box({0.1f, 0, 0.3f}, {0.06f, 0.6f, 0.06f},
+                                             MeshLabel::kRobot);  // crosses the cloth
+  const Frame a = r.Render({&table, &cloth, &arm});
+  const Frame b = r.Render({&arm, &cloth, &table});
+  EXPECT_TRUE(SameBytes(a.mask, b.mask));
+  EXPECT_TRUE(SameBytes(a.depth, b.depth));
+  const RayCastResult ref = RayCastDepth(cam, {&table, &cloth, &arm}, 0.05, 5.0);
+  const ClothComparison c = CompareWithRayCast(a, ref);
+  EXPECT_LT(c.max_error, 1e-5);
+  EXPECT_LT(c.disagree, 20);
+  // The arm's top (z = 0.33 m) is 0.67 m from the camera and not cloth; the cloth beside the
+  // arm (x = -0.1 m) is.
+  const Eigen::Isometry3d camera_T_world = cam.world_T_camera.inverse();
+  const Eigen::Vector2d on_arm = cam.Project(camera_T_world * Eigen::Vector3d(0.1, 0.05, 0.33));
+  const Eigen::Vector2d on_cloth = cam.Project(camera_T_world * Eigen::Vector3d(-0.1, 0.05, 0.01));
+  const cv::Point pa(static_cast<int>(std::lround(on_arm.x())),
+                     static_cast<int>(std::lround(on_arm.y())));
+  const cv::Point pc(static_cast<int>(std::lround(on_cloth.x())),
+                     static_cast<int>(std::lround(on_cloth.y())));
+  EXPECT_EQ(a.mask.at<uint8_t>(pa), 0);
+  EXPECT_NEAR(a.depth.at<float>(pa), 0.67, 1e-5);
+  EXPECT_EQ(a.mask.at<uint8_t>(pc), 255);
+  EXPECT_NEAR(a.depth.at<float>(pc), 0.99, 1e-5);
+}
+
 TEST(DepthRendererTest, LambertShadingInBgrOrder) {
   const CameraModel cam = AwkwardOverhead();
   DepthRenderer r(cam);
