@@ -21,10 +21,32 @@ constexpr std::array<double, 9> kKnots = {0, 0, 0, 0, 1, 2, 2, 2, 2};
 constexpr int kOrder = 4;
 constexpr int kBasis = 5;
 
+// B = P (Z - ref) for one patch: Z is n x n (rows `stride` floats apart), P is 5 x n, B is
+// 5 x w with w >= n a multiple of 4 (columns n..w-1 read the padding and are never used). The
+// innermost loop runs over contiguous columns (inlined, vectorised).
+inline void FitPatchRows(const float* __restrict z, size_t stride, const float* __restrict p, int n,
+                         int w, float ref, float* __restrict b) {
+  for (int k = 0; k < kBasis * w; ++k) b[k] = 0.0f;
+  for (int r = 0; r < n; ++r) {
+    const float* row = z + r * stride;
+    const float p0 = p[r], p1 = p[n + r], p2 = p[2 * n + r], p3 = p[3 * n + r], p4 = p[4 * n + r];
+    for (int c = 0; c < w; ++c) {
+      const float zc = row[c] - ref;
+      b[c] += p0 * zc;
+      b[w + c] += p1 * zc;
+      b[2 * w + c] += p2 * zc;
+      b[3 * w + c] += p3 * zc;
+      b[4 * w + c] += p4 * zc;
+    }
+  }
+}
+
 // Fitted control net of one tiling, before evaluation. The image is accessed through a
 // replicate-padded copy with `pad` pixels on each side.
-BSplineTiling FitTilingPadded(const cv::Mat& padded, int pad, int rows, int cols,
-                              const PatchBasis& basis, int offset, bool c1) {
+__attribute__((target_clones("avx2", "default"))) BSplineTiling FitTilingPadded(
+    const cv::Mat& padded, int pad, int rows, int cols,
+                              const PatchBasis& basis, int offset, bool c1,
+                              const cv::Mat& valid_count = cv::Mat()) {
   const int s = basis.patch_size;
   BSplineTiling t;
   t.patch_size = s;
@@ -34,29 +56,63 @@ BSplineTiling FitTilingPadded(const cv::Mat& padded, int pad, int rows, int cols
   t.patches_u = (cols - t.origin_u + s - 1) / s;
   t.patches_v = (rows - t.origin_v + s - 1) / s;
   const int nr = 4 * t.patches_v + 1, nc = 4 * t.patches_u + 1;
+  // With a valid map (its integral image), only patches that own a valid pixel, and their
+  // neighbours (their border control points enter the blend), are fitted.
+  std::vector<char> needed;
+  if (!valid_count.empty()) {
+    std::vector<char> owns(t.patches_u * t.patches_v, 0);
+    for (int pj = 0; pj < t.patches_v; ++pj) {
+      for (int pi = 0; pi < t.patches_u; ++pi) {
+        const int r0 = std::clamp(t.origin_v + pj * s, 0, rows), r1 = std::clamp(t.origin_v + (pj + 1) * s, 0, rows);
+        const int c0 = std::clamp(t.origin_u + pi * s, 0, cols), c1 = std::clamp(t.origin_u + (pi + 1) * s, 0, cols);
+        owns[pj * t.patches_u + pi] = valid_count.at<int>(r1, c1) - valid_count.at<int>(r0, c1) -
+                                          valid_count.at<int>(r1, c0) + valid_count.at<int>(r0, c0) > 0;
+      }
+    }
+    needed.assign(owns.size(), 0);
+    for (int pj = 0; pj < t.patches_v; ++pj)
+      for (int pi = 0; pi < t.patches_u; ++pi)
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            const int qj = pj + dj, qi = pi + di;
+            if (qj >= 0 && qi >= 0 && qj < t.patches_v && qi < t.patches_u && owns[qj * t.patches_u + qi])
+              needed[pj * t.patches_u + pi] = 1;
+          }
+  }
   Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(nr, nc);
   Eigen::MatrixXd count = Eigen::MatrixXd::Zero(nr, nc);
 
   // Per-patch least squares (Eq. A.5) with the shared pseudo-inverse: for a full patch the
   // basis matrix is the Kronecker product of the 1D bases, so is its pseudo-inverse, and
-  // Omega = P Z P^T (two small products instead of a 25 x (s+1)^2 one).
-  const Eigen::MatrixXd& p = basis.pinv;  // 5 x (s+1)
-  Eigen::MatrixXd z(s + 1, s + 1), a(s + 1, kBasis);
+  // Omega = P Z P^T (two small products instead of a 25 x (s+1)^2 one). In float, relative to
+  // the patch's first pixel (P reproduces constants exactly, so the offset is added back).
+  const int n = s + 1;
+  std::vector<float> p(kBasis * n);  // 5 x (s+1), row-major
+  for (int i = 0; i < kBasis; ++i)
+    for (int c = 0; c < n; ++c) p[i * n + c] = static_cast<float>(basis.pinv(i, c));
+  const int w = (n + 7) / 8 * 8;  // padded row width (the image padding covers it)
+  std::vector<float> b(kBasis * w);
   for (int pj = 0; pj < t.patches_v; ++pj) {
     for (int pi = 0; pi < t.patches_u; ++pi) {
+      if (!needed.empty() && !needed[pj * t.patches_u + pi]) continue;
       const int v0 = t.origin_v + pj * s + pad, u0 = t.origin_u + pi * s + pad;
-      for (int r = 0; r <= s; ++r) {
-        const float* row = padded.ptr<float>(v0 + r) + u0;
-        for (int c = 0; c <= s; ++c) z(r, c) = row[c];
+      const float ref = padded.at<float>(v0, u0);
+      FitPatchRows(padded.ptr<float>(v0) + u0, padded.step1(), p.data(), n, w, ref, b.data());
+      Eigen::Matrix<double, kBasis, kBasis> omega;
+      for (int i = 0; i < kBasis; ++i) {
+        for (int j = 0; j < kBasis; ++j) {
+          double acc = 0;
+          for (int c = 0; c < n; ++c) acc += static_cast<double>(b[i * w + c]) * p[j * n + c];
+          omega(i, j) = acc + ref;
+        }
       }
-      a.noalias() = z * p.transpose();
-      const Eigen::Matrix<double, kBasis, kBasis> omega = p * a;
       // C0 (Fig. A.1-a): border control points of neighbours coincide; accumulate to average.
       sum.block<kBasis, kBasis>(4 * pj, 4 * pi) += omega;
       count.block<kBasis, kBasis>(4 * pj, 4 * pi).array() += 1.0;
     }
   }
-  t.net = sum.cwiseQuotient(count);
+  // Control points of patches not fitted stay 0 (never evaluated).
+  t.net = sum.cwiseQuotient(count.cwiseMax(1.0));
   if (!c1) return t;
 
   Eigen::MatrixXd& g = t.net;
@@ -108,16 +164,14 @@ void CheckDepth(const cv::Mat& depth, const char* who) {
     throw Error(std::string(who) + ": depth must be a non-empty CV_32F map [m]");
 }
 
-// Adds w0 b[c] + ... + w4 b[4s + c] (+ base) to dst[c] for c in [c0, c1): the innermost loop of
-// the evaluation. Compiled twice (AVX2 and baseline) and picked at run time; every element is
-// computed by the same operations in the same order (ISO C++ mode: no FMA contraction), so
-// both versions give identical bits.
-__attribute__((target_clones("avx2", "default"))) void AccumulateRow(
-    float* dst, const float* b, int s, int c0, int c1, const float* w, float base) {
+// Adds w0 b[c] + ... + w4 b[4s + c] to dst[c] for c in [c0, c1): the innermost loop of the
+// evaluation (inlined and vectorised; no FMA contraction in ISO C++ mode, so the bits do not
+// depend on the vector width).
+inline void AccumulateRow(float* __restrict dst, const float* __restrict b, int s, int c0, int c1,
+                          const float* __restrict w) {
   const float w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3], w4 = w[4];
   for (int c = c0; c < c1; ++c)
-    dst[c] += base + (w0 * b[c] + w1 * b[s + c] + w2 * b[2 * s + c] + w3 * b[3 * s + c] +
-                      w4 * b[4 * s + c]);
+    dst[c] += w0 * b[c] + w1 * b[s + c] + w2 * b[2 * s + c] + w3 * b[3 * s + c] + w4 * b[4 * s + c];
 }
 
 }  // namespace
@@ -180,7 +234,7 @@ double BSplineTiling::Evaluate(double u, double v, int du_order, int dv_order, i
 BSplineTiling FitBSplineTiling(const cv::Mat& depth, int patch_size, int offset, bool c1) {
   CheckDepth(depth, "FitBSplineTiling");
   const PatchBasis basis = PatchBasis::Make(patch_size);
-  return FitTilingPadded(internal::PadOddReflect(depth, patch_size), patch_size, depth.rows, depth.cols,
+  return FitTilingPadded(internal::PadOddReflect(depth, patch_size + 8), patch_size + 8, depth.rows, depth.cols,
                          basis, offset, c1);
 }
 
@@ -194,6 +248,65 @@ bool BSplineFitOptions::IsValid(std::string* why) const {
   return true;
 }
 
+// Evaluates one tiling's value and derivatives (Eq. A.8-A.12) into the six accumulators, for
+// every patch that owns a valid pixel (`count` is the integral image of `valid`, or empty).
+// Compiled for AVX2 and baseline (picked at run time): every element is computed by the same
+// operations in the same order (ISO C++ mode: no FMA contraction), so both give identical bits.
+static __attribute__((target_clones("avx2", "default"))) void EvaluateTiling(
+    const BSplineTiling& t, int s, int s8, int rows, int cols, const std::vector<float> (&bv)[3],
+    const std::vector<float> (&but)[3], const cv::Mat& count, float* tv, cv::Mat (&acc)[6]) {
+  constexpr int kOut = 6;
+  constexpr int kVOrder[kOut] = {0, 0, 1, 0, 2, 1};
+  constexpr int kUOrder[kOut] = {0, 1, 0, 2, 0, 1};
+  auto has_valid = [&](int r0, int r1, int c0, int c1) {
+    if (count.empty()) return true;
+    return count.at<int>(r1, c1) - count.at<int>(r0, c1) - count.at<int>(r1, c0) +
+               count.at<int>(r0, c0) > 0;
+  };
+  for (int pj = 0; pj < t.patches_v; ++pj) {
+  const int v0 = t.origin_v + pj * s;
+  const int r_begin = std::max(0, -v0), r_end = std::min(s, rows - v0);
+  if (r_begin >= r_end) continue;
+  for (int pi = 0; pi < t.patches_u; ++pi) {
+    const int u0 = t.origin_u + pi * s;
+    const int c_begin = std::max(0, -u0), c_end = std::min(s, cols - u0);
+    if (c_begin >= c_end) continue;
+    if (!has_valid(v0 + r_begin, v0 + r_end, u0 + c_begin, u0 + c_end)) continue;
+    // Control values relative to the patch's centre one: the derivative sums then add
+    // small numbers instead of cancelling ~1 m values in float (basis derivatives sum to 0;
+    // the values' basis sums to 1, so z uses T_0 + ref).
+    const double ref = t.net(4 * pj + 2, 4 * pi + 2);
+    float om[kBasis][kBasis];
+    for (int i = 0; i < kBasis; ++i)
+      for (int j = 0; j < kBasis; ++j)
+        om[i][j] = static_cast<float>(t.net(4 * pj + i, 4 * pi + j) - ref);
+    for (int a = 0; a < 3; ++a) {
+      for (int r = r_begin; r < r_end; ++r) {
+        const float* b = &bv[a][r * kBasis];
+        float* out = &tv[(a * s + r) * kBasis];
+        for (int j = 0; j < kBasis; ++j)
+          out[j] = b[0] * om[0][j] + b[1] * om[1][j] + b[2] * om[2][j] + b[3] * om[3][j] +
+                   b[4] * om[4][j];
+      }
+    }
+    const float fref = static_cast<float>(ref);
+    for (int r = r_begin; r < r_end; ++r)
+      for (int j = 0; j < kBasis; ++j)
+        tv[(3 * s + r) * kBasis + j] = tv[r * kBasis + j] + fref;
+    // Interior patches run the padded full-width loop; patches cut by the left image border
+    // the clipped one.
+    const int cb = c_begin == 0 ? 0 : c_begin, ce = c_begin == 0 ? s8 : c_end;
+    for (int r = r_begin; r < r_end; ++r) {
+      for (int o = 0; o < kOut; ++o) {
+        float* dst = acc[o].ptr<float>(v0 + r) + u0;
+        const int a = o == 0 ? 3 : kVOrder[o];
+        AccumulateRow(dst, but[kUOrder[o]].data(), s8, cb, ce, &tv[(a * s + r) * kBasis]);
+      }
+    }
+  }
+}
+}
+
 PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions& options,
                                    const cv::Mat& valid) {
   CheckDepth(depth, "FitBSplineSurface");
@@ -204,78 +317,41 @@ PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions
   // Integral image of `valid`: a patch is evaluated only if it owns a valid pixel.
   cv::Mat count;
   if (!valid.empty()) cv::integral(valid / 255, count, CV_32S);
-  auto has_valid = [&](int r0, int r1, int c0, int c1) {
-    if (count.empty()) return true;
-    return count.at<int>(r1, c1) - count.at<int>(r0, c1) - count.at<int>(r1, c0) +
-               count.at<int>(r0, c0) > 0;
-  };
   const int s = options.patch_size, rows = depth.rows, cols = depth.cols;
   const PatchBasis basis = PatchBasis::Make(s);
-  const cv::Mat padded = internal::PadOddReflect(depth, s);
+  const int pad = s + 8;  // a patch plus the padded row width
+  const cv::Mat padded = internal::PadOddReflect(depth, pad);
 
   // Evaluation tables in float: bv[a] is s x 5 (rows of a patch), but[b] is 5 x s (transposed
   // so the innermost loop runs over contiguous columns).
+  // `but` rows are zero-padded to s8 (a multiple of 8) so that the row loop of an interior
+  // patch has no scalar remainder; the padded columns add exact zeros to the next patch's
+  // pixels (or to the accumulators' right margin, cropped at the end).
+  const int s8 = (s + 7) / 8 * 8;
   std::vector<float> bv[3], but[3];
   for (int d = 0; d < 3; ++d) {
     bv[d].resize(s * kBasis);
-    but[d].resize(kBasis * s);
+    but[d].assign(kBasis * s8, 0.0f);
     for (int i = 0; i < s; ++i) {
       for (int j = 0; j < kBasis; ++j) {
         bv[d][i * kBasis + j] = static_cast<float>(basis.b[d](i, j));
-        but[d][j * s + i] = static_cast<float>(basis.b[d](i, j));
+        but[d][j * s8 + i] = static_cast<float>(basis.b[d](i, j));
       }
     }
   }
   // Output maps (a, b) = (v-order, u-order): z, zu, zv, zuu, zvv, zuv.
-  constexpr int kOut = 6;
-  constexpr int kVOrder[kOut] = {0, 0, 1, 0, 2, 1};
-  constexpr int kUOrder[kOut] = {0, 1, 0, 2, 0, 1};
-  cv::Mat acc[kOut];
-  for (auto& m : acc) m = cv::Mat::zeros(rows, cols, CV_32F);
+  cv::Mat acc[6];
+  for (auto& m : acc) m = internal::Zeros({cols + s8, rows}, CV_32F);
 
-  std::vector<float> tv(3 * s * kBasis);  // T_a = Bv_a * Omega, a = 0..2
+  // T_a = Bv_a * Omega for a = 0..2 (relative to ref), and T_0 absolute (slot 3) for z.
+  std::vector<float> tv(4 * s * kBasis);
   for (int k = 0; k < options.shifts; ++k) {
     const int offset = k * s / options.shifts;
-    const BSplineTiling t = FitTilingPadded(padded, s, rows, cols, basis, offset, options.c1);
-    for (int pj = 0; pj < t.patches_v; ++pj) {
-      const int v0 = t.origin_v + pj * s;
-      const int r_begin = std::max(0, -v0), r_end = std::min(s, rows - v0);
-      if (r_begin >= r_end) continue;
-      for (int pi = 0; pi < t.patches_u; ++pi) {
-        const int u0 = t.origin_u + pi * s;
-        const int c_begin = std::max(0, -u0), c_end = std::min(s, cols - u0);
-        if (c_begin >= c_end) continue;
-        if (!has_valid(v0 + r_begin, v0 + r_end, u0 + c_begin, u0 + c_end)) continue;
-        // Control values relative to the patch's centre one: the derivative sums then add
-        // small numbers instead of cancelling ~1 m values in float (basis derivatives sum to 0;
-        // the values' basis sums to 1, so the reference is added back to z only).
-        const double ref = t.net(4 * pj + 2, 4 * pi + 2);
-        float om[kBasis][kBasis];
-        for (int i = 0; i < kBasis; ++i)
-          for (int j = 0; j < kBasis; ++j)
-            om[i][j] = static_cast<float>(t.net(4 * pj + i, 4 * pi + j) - ref);
-        for (int a = 0; a < 3; ++a) {
-          for (int r = r_begin; r < r_end; ++r) {
-            const float* b = &bv[a][r * kBasis];
-            float* out = &tv[(a * s + r) * kBasis];
-            for (int j = 0; j < kBasis; ++j)
-              out[j] = b[0] * om[0][j] + b[1] * om[1][j] + b[2] * om[2][j] + b[3] * om[3][j] +
-                       b[4] * om[4][j];
-          }
-        }
-        for (int r = r_begin; r < r_end; ++r) {
-          for (int o = 0; o < kOut; ++o) {
-            float* dst = acc[o].ptr<float>(v0 + r) + u0;
-            const float* tr = &tv[(kVOrder[o] * s + r) * kBasis];
-            AccumulateRow(dst, but[kUOrder[o]].data(), s, c_begin, c_end, tr,
-                          o == 0 ? static_cast<float>(ref) : 0.0f);
-          }
-        }
-      }
-    }
+    const BSplineTiling t = FitTilingPadded(padded, pad, rows, cols, basis, offset, options.c1, count);
+    EvaluateTiling(t, s, s8, rows, cols, bv, but, count, tv.data(), acc);
   }
   const double inv = 1.0 / options.shifts;
-  for (auto& m : acc) m *= inv;
+  for (auto& m : acc) m = m(cv::Rect(0, 0, cols, rows)) * inv;
   PixelDerivatives d;
   d.z = acc[0];
   d.zu = acc[1];

@@ -27,9 +27,9 @@ void DetectContours(const ContourOptions& options, SurfaceMaps* maps) {
   std::string why;
   if (!options.IsValid(&why)) throw Error("DetectContours: " + why);
   const cv::Size size = maps->valid.size();
-  maps->contours = cv::Mat::zeros(size, CV_8U);
+  maps->contours = internal::Zeros(size, CV_8U);
   if (size.area() == 0 || cv::countNonZero(maps->valid) == 0) return;
-  cv::Mat raw = cv::Mat::zeros(size, CV_8U);
+  cv::Mat raw = internal::Zeros(size, CV_8U);
   static constexpr int kDu[4] = {1, -1, 0, 0}, kDv[4] = {0, 0, 1, -1};
 
   if (options.method == ContourMethod::kShapeIndexBoundary) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cell/error.h"
+#include "perception/surface/internal.h"
 #include "perception/surface/surface.h"
 
 namespace cb::perception {
@@ -36,29 +37,26 @@ void ComputeCurvatures(const CurvatureOptions& options, const CameraModel& camer
   if (maps->fx.size() != size || maps->jacobian.size() != size)
     throw Error("ComputeCurvatures: run ToMetricDerivatives first (derivative maps missing)");
   (void)camera;  // the metric stage has already folded the camera into the jacobian
-  maps->mean_curvature = cv::Mat::zeros(size, CV_32F);
-  maps->gaussian_curvature = cv::Mat::zeros(size, CV_32F);
-  maps->k_max = cv::Mat::zeros(size, CV_32F);
-  maps->k_min = cv::Mat::zeros(size, CV_32F);
-  maps->k_max_direction = cv::Mat::zeros(size, CV_32F);
-  for (int v = 0; v < size.height; ++v) {
+  maps->mean_curvature = internal::Zeros(size, CV_32F);
+  maps->gaussian_curvature = internal::Zeros(size, CV_32F);
+  maps->k_max = internal::Zeros(size, CV_32F);
+  maps->k_min = internal::Zeros(size, CV_32F);
+  maps->k_max_direction = internal::Zeros(size, CV_32F);
+  const cv::Rect box = internal::ValidBox(maps->valid);
+  for (int v = box.y; v < box.y + box.height; ++v) {
     const uint8_t* ok = maps->valid.ptr<uint8_t>(v);
-    for (int u = 0; u < size.width; ++u) {
+    for (int u = box.x; u < box.x + box.width; ++u) {
       if (!ok[u]) continue;
-      // Convex-towards-the-camera positive (surface_maps.h): Eq. 3.2-3.3 on f = -h.
+      // Convex-towards-the-camera positive (surface_maps.h): Eq. 3.2-3.4 on f = -h.
       const double p = -maps->fx.at<float>(v, u), q = -maps->fy.at<float>(v, u);
       const double r = -maps->fxx.at<float>(v, u), s = -maps->fxy.at<float>(v, u);
       const double t = -maps->fyy.at<float>(v, u);
-      const double w2 = 1 + p * p + q * q, w = std::sqrt(w2);
-      const double cm = ((1 + q * q) * r + (1 + p * p) * t - 2 * p * q * s) / (2 * w2 * w);  // 3.2
-      const double cg = (r * t - s * s) / (w2 * w2);                                        // 3.3
-      // Eq. 3.4; rounding can make the discriminant slightly negative near umbilics.
-      const double root = std::sqrt(std::max(0.0, cm * cm - cg));
-      const double kmax = cm + root, kmin = cm - root;
-      maps->mean_curvature.at<float>(v, u) = static_cast<float>(cm);
-      maps->gaussian_curvature.at<float>(v, u) = static_cast<float>(cg);
-      maps->k_max.at<float>(v, u) = static_cast<float>(kmax);
-      maps->k_min.at<float>(v, u) = static_cast<float>(kmin);
+      const internal::Curvatures c = internal::CurvaturesOf(-p, -q, -r, -s, -t);
+      const double w = std::sqrt(1 + p * p + q * q), kmax = c.kmax;
+      maps->mean_curvature.at<float>(v, u) = static_cast<float>(c.mean);
+      maps->gaussian_curvature.at<float>(v, u) = static_cast<float>(c.gauss);
+      maps->k_max.at<float>(v, u) = static_cast<float>(c.kmax);
+      maps->k_min.at<float>(v, u) = static_cast<float>(c.kmin);
       if (options.direction != DirectionMethod::kPrincipal) continue;
       // Principal direction of k_max in the metric (x, y) parameter plane: (II - k I) w = 0 with
       // I = [[1+p^2, pq], [pq, 1+q^2]], II = [[r, s], [s, t]] / w. Use the better-conditioned row.
@@ -81,9 +79,9 @@ void ComputeCurvatures(const CurvatureOptions& options, const CameraModel& camer
     // Eq. 3.5: theta = atan(grad_y k_max / grad_x k_max), gradients by Gaussian derivative
     // (sigma 0.8, 7 x 7, thesis 3.5 footnote).
     const PixelDerivatives g = GaussianDerivatives(maps->k_max, GaussianDerivativeOptions{});
-    for (int v = 0; v < size.height; ++v) {
+    for (int v = box.y; v < box.y + box.height; ++v) {
       const uint8_t* ok = maps->valid.ptr<uint8_t>(v);
-      for (int u = 0; u < size.width; ++u) {
+      for (int u = box.x; u < box.x + box.width; ++u) {
         if (!ok[u]) continue;
         const double gu = g.zu.at<float>(v, u), gv = g.zv.at<float>(v, u);
         maps->k_max_direction.at<float>(v, u) =

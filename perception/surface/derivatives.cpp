@@ -92,55 +92,39 @@ void ToMetricDerivatives(const PixelDerivatives& d, const cv::Mat& valid, const 
       camera.height != size.height)
     throw Error("ToMetricDerivatives: derivative maps, valid map and camera sizes differ");
   maps->valid = valid.clone();
-  maps->height = cv::Mat::zeros(size, CV_32F);
-  maps->fx = cv::Mat::zeros(size, CV_32F);
-  maps->fy = cv::Mat::zeros(size, CV_32F);
-  maps->fxx = cv::Mat::zeros(size, CV_32F);
-  maps->fyy = cv::Mat::zeros(size, CV_32F);
-  maps->fxy = cv::Mat::zeros(size, CV_32F);
-  maps->jacobian = cv::Mat::zeros(size, CV_32FC4);
+  maps->height = internal::Zeros(size, CV_32F);
+  maps->fx = internal::Zeros(size, CV_32F);
+  maps->fy = internal::Zeros(size, CV_32F);
+  maps->fxx = internal::Zeros(size, CV_32F);
+  maps->fyy = internal::Zeros(size, CV_32F);
+  maps->fxy = internal::Zeros(size, CV_32F);
+  maps->jacobian = internal::Zeros(size, CV_32FC4);
   const double ifx = 1.0 / camera.fx, ify = 1.0 / camera.fy;
-  for (int v = 0; v < size.height; ++v) {
+  const cv::Rect box = internal::ValidBox(valid);
+  for (int v = box.y; v < box.y + box.height; ++v) {
     const float *pz = d.z.ptr<float>(v), *pu = d.zu.ptr<float>(v), *pv = d.zv.ptr<float>(v);
     const float *puu = d.zuu.ptr<float>(v), *pvv = d.zvv.ptr<float>(v), *puv = d.zuv.ptr<float>(v);
     uint8_t* ok = maps->valid.ptr<uint8_t>(v);
+    float *h = maps->height.ptr<float>(v), *hx = maps->fx.ptr<float>(v), *hy = maps->fy.ptr<float>(v);
+    float *hxx = maps->fxx.ptr<float>(v), *hyy = maps->fyy.ptr<float>(v), *hxy = maps->fxy.ptr<float>(v);
+    cv::Vec4f* jac = maps->jacobian.ptr<cv::Vec4f>(v);
     const double b = (v - camera.cy) * ify;
-    for (int u = 0; u < size.width; ++u) {
+    for (int u = box.x; u < box.x + box.width; ++u) {
       if (!ok[u]) continue;
-      const double z = pz[u], zu = pu[u], zv = pv[u], zuu = puu[u], zvv = pvv[u], zuv = puv[u];
-      const double a = (u - camera.cx) * ifx;
-      // x = a(u) Z, y = b(v) Z: first and second derivatives w.r.t. the pixel grid.
-      const double xu = z * ifx + a * zu, xv = a * zv, yu = b * zu, yv = z * ify + b * zv;
-      const double xuu = 2 * zu * ifx + a * zuu, xuv = zv * ifx + a * zuv, xvv = a * zvv;
-      const double yuu = b * zuu, yuv = zu * ify + b * zuv, yvv = 2 * zv * ify + b * zvv;
-      const double det = xu * yv - xv * yu;
-      // A surface seen edge-on (|slope| > ~1000) has no usable height-field derivatives.
-      if (!(z > 0) || !(det > 1e-6 * z * z * ifx * ify)) {
+      const internal::MetricPoint m =
+          internal::ToMetric(pz[u], pu[u], pv[u], puu[u], pvv[u], puv[u], (u - camera.cx) * ifx, b, ifx, ify);
+      if (!m.ok) {
         ok[u] = 0;
         continue;
       }
-      // h = -Z: [h_u h_v] = [h_x h_y] J  ->  [h_x h_y] = [h_u h_v] J^-1.
-      const double hu = -zu, hv = -zv;
-      const double i11 = yv / det, i12 = -xv / det, i21 = -yu / det, i22 = xu / det;  // J^-1
-      const double hx = hu * i11 + hv * i21, hy = hu * i12 + hv * i22;
-      // Second order: M = J^T H J with M_ab = h_ab - h_x x_ab - h_y y_ab, so H = J^-T M J^-1.
-      const double m11 = -zuu - hx * xuu - hy * yuu;
-      const double m12 = -zuv - hx * xuv - hy * yuv;
-      const double m22 = -zvv - hx * xvv - hy * yvv;
-      // T = M J^-1, H = J^-T T.
-      const double t11 = m11 * i11 + m12 * i21, t12 = m11 * i12 + m12 * i22;
-      const double t21 = m12 * i11 + m22 * i21, t22 = m12 * i12 + m22 * i22;
-      const double hxx = i11 * t11 + i21 * t21;
-      const double hxy = i11 * t12 + i21 * t22;
-      const double hyy = i12 * t12 + i22 * t22;
-      maps->height.at<float>(v, u) = static_cast<float>(-z);
-      maps->fx.at<float>(v, u) = static_cast<float>(hx);
-      maps->fy.at<float>(v, u) = static_cast<float>(hy);
-      maps->fxx.at<float>(v, u) = static_cast<float>(hxx);
-      maps->fyy.at<float>(v, u) = static_cast<float>(hyy);
-      maps->fxy.at<float>(v, u) = static_cast<float>(hxy);
-      maps->jacobian.at<cv::Vec4f>(v, u) = cv::Vec4f(static_cast<float>(xu), static_cast<float>(xv),
-                                                    static_cast<float>(yu), static_cast<float>(yv));
+      h[u] = -pz[u];
+      hx[u] = static_cast<float>(m.hx);
+      hy[u] = static_cast<float>(m.hy);
+      hxx[u] = static_cast<float>(m.hxx);
+      hyy[u] = static_cast<float>(m.hyy);
+      hxy[u] = static_cast<float>(m.hxy);
+      jac[u] = cv::Vec4f(static_cast<float>(m.xu), static_cast<float>(m.xv), static_cast<float>(m.yu),
+                         static_cast<float>(m.yv));
     }
   }
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cell/error.h"
+#include "perception/surface/internal.h"
 #include "perception/surface/surface.h"
 
 namespace cb::perception {
@@ -17,7 +18,7 @@ cv::Mat PushPullFill(const cv::Mat& depth, const cv::Mat& source) {
   std::vector<cv::Mat> sum, weight;
   cv::Mat w;
   source.convertTo(w, CV_32F, 1.0 / 255.0);
-  cv::Mat d = cv::Mat::zeros(depth.size(), CV_32F);
+  cv::Mat d = internal::Zeros(depth.size(), CV_32F);
   depth.copyTo(d, source);
   sum.push_back(d);
   weight.push_back(w);
@@ -81,8 +82,8 @@ PreprocessedDepth Preprocess(const Frame& frame, const PreprocessOptions& option
   const int rows = frame.depth.rows, cols = frame.depth.cols;
   PreprocessedDepth out;
   out.camera = frame.camera;
-  out.depth = cv::Mat::zeros(rows, cols, CV_32F);
-  out.valid = cv::Mat::zeros(rows, cols, CV_8U);
+  out.depth = internal::Zeros({cols, rows}, CV_32F);
+  out.valid = internal::Zeros({cols, rows}, CV_8U);
 
   // Usable depth: finite and within the plausible range; cloth: the mask (or every pixel).
   cv::Mat data(rows, cols, CV_8U), cloth(rows, cols, CV_8U);

@@ -35,13 +35,13 @@ void DetectRidges(const RidgeOptions& options, const CameraModel& camera, Surfac
   const cv::Size size = maps->valid.size();
   if (maps->k_max.size() != size || maps->depth.size() != size)
     throw Error("DetectRidges: run ComputeCurvatures first (k_max or depth missing)");
-  maps->ridges = cv::Mat::zeros(size, CV_8U);
+  maps->ridges = internal::Zeros(size, CV_8U);
   if (cv::countNonZero(maps->valid) == 0) return;
 
   // Pixels near the outside of `valid` see filled-in depth in their neighbourhood.
   cv::Mat core = maps->valid.clone();
   if (options.border > 0) {
-    cv::Mat frame_border = cv::Mat::zeros(size, CV_8U);
+    cv::Mat frame_border = internal::Zeros(size, CV_8U);
     frame_border.setTo(255);
     cv::rectangle(frame_border, {0, 0}, {size.width - 1, size.height - 1}, 0, 1);
     cv::erode(core & frame_border, core,
@@ -61,10 +61,24 @@ void DetectRidges(const RidgeOptions& options, const CameraModel& camera, Surfac
                      cv::BORDER_REPLICATE);
     cv::resize(blurred, down, {next.width, next.height}, 0, 0, cv::INTER_LINEAR);
     cv::resize(level_valid, down_valid, {next.width, next.height}, 0, 0, cv::INTER_NEAREST);
-    SurfaceMaps m;
-    ToMetricDerivatives(GaussianDerivatives(down, options.level_derivatives), down_valid, next, &m);
-    ComputeCurvatures(CurvatureOptions{}, next, &m);
-    cv::Mat hit = (m.k_max > options.thresholds[l]) & m.valid, up;
+    // k_max of the level (stage 3 and Eq. 3.2-3.4 per pixel, without the maps).
+    const PixelDerivatives g = GaussianDerivatives(down, options.level_derivatives);
+    cv::Mat hit = internal::Zeros(down.size(), CV_8U), up;
+    const double ifx = 1.0 / next.fx, ify = 1.0 / next.fy;
+    const cv::Rect box = internal::ValidBox(down_valid);
+    for (int v = box.y; v < box.y + box.height; ++v) {
+      const uint8_t* ok = down_valid.ptr<uint8_t>(v);
+      uint8_t* out = hit.ptr<uint8_t>(v);
+      const double b = (v - next.cy) * ify;
+      for (int u = box.x; u < box.x + box.width; ++u) {
+        if (!ok[u]) continue;
+        const internal::MetricPoint m = internal::ToMetric(
+            g.z.at<float>(v, u), g.zu.at<float>(v, u), g.zv.at<float>(v, u), g.zuu.at<float>(v, u),
+            g.zvv.at<float>(v, u), g.zuv.at<float>(v, u), (u - next.cx) * ifx, b, ifx, ify);
+        if (m.ok && internal::CurvaturesOf(m.hx, m.hy, m.hxx, m.hxy, m.hyy).kmax > options.thresholds[l])
+          out[u] = 255;
+      }
+    }
     cv::resize(hit, up, size, 0, 0, cv::INTER_NEAREST);
     raw |= up & core;
     level = down;
@@ -77,7 +91,7 @@ void DetectRidges(const RidgeOptions& options, const CameraModel& camera, Surfac
   // 8 directions. Ties are broken to one side (strict on one neighbour) so that a crest lying
   // exactly between two pixels keeps one of them.
   const cv::Mat& mag = options.magnitude == RidgeMagnitude::kHeight ? maps->height : maps->k_max;
-  cv::Mat nms = cv::Mat::zeros(size, CV_8U);
+  cv::Mat nms = internal::Zeros(size, CV_8U);
   for (int v = 0; v < size.height; ++v) {
     const uint8_t* r = raw.ptr<uint8_t>(v);
     for (int u = 0; u < size.width; ++u) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cell/error.h"
+#include "perception/surface/internal.h"
 #include "perception/surface/surface.h"
 
 namespace cb::perception {
@@ -73,18 +74,20 @@ cv::Mat MajorityFilter(const cv::Mat& labels, const cv::Mat& valid, int radius, 
   int* h = hist.data() + 1;      // h[-1] is the invalid slot
   std::vector<const int16_t*> row_ptr(2 * radius + 1);
   // Sliding histogram along each row: move the disk one pixel right by removing its left edge
-  // and adding its new right edge.
-  for (int y = 0; y < rows; ++y) {
+  // and adding its new right edge. Only the valid pixels' bounding box needs outputs.
+  const cv::Rect box = internal::ValidBox(valid);
+  for (int y = box.y; y < box.y + box.height; ++y) {
     std::fill(hist.begin(), hist.end(), 0);
     for (int dy = -radius; dy <= radius; ++dy) {
       row_ptr[dy + radius] = idx.ptr<int16_t>(y + radius + dy) + radius;
-      for (int dx = -half[dy + radius]; dx <= half[dy + radius]; ++dx) ++h[row_ptr[dy + radius][dx]];
+      for (int dx = -half[dy + radius]; dx <= half[dy + radius]; ++dx)
+        ++h[row_ptr[dy + radius][box.x + dx]];
     }
     const uint8_t* m = valid.ptr<uint8_t>(y);
     const uint8_t* l = labels.ptr<uint8_t>(y);
     uint8_t* o = out.ptr<uint8_t>(y);
-    for (int x = 0; x < cols; ++x) {
-      if (x > 0) {
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (x > box.x) {
         for (int k = 0; k <= 2 * radius; ++k) {
           const int w = half[k];
           --h[row_ptr[k][x - 1 - w]];
@@ -108,16 +111,17 @@ void ComputeShapeIndex(const ShapeIndexOptions& options, SurfaceMaps* maps) {
   if (!options.IsValid(&why)) throw Error("ComputeShapeIndex: " + why);
   const cv::Size size = maps->valid.size();
   if (maps->k_max.size() != size) throw Error("ComputeShapeIndex: run ComputeCurvatures first");
-  maps->shape_index = cv::Mat::zeros(size, CV_32F);
+  maps->shape_index = internal::Zeros(size, CV_32F);
   cv::Mat raw(size, CV_8U, cv::Scalar(static_cast<uint8_t>(ShapeType::kNone)));
   const double planar2 = options.planar_curvedness * options.planar_curvedness;
-  for (int v = 0; v < size.height; ++v) {
+  const cv::Rect box = internal::ValidBox(maps->valid);
+  for (int v = box.y; v < box.y + box.height; ++v) {
     const uint8_t* ok = maps->valid.ptr<uint8_t>(v);
     const float* kx = maps->k_max.ptr<float>(v);
     const float* kn = maps->k_min.ptr<float>(v);
     float* si = maps->shape_index.ptr<float>(v);
     uint8_t* t = raw.ptr<uint8_t>(v);
-    for (int u = 0; u < size.width; ++u) {
+    for (int u = box.x; u < box.x + box.width; ++u) {
       if (!ok[u]) continue;
       const double a = kx[u], b = kn[u];
       if (0.5 * (a * a + b * b) < planar2) continue;  // planar: no type, index 0

@@ -1,5 +1,7 @@
 // One-pixel-wide lines from binary maps (used by the ridge and contour stages).
 #include <array>
+#include <cstdlib>
+#include <vector>
 
 #include "perception/surface/internal.h"
 
@@ -41,7 +43,7 @@ int RingComponents(const std::array<bool, 8>& p) {
 
 cv::Mat ThinLines(const cv::Mat& binary) {
   // Work on a copy with a one-pixel empty frame: neighbours always exist.
-  cv::Mat img = cv::Mat::zeros(binary.rows + 2, binary.cols + 2, CV_8U);
+  cv::Mat img = Zeros({binary.cols + 2, binary.rows + 2}, CV_8U);
   for (int y = 0; y < binary.rows; ++y) {
     const uint8_t* b = binary.ptr<uint8_t>(y);
     uint8_t* d = img.ptr<uint8_t>(y + 1) + 1;
@@ -52,6 +54,13 @@ cv::Mat ThinLines(const cv::Mat& binary) {
     for (int i = 0; i < 8; ++i) p[i] = img.at<uint8_t>(y + kDy[i], x + kDx[i]) != 0;
     return p;
   };
+  // The set pixels, in raster order; only they are ever visited (lines are sparse).
+  std::vector<cv::Point> live;
+  for (int y = 1; y < img.rows - 1; ++y) {
+    const uint8_t* r = img.ptr<uint8_t>(y);
+    for (int x = 1; x < img.cols - 1; ++x)
+      if (r[x]) live.emplace_back(x, y);
+  }
   // Zhang-Suen: two sub-iterations until nothing changes. Candidates are collected first and
   // deleted together (parallel semantics of the original algorithm).
   std::vector<cv::Point> del;
@@ -60,37 +69,35 @@ cv::Mat ThinLines(const cv::Mat& binary) {
     changed = false;
     for (int pass = 0; pass < 2; ++pass) {
       del.clear();
-      for (int y = 1; y < img.rows - 1; ++y) {
-        for (int x = 1; x < img.cols - 1; ++x) {
-          if (!img.at<uint8_t>(y, x)) continue;
-          const auto p = ring(y, x);
-          int b = 0, a = 0;
-          for (int i = 0; i < 8; ++i) {
-            b += p[i];
-            a += (!p[i] && p[(i + 1) % 8]);
-          }
-          if (b < 2 || b > 6 || a != 1) continue;
-          // p[0] = N (P2), p[2] = E (P4), p[4] = S (P6), p[6] = W (P8).
-          const bool c1 = pass == 0 ? !(p[0] && p[2] && p[4]) : !(p[0] && p[2] && p[6]);
-          const bool c2 = pass == 0 ? !(p[2] && p[4] && p[6]) : !(p[0] && p[4] && p[6]);
-          if (c1 && c2) del.emplace_back(x, y);
+      for (const cv::Point& q : live) {
+        const auto p = ring(q.y, q.x);
+        int b = 0, a = 0;
+        for (int i = 0; i < 8; ++i) {
+          b += p[i];
+          a += (!p[i] && p[(i + 1) % 8]);
         }
+        if (b < 2 || b > 6 || a != 1) continue;
+        // p[0] = N (P2), p[2] = E (P4), p[4] = S (P6), p[6] = W (P8).
+        const bool c1 = pass == 0 ? !(p[0] && p[2] && p[4]) : !(p[0] && p[2] && p[6]);
+        const bool c2 = pass == 0 ? !(p[2] && p[4] && p[6]) : !(p[0] && p[4] && p[6]);
+        if (c1 && c2) del.push_back(q);
       }
       for (const auto& q : del) img.at<uint8_t>(q.y, q.x) = 0;
-      changed = changed || !del.empty();
+      if (!del.empty()) {
+        changed = true;
+        std::erase_if(live, [&](const cv::Point& q) { return img.at<uint8_t>(q.y, q.x) == 0; });
+      }
     }
   }
   // Staircase elbows: two set 4-neighbours in adjacent directions (they touch diagonally), the
-  // ring stays one 8-connected piece without this pixel, and it is not an end point.
-  for (int y = 1; y < img.rows - 1; ++y) {
-    for (int x = 1; x < img.cols - 1; ++x) {
-      if (!img.at<uint8_t>(y, x)) continue;
-      const auto p = ring(y, x);
-      int b = 0;
-      for (bool s : p) b += s;
-      const bool elbow = (p[0] && p[2]) || (p[2] && p[4]) || (p[4] && p[6]) || (p[6] && p[0]);
-      if (b >= 2 && elbow && RingComponents(p) == 1) img.at<uint8_t>(y, x) = 0;
-    }
+  // ring stays one 8-connected piece without this pixel, and it is not an end point. Sequential
+  // in raster order (each removal is seen by the next test).
+  for (const cv::Point& q : live) {
+    const auto p = ring(q.y, q.x);
+    int b = 0;
+    for (bool s : p) b += s;
+    const bool elbow = (p[0] && p[2]) || (p[2] && p[4]) || (p[4] && p[6]) || (p[6] && p[0]);
+    if (b >= 2 && elbow && RingComponents(p) == 1) img.at<uint8_t>(q.y, q.x) = 0;
   }
   cv::Mat out(binary.size(), CV_8U);
   for (int y = 0; y < binary.rows; ++y) {
