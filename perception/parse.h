@@ -1,0 +1,91 @@
+#pragma once
+// The composed parse of one frame (DESIGN.md 2; thesis Fig. 3.2, 4.3): either method, then
+// flatness, with per-stage timings and the intermediate maps kept for pictures.
+//
+//   geometry:   ComputeSurfaceMaps -> ExtractWrinkles -> ComputeGraspCandidates -> flatness
+//   clustering: DetectWrinklesClustering (thesis 3.4; no triplets, so no grasp candidates)
+//               -> flatness
+//
+// Both methods return the same Wrinkle type with the same metric score (ln(length_mm x
+// height_mm)), so local flatness and every policy work with either.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cell/frame.h"
+#include "perception/baseline/clustering.h"
+#include "perception/flatness/flatness.h"
+#include "perception/surface/surface.h"
+#include "perception/types.h"
+#include "perception/wrinkles/grasp.h"
+#include "perception/wrinkles/wrinkles.h"
+
+namespace cb::perception {
+
+/// Which wrinkle detector runs.
+enum class ParseMethod {
+  kGeometry,    ///< thesis 3.5 / 4.4 (shape index, ridges, triplets)
+  kClustering,  ///< thesis 3.4 baseline (absolute mean deviation + k-means)
+};
+
+/// "geometry" or "clustering".
+const char* ParseMethodName(ParseMethod method);
+/// Parses "geometry" / "clustering"; throws cb::Error naming the accepted names otherwise.
+ParseMethod ParseMethodFromName(std::string_view name);
+
+/// Options of the whole parse: the method and every stage's options (thesis defaults inside).
+struct ParseOptions {
+  ParseMethod method = ParseMethod::kGeometry;
+  SurfaceOptions surface;        ///< geometry: surface stages
+  WrinkleOptions wrinkles;       ///< geometry: wrinkle stages
+  GraspOptions grasps;           ///< geometry: grasp candidates
+  ClusteringOptions clustering;  ///< clustering baseline
+  FlatnessOptions flatness;
+  FlatnessCalibration calibration = DefaultFlatnessCalibration();
+  bool compute_grasps = true;    ///< geometry only
+  bool compute_flatness = true;
+  /// Keep the intermediate maps (SurfaceMaps / ClusteringDebug) in the result for pictures.
+  bool keep_maps = true;
+
+  /// True when every part is valid (why names the first bad field).
+  bool IsValid(std::string* why) const;
+};
+
+/// Wall-clock time of each stage of the parse [ms]; reported, never used in a decision.
+struct ParseTimings {
+  double surface_ms = 0;     ///< ComputeSurfaceMaps (geometry)
+  double wrinkles_ms = 0;    ///< ExtractWrinkles (geometry) or the clustering baseline
+  double grasps_ms = 0;      ///< ComputeGraspCandidates (geometry)
+  double flatness_ms = 0;    ///< global / local flatness, coverage
+  double total_ms = 0;       ///< the whole ParseFrame call
+  /// One line, e.g. "surface 12.1 wrinkles 2.0 grasps 0.4 flatness 3.2 total 17.9 ms".
+  std::string Summary() const;
+};
+
+/// Everything one parse produced.
+struct Parse {
+  ParseMethod method = ParseMethod::kGeometry;
+  std::vector<Wrinkle> wrinkles;       ///< largest first (volume for geometry, pixels for
+                                       ///< clustering: each method's own ranking)
+  std::vector<GraspCandidate> grasps;  ///< geometry only
+  Flatness flatness;                   ///< NaN fields when undefined (no cloth)
+  ParseTimings timings;
+  SurfaceMaps surface;                 ///< geometry (when keep_maps): maps for pictures
+  WrinkleTimings wrinkle_timings;      ///< geometry
+  ClusteringDebug clustering;          ///< clustering (when keep_maps): maps for pictures
+  /// A few lines: method, wrinkle count and the largest one, grasps, flatness, timings.
+  std::string Summary() const;
+};
+
+/// Parses one frame. Throws cb::Error for a malformed frame (types, sizes disagreeing with the
+/// camera) or invalid options; a frame without usable cloth (empty mask, all-NaN depth, 1 x 1)
+/// gives an empty parse (no wrinkles, no grasps, undefined flatness).
+Parse ParseFrame(const Frame& frame, const ParseOptions& options = {});
+
+/// The parse as JSON (docs/formats.md, "Parse JSON"): method, every wrinkle (polyline, end
+/// points, centre, direction, length, width, height, volume, score, flattening distance,
+/// triplet count), grasp candidates, flatness (NaN as null) and timings.
+std::string ParseToJson(const Parse& parse, int indent = 2);
+
+}  // namespace cb::perception
