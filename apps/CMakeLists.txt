@@ -1,8 +1,10 @@
 # The clothbench command line: one file per command group, each registering its sub-commands.
 add_executable(clothbench
   clothbench/main.cpp
+  clothbench/perception_commands.cpp
   clothbench/report_commands.cpp
 )
 target_link_libraries(clothbench PRIVATE cb_cell CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(clothbench PRIVATE cb_perception)
 target_link_libraries(clothbench PRIVATE cb_report)
 cb_warnings(clothbench)

@@ -8,6 +8,8 @@ namespace cb::app {
 
 // Add one line per command group here and in main.cpp.
 // void RegisterSimCommands(CLI::App& app);
+/// clothbench parse (perception_commands.cpp).
+void RegisterPerceptionCommands(CLI::App& app);
 
 /// clothbench report (report_commands.cpp).
 void RegisterReportCommands(CLI::App& app);
