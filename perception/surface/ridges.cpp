@@ -49,10 +49,26 @@ void DetectRidges(const RidgeOptions& options, const CameraModel& camera, Surfac
   }
   // Level 1: the full-resolution k_max.
   cv::Mat raw = (maps->k_max > options.thresholds[0]) & core;
-  // Levels 2..n: Gaussian pyramid (blur sigma sqrt 2, sub-sampling by sqrt 2; thesis 3.5).
-  cv::Mat level = maps->depth;
-  cv::Mat level_valid = core;
+  // Levels 2..n: Gaussian pyramid (blur sigma sqrt 2, sub-sampling by sqrt 2; thesis 3.5),
+  // built over the valid region's bounding box plus a margin (the cloth is usually a fraction of
+  // the image); the camera's principal point moves with the crop.
+  constexpr int kMargin = 16;  // [px] > the blur and derivative kernels' radii at every level
+  const cv::Rect box = internal::ValidBox(core);
+  if (box.area() == 0) {
+    maps->ridges = internal::Zeros(size, CV_8U);
+    return;
+  }
+  const cv::Rect roi = (box + cv::Size(2 * kMargin, 2 * kMargin) - cv::Point(kMargin, kMargin)) &
+                       cv::Rect(0, 0, size.width, size.height);
+  cv::Mat level = maps->depth(roi);
+  cv::Mat level_valid = core(roi);
   CameraModel cam = camera;
+  cam.width = roi.width;
+  cam.height = roi.height;
+  cam.cx -= roi.x;
+  cam.cy -= roi.y;
+  cv::Mat raw_roi = raw(roi);
+  const cv::Mat& level_valid_full = core;
   for (int l = 1; l < options.levels; ++l) {
     const CameraModel next = cam.Scaled(1.0 / options.level_factor);
     if (next.width < 3 || next.height < 3) break;
@@ -79,8 +95,8 @@ void DetectRidges(const RidgeOptions& options, const CameraModel& camera, Surfac
           out[u] = 255;
       }
     }
-    cv::resize(hit, up, size, 0, 0, cv::INTER_NEAREST);
-    raw |= up & core;
+    cv::resize(hit, up, roi.size(), 0, 0, cv::INTER_NEAREST);
+    raw_roi |= up & level_valid_full(roi);
     level = down;
     level_valid = down_valid;
     cam = next;
