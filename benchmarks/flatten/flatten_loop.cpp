@@ -153,14 +153,18 @@ cv::Mat DepthPicture(const Frame& frame, const policies::SingleArmDecision* deci
     // length over the pixel pitch at the table (approximate, for the picture only).
     const double pitch = frame.camera.world_T_camera.translation().z() / frame.camera.fx;
     const double len_px = decision->pull->displacement.norm() / pitch;
-    const cv::Point a(static_cast<int>(decision->border_px.x()),
-                      static_cast<int>(decision->border_px.y()));
+    const cv::Point a(static_cast<int>(std::lround(decision->border_px.x())),
+                      static_cast<int>(std::lround(decision->border_px.y())));
     const Eigen::Vector2d e = decision->border_px + len_px * decision->pull_dir_px;
-    cv::line(colour, {static_cast<int>(decision->end_a_px.x()), static_cast<int>(decision->end_a_px.y())},
-             {static_cast<int>(decision->end_b_px.x()), static_cast<int>(decision->end_b_px.y())},
-             cv::Scalar(255, 255, 255), 2);
-    cv::arrowedLine(colour, a, {static_cast<int>(e.x()), static_cast<int>(e.y())},
-                    cv::Scalar(255, 255, 255), 2, cv::LINE_AA, 0, 0.2);
+    auto pt = [](const Eigen::Vector2d& q) {
+      return cv::Point(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
+    };
+    // The chosen wrinkle (magenta), its centre, the grasp point (white ring) and the pull.
+    cv::line(colour, pt(decision->end_a_px), pt(decision->end_b_px), cv::Scalar(255, 0, 255), 3,
+             cv::LINE_AA);
+    cv::circle(colour, pt(decision->centre_px), 4, cv::Scalar(255, 0, 255), cv::FILLED);
+    cv::circle(colour, a, 6, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+    cv::arrowedLine(colour, a, pt(e), cv::Scalar(255, 255, 255), 2, cv::LINE_AA, 0, 0.2);
   }
   cv::Mat small;
   cv::resize(colour, small, cv::Size(320, 320 * colour.rows / std::max(1, colour.cols)), 0, 0,

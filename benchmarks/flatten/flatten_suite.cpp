@@ -245,7 +245,9 @@ RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::str
                             {"method", mname},         {"max_iterations", options.loop.max_iterations}};
       job.run = [&, c, method, mname, suite]() {
         if (options.configs != "flatten8") maker.Ensure(c, options.cell.world);
-        sim::SimCell cell(sim::LoadSnapshot(c.snapshot), options.cell);
+        sim::SimCellOptions copt = options.cell;
+        copt.render.render_rgb = false;  // perception reads depth and mask only: half the cost
+        sim::SimCell cell(sim::LoadSnapshot(c.snapshot), copt);
         perception::ParseOptions popt = options.parse;
         popt.method = method;
         FlattenLoopOptions lopt = options.loop;

@@ -66,8 +66,8 @@ TEST_F(RegressionTest, SameRunPassesAWorseOneFailsAndNamesTheState) {
   EXPECT_FALSE(checks[1].regressed);
 
   // exp5 now ends 6 points lower (beyond the 5-point tolerance); exp1 needs 2 more iterations
-  // (within the tolerance of 2).
-  WriteRun({Trial("exp1", {20, 30, 45, 48, 49, 55}), Trial("exp5", {30, 40, 60, 74})});
+  // (within the tolerance of 2) and ends 2 points lower (within 5).
+  WriteRun({Trial("exp1", {20, 30, 45, 48, 49, 68}), Trial("exp5", {30, 40, 60, 74})});
   checks = CompareWithBaseline(dir_.string(), base_path);
   EXPECT_FALSE(checks[0].regressed) << checks[0].message;
   EXPECT_TRUE(checks[1].regressed);
