@@ -268,8 +268,10 @@ FlattenReport BuildFlattenReport(TrialsFile data, json run, const FlattenReportO
       if (t.method != m) continue;
       for (const IterationRecord& it : t.iterations) {
         for (const auto& [name, ms] : it.timings_ms) {
-          // the runner writes act = 0 where no action was taken: not a measurement
+          // the runner writes act = 0 (and decide = 0 when it halted before deciding) where
+          // no action was taken: placeholders, not measurements
           if (name == "act" && !it.has_action) continue;
+          if (name == "decide" && !it.has_action && ms == 0.0) continue;
           timings[name].push_back(ms);
         }
         for (const auto& [name, ms] : it.stage_timings_ms) timings["stage:" + name].push_back(ms);

@@ -33,7 +33,7 @@ std::string TrialLine(const std::string& config, int index, const std::string& m
     json timings = {{"capture", 4.0 + i},
                     {"parse", 20.0},
                     {"flatness", 2.0},
-                    {"decide", 0.5},
+                    {"decide", last ? 0.0 : 0.5 + 0.1 * i},
                     {"stages", {{"fit", 8.0}, {"ridges", 5.0}}}};
     // as the runner: act = 0 where the loop halted without acting
     timings["act"] = last ? 0.0 : 3000.0 + 100.0 * i;
@@ -331,6 +331,8 @@ TEST(FlattenReportTest, WritesEveryFileWithTheExpectedNumbers) {
   // of the halting iterations would make it 3000); clustering 3000..3400 | 3000 -> 3150
   EXPECT_THAT(md, HasSubstr("| capture | 5.00 |"));
   EXPECT_THAT(md, HasSubstr("| act | 3050.00 | 3150.00 |"));
+  // decide likewise: geometry 0.5 0.6 0.7 | 0.5 -> 0.55 (with the zeros it would be 0.5)
+  EXPECT_THAT(md, HasSubstr("| decide | 0.55 |"));
   EXPECT_THAT(md, HasSubstr("| stage:fit | 8.00 | 8.00 |"));
   EXPECT_THAT(md, HasSubstr("PNG copies of the plots: not requested."));
 
@@ -355,7 +357,7 @@ TEST(FlattenReportTest, WritesEveryFileWithTheExpectedNumbers) {
   EXPECT_THAT(its, HasSubstr(",capture_ms,parse_ms,flatness_ms,decide_ms,act_ms,stage_fit_ms,"
                              "stage_ridges_ms\n"));
   // exp1/geometry iter 2: raw 3 - 0.02 * 55 = 1.9, local raw 10 - 0.05 * 60 = 7, coverage 0.72
-  EXPECT_THAT(its, HasSubstr("exp1/geometry,exp1,1,geometry,ok,2,1.9,55,7,60,0.72,3,6,20,2,0.5,"
+  EXPECT_THAT(its, HasSubstr("exp1/geometry,exp1,1,geometry,ok,2,1.9,55,7,60,0.72,3,6,20,2,0.7,"
                              "3200,8,5\n"));
 
   // plots: one panel per state, 4 curves per state (the failed trial's partial curves too),
