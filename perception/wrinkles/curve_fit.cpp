@@ -87,6 +87,9 @@ bool CurveOptions::IsValid(std::string* why) const {
     return SetWhy(why, "curve.min_length must be finite and >= 0");
   if (!(sample_step_px > 0 && sample_step_px <= 10))
     return SetWhy(why, "curve.sample_step_px must be in (0, 10]");
+  if (!(max_bridge_px >= 0 && std::isfinite(max_bridge_px)))
+    return SetWhy(why, "curve.max_bridge_px must be finite and >= 0");
+  if (!(max_step_ratio > 0)) return SetWhy(why, "curve.max_step_ratio must be > 0");
   return true;
 }
 

@@ -52,6 +52,15 @@ struct CurveOptions {
   /// round up to 2 cm so that noise fragments on a flat cloth are not wrinkles.
   double min_length = 0.02;
   double sample_step_px = 1.0;  ///< [px] spacing of the sampled polyline along e1
+  /// [px] the length counts the curve where one of the wrinkle's ridge pixels lies within
+  /// TripletOptions::max_ridge_offset_px, and across unsupported gaps up to this long (a cut
+  /// junction blob is 3-7 px; a wider gap means the group joined separate ridges, whose
+  /// in-between the thesis's l_r, summed over nearest ridge points (Eq. 4.6), would not cross
+  /// either).
+  double max_bridge_px = 10.0;
+  /// A curve step whose depth change exceeds this multiple of its lateral extent is an occlusion
+  /// edge, not the wrinkle, and adds no length (3 = 72 degrees steep).
+  double max_step_ratio = 3.0;
 
   /// True when the values are usable; otherwise explains why in `why` (if not null).
   bool IsValid(std::string* why) const;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <tuple>
@@ -239,19 +240,22 @@ std::vector<std::vector<cv::Point>> GroupSegments(const std::vector<RidgeSegment
     if (p.x < 0 || p.y < 0 || p.x >= region.cols || p.y >= region.rows) return 0;
     return region.at<int>(p);
   };
-  for (int i = 0; i < n && can_merge; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      double best = -1;
-      for (const cv::Point& a : segments[i].ends) {
-        const int la = label_of(a);
-        if (la == 0) continue;
-        for (const cv::Point& b : segments[j].ends) {
-          if (label_of(b) != la) continue;
-          const double d = std::hypot(a.x - b.x, a.y - b.y);
-          if (best < 0 || d < best) best = d;
-        }
+  // Active points by region label (ordered map: deterministic), then pairs within a label.
+  std::map<int, std::vector<std::pair<int, cv::Point>>> by_region;  // label -> (segment, point)
+  for (int i = 0; i < n && can_merge; ++i)
+    for (const cv::Point& a : segments[i].ends)
+      if (const int l = label_of(a); l != 0) by_region[l].emplace_back(i, a);
+  for (const auto& [label, pts] : by_region) {
+    if (max_gap_px <= 0) {  // unbounded: everything in the region is at finite distance
+      for (size_t k = 1; k < pts.size(); ++k) uf.Unite(pts[0].first, pts[k].first);
+      continue;
+    }
+    for (size_t a = 0; a < pts.size(); ++a) {
+      for (size_t b = a + 1; b < pts.size(); ++b) {
+        if (pts[a].first == pts[b].first) continue;
+        const cv::Point d = pts[a].second - pts[b].second;
+        if (std::hypot(d.x, d.y) <= max_gap_px) uf.Unite(pts[a].first, pts[b].first);
       }
-      if (best >= 0 && (max_gap_px <= 0 || best <= max_gap_px)) uf.Unite(i, j);
     }
   }
   // Collect in order of each group's first segment.

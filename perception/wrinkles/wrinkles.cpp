@@ -32,6 +32,52 @@ void CheckSize(const cv::Mat& m, const cv::Size& size, const char* what) {
   }
 }
 
+// True when a pixel labelled `label` lies within `radius` px of `p`.
+bool HasOwnRidgePixel(const cv::Mat& labels, int label, const Eigen::Vector2d& p, double radius) {
+  const int r = static_cast<int>(std::ceil(radius));
+  const int pu = static_cast<int>(std::lround(p.x())), pv = static_cast<int>(std::lround(p.y()));
+  for (int v = std::max(0, pv - r); v <= std::min(labels.rows - 1, pv + r); ++v) {
+    const int* row = labels.ptr<int>(v);
+    for (int u = std::max(0, pu - r); u <= std::min(labels.cols - 1, pu + r); ++u) {
+      if (row[u] != label) continue;
+      const double dx = u - p.x(), dy = v - p.y();
+      if (dx * dx + dy * dy <= radius * radius) return true;
+    }
+  }
+  return false;
+}
+
+// Length [m] of the sampled curve in 3D: steps between samples with depth, over spans
+// supported by ridge pixels or gaps of at most max_bridge_px, and no steeper than
+// max_step_ratio (a depth jump is an occlusion edge, not the wrinkle).
+double CurveLength(const std::vector<Eigen::Vector3d>& p3, const std::vector<char>& has3,
+                   const std::vector<char>& supported, const CurveOptions& o) {
+  const int n = static_cast<int>(p3.size());
+  std::vector<char> use(supported.begin(), supported.end());
+  // Bridge short unsupported runs that lie between supported samples.
+  for (int i = 0; i < n;) {
+    if (use[i]) {
+      ++i;
+      continue;
+    }
+    int j = i;
+    while (j < n && !supported[j]) ++j;
+    const bool inner = i > 0 && j < n;
+    if (inner && (j - i + 1) * o.sample_step_px <= o.max_bridge_px)
+      for (int k = i; k < j; ++k) use[k] = 1;
+    i = j;
+  }
+  double length = 0;
+  for (int i = 1; i < n; ++i) {
+    if (!use[i - 1] || !use[i] || !has3[i - 1] || !has3[i]) continue;
+    const Eigen::Vector3d d = p3[i] - p3[i - 1];
+    const double lateral = d.head<2>().norm();  // camera x-y: across the line of sight
+    if (std::abs(d.z()) > o.max_step_ratio * std::max(lateral, 1e-9)) continue;
+    length += d.norm();
+  }
+  return length;
+}
+
 struct WalkResult {
   bool found = false;
   Eigen::Vector2d px = Eigen::Vector2d::Zero();
@@ -98,20 +144,19 @@ SurfaceSampler::SurfaceSampler(const Frame& frame, const SurfaceMaps& maps,
   } else {
     z_ = frame.depth;
   }
-}
-
-bool SurfaceSampler::Valid(int u, int v) const {
-  return !valid_.empty() && u >= 0 && v >= 0 && u < valid_.cols && v < valid_.rows &&
-         valid_.at<uint8_t>(v, u) != 0;
+  if (!valid_.empty() && !z_.empty() && z_.size() == valid_.size() && z_.type() == CV_32F) {
+    w_ = valid_.cols;
+    h_ = valid_.rows;
+  }
 }
 
 double SurfaceSampler::Depth(int u, int v) const {
-  if (!Valid(u, v) || z_.empty()) return std::numeric_limits<double>::quiet_NaN();
-  return z_.at<float>(v, u);
+  if (!Valid(u, v)) return std::numeric_limits<double>::quiet_NaN();
+  return z_.ptr<float>(v)[u];
 }
 
 bool SurfaceSampler::Point(double u, double v, Eigen::Vector3d* p) const {
-  if (z_.empty()) return false;
+  if (w_ == 0) return false;
   const int u0 = static_cast<int>(std::floor(u)), v0 = static_cast<int>(std::floor(v));
   const double fu = u - u0, fv = v - v0;
   double sw = 0, sz = 0;
@@ -145,8 +190,6 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
   const int w = maps.contours.cols, h = maps.contours.rows;
   const double max_px = options.max_search_distance / maps.pixel_pitch;
   const int n_steps = static_cast<int>(std::ceil(max_px / options.step_px));
-  const int off = static_cast<int>(std::ceil(options.max_ridge_offset_px));
-  const double off2 = options.max_ridge_offset_px * options.max_ridge_offset_px;
   const double excl2 = options.ridge_exclusion_px * options.ridge_exclusion_px;
   auto is_contour = [&](int u, int v) {
     return u >= 0 && v >= 0 && u < w && v < h && maps.contours.at<uint8_t>(v, u) != 0;
@@ -172,17 +215,39 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
     return true;
   };
   const int refine_steps = static_cast<int>(std::ceil(options.refine_window_px / options.step_px));
-  struct Step {
-    Eigen::Vector2d q;
-    double path = 0;
-    double d2 = 0;
-    bool has_d2 = false;
-    bool contour = false;
-  };
-  std::vector<Step> steps;
+  // Phase 1 walks on the pixel maps only (cheap); the geometry (second derivative, 3D path) is
+  // evaluated only around the event and only for walks that found one.
+  std::vector<uint8_t> contour_steps;
   auto walk = [&](const Eigen::Vector2d& start, const Eigen::Vector3d& start3,
                   const Eigen::Vector2d& dir) {
     WalkResult r;
+    auto at = [&](double k) -> Eigen::Vector2d { return start + (k * options.step_px) * dir; };
+    contour_steps.assign(1, 0);
+    int pu = static_cast<int>(std::lround(start.x())), pv = static_cast<int>(std::lround(start.y()));
+    int event = -1, last = 0;
+    for (int k = 1; k <= n_steps; ++k) {
+      const Eigen::Vector2d q = at(k);
+      const int u = static_cast<int>(std::lround(q.x())), v = static_cast<int>(std::lround(q.y()));
+      if (!sampler.Valid(u, v)) break;
+      last = k;
+      const bool on_contour = is_contour(u, v);
+      contour_steps.push_back(on_contour ? 1 : 0);
+      // A diagonal move between pixels could slip through an 8-connected contour line: test
+      // the two pixels beside the move too.
+      const bool hit = on_contour || (u != pu && v != pv && (is_contour(pu, v) || is_contour(u, pv)));
+      if (event < 0) {
+        if (hit || (!maps.shape_type.empty() && IsConcaveType(maps.shape_type.at<uint8_t>(v, u)))) {
+          event = k;
+        } else if (!maps.ridges.empty() && maps.ridges.at<uint8_t>(v, u) &&
+                   (q - start).squaredNorm() > excl2) {
+          break;  // crossed into a neighbouring wrinkle's crest
+        }
+      }
+      if (event >= 0 && k >= event + std::max(refine_steps, 1)) break;
+      pu = u;
+      pv = v;
+    }
+    if (event < 0) return r;
     // Second derivative of h along the (image = metric x-y) direction: h_nn = n^T H n.
     auto d2_at = [&](const Eigen::Vector2d& q, double* d2) {
       double xx, yy, xy;
@@ -192,76 +257,49 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
       *d2 = xx * dir.x() * dir.x() + 2 * xy * dir.x() * dir.y() + yy * dir.y() * dir.y();
       return true;
     };
-    steps.clear();
-    Step s0;
-    s0.q = start;
-    s0.has_d2 = d2_at(start, &s0.d2);
-    steps.push_back(s0);
-    Eigen::Vector3d prev3 = start3;
-    int pu = static_cast<int>(std::lround(start.x())), pv = static_cast<int>(std::lround(start.y()));
-    int event = -1;
-    for (int k = 1; k <= n_steps; ++k) {
-      Step st;
-      st.q = start + (k * options.step_px) * dir;
-      const int u = static_cast<int>(std::lround(st.q.x())), v = static_cast<int>(std::lround(st.q.y()));
-      if (!sampler.Valid(u, v)) break;
-      Eigen::Vector3d q3;
-      if (!sampler.Point(st.q.x(), st.q.y(), &q3)) break;
-      st.path = steps.back().path + (q3 - prev3).norm();
-      prev3 = q3;
-      st.has_d2 = d2_at(st.q, &st.d2);
-      st.contour = is_contour(u, v);
-      // A diagonal move between pixels could slip through an 8-connected contour line: test
-      // the two pixels beside the move too.
-      const bool hit = st.contour || (u != pu && v != pv && (is_contour(pu, v) || is_contour(u, pv)));
-      steps.push_back(st);
-      if (event < 0) {
-        if (hit || (!maps.shape_type.empty() && IsConcaveType(maps.shape_type.at<uint8_t>(v, u)))) {
-          event = k;
-        } else if (!maps.ridges.empty() && maps.ridges.at<uint8_t>(v, u) &&
-                   (st.q - start).squaredNorm() > excl2) {
-          break;  // crossed into a neighbouring wrinkle's crest
+    // The zero crossing (convex to concave) nearest to the map event, within the window.
+    double pos = -1, best_dist = 1e300;
+    if (refine_steps > 0 && have_d2) {
+      const int j_lo = std::max(0, event - refine_steps), j_hi = std::min(last, event + refine_steps);
+      double prev = 0;
+      bool prev_ok = d2_at(at(j_lo), &prev);
+      for (int j = j_lo + 1; j <= j_hi; ++j) {
+        double cur = 0;
+        const bool cur_ok = d2_at(at(j), &cur);
+        if (prev_ok && cur_ok && prev < 0 && cur >= 0) {
+          const double x = j - 1 + prev / (prev - cur);
+          if (std::abs(x - event) < best_dist) {
+            best_dist = std::abs(x - event);
+            pos = x;
+          }
         }
-      }
-      if (event >= 0 && k >= event + std::max(refine_steps, 1)) break;
-      pu = u;
-      pv = v;
-    }
-    if (event < 0) return r;
-    const int last = static_cast<int>(steps.size()) - 1;
-    // The zero crossing nearest to the map event, within the refinement window.
-    double best_pos = -1, best_dist = 1e300;
-    for (int j = std::max(1, event - refine_steps); j <= std::min(last, event + refine_steps) &&
-                                                    refine_steps > 0;
-         ++j) {
-      const Step& a = steps[j - 1];
-      const Step& b = steps[j];
-      if (!a.has_d2 || !b.has_d2 || !(a.d2 < 0 && b.d2 >= 0)) continue;
-      const double lambda = a.d2 / (a.d2 - b.d2);
-      const double pos = j - 1 + lambda;
-      if (std::abs(pos - event) < best_dist) {
-        best_dist = std::abs(pos - event);
-        best_pos = pos;
+        prev = cur;
+        prev_ok = cur_ok;
       }
     }
-    double pos;
-    if (best_pos >= 0) {
-      pos = best_pos;
-    } else if (steps[event].contour) {
-      // The middle of the run of steps inside the contour line, so that a one-pixel-wide line
-      // is not met half a pixel early on average.
-      int k_end = event;
-      while (k_end + 1 <= last && steps[k_end + 1].contour) ++k_end;
-      pos = 0.5 * (event + k_end);
-    } else {
-      pos = event;
+    if (pos < 0) {
+      if (contour_steps[event]) {
+        // The middle of the run of steps inside the contour line, so that a one-pixel-wide
+        // line is not met half a pixel early on average.
+        int k_end = event;
+        while (k_end + 1 <= last && contour_steps[k_end + 1]) ++k_end;
+        pos = 0.5 * (event + k_end);
+      } else {
+        pos = event;
+      }
     }
-    const int j0 = std::min(static_cast<int>(std::floor(pos)), last);
-    const int j1 = std::min(j0 + 1, last);
-    const double f = pos - j0;
-    r.px = start + (pos * options.step_px) * dir;
+    // The 3D path from the start to the contour point, sampled at the walk's steps.
+    Eigen::Vector3d prev3 = start3, q3;
+    const int k_full = static_cast<int>(std::floor(pos));
+    for (int k = 1; k <= k_full; ++k) {
+      const Eigen::Vector2d q = at(k);
+      if (!sampler.Point(q.x(), q.y(), &q3)) return r;
+      r.path += (q3 - prev3).norm();
+      prev3 = q3;
+    }
+    r.px = at(pos);
     if (!sampler.Point(r.px.x(), r.px.y(), &r.point)) return r;
-    r.path = (1 - f) * steps[j0].path + f * steps[j1].path;
+    r.path += (r.point - prev3).norm();
     r.found = true;
     return r;
   };
@@ -272,17 +310,7 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
     const int pu = static_cast<int>(std::lround(p.x())), pv = static_cast<int>(std::lround(p.y()));
     if (!sampler.Valid(pu, pv)) continue;
     // Only samples supported by the wrinkle's own ridge pixels.
-    bool supported = false;
-    for (int dv = -off; dv <= off && !supported; ++dv) {
-      for (int du = -off; du <= off && !supported; ++du) {
-        const int u = pu + du, v = pv + dv;
-        if (u < 0 || v < 0 || u >= w || v >= h) continue;
-        if (wrinkle_labels.at<int>(v, u) != own_label) continue;
-        const double dx = u - p.x(), dy = v - p.y();
-        supported = dx * dx + dy * dy <= off2;
-      }
-    }
-    if (!supported) continue;
+    if (!HasOwnRidgePixel(wrinkle_labels, own_label, p, options.max_ridge_offset_px)) continue;
     Eigen::Vector3d r3;
     if (!sampler.Point(p.x(), p.y(), &r3)) continue;
     const Eigen::Vector2d nrm = c.Normal(x);
@@ -315,8 +343,6 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
 }
 
 void MeasureWrinkle(const MeasureOptions& options, Wrinkle* w) {
-  w->length = 0;
-  for (size_t i = 1; i < w->polyline.size(); ++i) w->length += (w->polyline[i] - w->polyline[i - 1]).norm();
   w->mean_width = w->mean_height = w->volume = w->flattening_distance = w->score = 0;
   const size_t nt = w->triplets.size();
   if (nt == 0) return;
@@ -380,55 +406,57 @@ std::vector<Wrinkle> ExtractWrinkles(const Frame& frame, const SurfaceMaps& maps
   // Stage 3: curves (Eq. 4.1) with the Hough split (Alg. 6), sampled; minimum length.
   t0 = std::chrono::steady_clock::now();
   const SurfaceSampler sampler(frame, maps, options.triplets.use_smoothed_height);
-  struct Candidate {
-    CurvePiece piece;
-    Wrinkle w;
-  };
-  std::vector<Candidate> cands;
+  std::vector<CurvePiece> pieces;
   for (const auto& g : groups) {
     std::vector<Eigen::Vector2d> pts;
     pts.reserve(g.size());
     for (const cv::Point& p : g) pts.emplace_back(p.x, p.y);
-    for (CurvePiece& piece : FitAndSplit(pts, options.curve)) {
-      Candidate c;
-      const PolyCurve& pc = piece.curve;
-      const int n = std::max(
-          2, static_cast<int>(std::ceil((pc.x_max - pc.x_min) / options.curve.sample_step_px)) + 1);
-      for (int i = 0; i < n; ++i) {
-        const double x = pc.x_min + (pc.x_max - pc.x_min) * i / (n - 1);
-        const Eigen::Vector2d p = pc.Point(x);
-        c.w.polyline_px.push_back(p);
-        Eigen::Vector3d p3;
-        if (sampler.Point(p.x(), p.y(), &p3)) c.w.polyline.push_back(p3);
-      }
-      double length = 0;
-      for (size_t i = 1; i < c.w.polyline.size(); ++i)
-        length += (c.w.polyline[i] - c.w.polyline[i - 1]).norm();
-      if (length < options.curve.min_length) continue;
-      c.w.end_a_px = c.w.polyline_px.front();
-      c.w.end_b_px = c.w.polyline_px.back();
-      c.w.centre_px = pc.Point(std::clamp(0.0, pc.x_min, pc.x_max));
-      c.w.direction_px = pc.axis;
-      c.w.pixel_count = static_cast<int>(piece.points.size());
-      c.w.fit_rmse_px = pc.rmse_px;
-      c.piece = std::move(piece);
-      cands.push_back(std::move(c));
+    for (CurvePiece& piece : FitAndSplit(pts, options.curve)) pieces.push_back(std::move(piece));
+  }
+  // Each ridge pixel labelled with its piece: the support of curve samples (length, triplets).
+  cv::Mat labels(size, CV_32S, cv::Scalar(-1));
+  for (size_t k = 0; k < pieces.size(); ++k)
+    for (const Eigen::Vector2d& p : pieces[k].points)
+      labels.at<int>(static_cast<int>(p.y()), static_cast<int>(p.x())) = static_cast<int>(k);
+  struct Candidate {
+    int label = -1;
+    Wrinkle w;
+  };
+  std::vector<Candidate> cands;
+  for (size_t k = 0; k < pieces.size(); ++k) {
+    Candidate c;
+    c.label = static_cast<int>(k);
+    const PolyCurve& pc = pieces[k].curve;
+    const int n = std::max(
+        2, static_cast<int>(std::ceil((pc.x_max - pc.x_min) / options.curve.sample_step_px)) + 1);
+    std::vector<Eigen::Vector3d> p3(n);
+    std::vector<char> has3(n), supported(n);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2d p = pc.Point(pc.x_min + (pc.x_max - pc.x_min) * i / (n - 1));
+      c.w.polyline_px.push_back(p);
+      has3[i] = sampler.Point(p.x(), p.y(), &p3[i]);
+      if (has3[i]) c.w.polyline.push_back(p3[i]);
+      supported[i] = HasOwnRidgePixel(labels, c.label, p, options.triplets.max_ridge_offset_px);
     }
+    c.w.length = CurveLength(p3, has3, supported, options.curve);
+    if (c.w.length < options.curve.min_length) continue;
+    c.w.end_a_px = c.w.polyline_px.front();
+    c.w.end_b_px = c.w.polyline_px.back();
+    c.w.centre_px = pc.Point(std::clamp(0.0, pc.x_min, pc.x_max));
+    c.w.direction_px = pc.axis;
+    c.w.pixel_count = static_cast<int>(pieces[k].points.size());
+    c.w.fit_rmse_px = pc.rmse_px;
+    cands.push_back(std::move(c));
   }
   tm.fitting_ms = MsSince(t0);
 
   // Stage 4: triplets (Alg. 5 along the curve normal, Eq. 4.2).
   t0 = std::chrono::steady_clock::now();
-  cv::Mat labels(size, CV_32S, cv::Scalar(-1));
-  for (size_t k = 0; k < cands.size(); ++k)
-    for (const Eigen::Vector2d& p : cands[k].piece.points)
-      labels.at<int>(static_cast<int>(p.y()), static_cast<int>(p.x())) = static_cast<int>(k);
   const Eigen::Vector3d up_camera =
       frame.camera.world_T_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
-  for (size_t k = 0; k < cands.size(); ++k) {
-    cands[k].w.triplets = MatchTriplets(maps, sampler, cands[k].piece, labels,
-                                        static_cast<int>(k), up_camera, options.triplets,
-                                        options.curve.sample_step_px);
+  for (Candidate& c : cands) {
+    c.w.triplets = MatchTriplets(maps, sampler, pieces[c.label], labels, c.label, up_camera,
+                                 options.triplets, options.curve.sample_step_px);
   }
   tm.triplets_ms = MsSince(t0);
 

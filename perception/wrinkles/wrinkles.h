@@ -98,7 +98,9 @@ class SurfaceSampler {
   /// `maps.valid` (or, if empty, mask and finite depth of `frame`) decides validity.
   SurfaceSampler(const Frame& frame, const SurfaceMaps& maps, bool use_smoothed_height);
   /// True if pixel (u, v) is inside the image and valid.
-  bool Valid(int u, int v) const;
+  bool Valid(int u, int v) const {
+    return u >= 0 && v >= 0 && u < w_ && v < h_ && valid_.ptr<uint8_t>(v)[u] != 0;
+  }
   /// Camera-frame point [m] at (u, v) [px]; false where no valid neighbour has a depth.
   bool Point(double u, double v, Eigen::Vector3d* p) const;
   /// Camera z-depth [m] at pixel (u, v), NaN if invalid.
@@ -108,6 +110,7 @@ class SurfaceSampler {
   const Frame& frame_;
   cv::Mat valid_;  // CV_8U
   cv::Mat z_;      // CV_32F depth used for the points
+  int w_ = 0, h_ = 0;  // size of valid_ and z_ (0 when there is nothing to read)
 };
 
 /// Alg. 5 with the curve normal of Eq. 4.2: for each sample of `piece` supported by one of its
@@ -120,8 +123,8 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
                                    int own_label, const Eigen::Vector3d& up_camera,
                                    const TripletOptions& options, double sample_step_px);
 
-/// Fills the measures of `w` from its polyline and triplets: length (3D along the polyline),
-/// mean width / height (Eq. 4.3), score (Eq. 3.9: ln(length [mm] x mean height [mm]), i.e.
+/// Fills the measures of `w` from its length (set by the curve stage: 3D along the sampled curve
+/// where ridge pixels support it, CurveOptions::max_bridge_px) and its triplets: mean width / height (Eq. 4.3), score (Eq. 3.9: ln(length [mm] x mean height [mm]), i.e.
 /// ln(N_r h) with lengths in millimetres, so the thesis's calibration bounds ln(10 x 10) and
 /// ln(600 x 50) of 3.7.2 keep their meaning in mm), volume (Eq. 4.6 [m^3]), flattening distance
 /// (Eq. 4.7 [m]: mean over triplets of geodesic - Euclidean contour distance, x coeff_spring).

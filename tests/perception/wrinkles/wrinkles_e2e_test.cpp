@@ -122,6 +122,15 @@ TEST(WrinklesE2E, TwoCrossingRidgesGiveTwoWrinkles) {
   const bool first_is_1 = AxisAngle(w[0].direction_px, d1) < AxisAngle(w[0].direction_px, d2);
   EXPECT_LT(AxisAngle(w[first_is_1 ? 0 : 1].direction_px, d1), 3 * kDeg);
   EXPECT_LT(AxisAngle(w[first_is_1 ? 1 : 0].direction_px, d2), 3 * kDeg);
+  // Each keeps its whole crest (the cut junction is bridged), less the edge margin of
+  // GaussianRidgeE2E.
+  const SurfaceOptions so;
+  const double margin = (so.ridges.border + so.shape_index.majority_radius) * maps.pixel_pitch;
+  RidgeScene s1, s2;
+  s1.angle = a1;
+  s2.angle = a2;
+  EXPECT_NEAR(w[first_is_1 ? 0 : 1].length, s1.TrueLength(margin), 0.10 * s1.TrueLength(margin));
+  EXPECT_NEAR(w[first_is_1 ? 1 : 0].length, s2.TrueLength(margin), 0.10 * s2.TrueLength(margin));
 }
 
 TEST(WrinklesE2E, NoisyPlaneHasNoWrinkle) {

@@ -176,7 +176,7 @@ TEST(ExtractWrinkles, IsDeterministic) {
 
 TEST(MeasureWrinkle, ByHandTriplets) {
   Wrinkle w;
-  w.polyline = {{0, 0, 1}, {0.03, 0, 1}, {0.03, 0.04, 1}};  // 3 cm + 4 cm
+  w.length = 0.07;
   Triplet t1, t2;
   t1.width = 0.02;
   t1.height = 0.01;
