@@ -13,6 +13,7 @@ packages=(
   libassimp-dev                      # garment meshes (OBJ/STL)
   libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  librsvg2-bin                       # rsvg-convert: PNG copies of the report's SVG plots
 )
 
 sudo_cmd=()
