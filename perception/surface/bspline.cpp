@@ -335,7 +335,8 @@ PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions
     for (int i = 0; i < s; ++i) {
       for (int j = 0; j < kBasis; ++j) {
         bv[d][i * kBasis + j] = static_cast<float>(basis.b[d](i, j));
-        but[d][j * s8 + i] = static_cast<float>(basis.b[d](i, j));
+        // The mean over the tilings is folded into the u-basis (no final pass over the maps).
+        but[d][j * s8 + i] = static_cast<float>(basis.b[d](i, j) / options.shifts);
       }
     }
   }
@@ -350,8 +351,8 @@ PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions
     const BSplineTiling t = FitTilingPadded(padded, pad, rows, cols, basis, offset, options.c1, count);
     EvaluateTiling(t, s, s8, rows, cols, bv, but, count, tv.data(), acc);
   }
-  const double inv = 1.0 / options.shifts;
-  for (auto& m : acc) m = m(cv::Rect(0, 0, cols, rows)) * inv;
+  // Views without the right margin (rows are not continuous; read them through ptr()).
+  for (auto& m : acc) m = m(cv::Rect(0, 0, cols, rows));
   PixelDerivatives d;
   d.z = acc[0];
   d.zu = acc[1];

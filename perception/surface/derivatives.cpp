@@ -1,4 +1,5 @@
 // Stage 2 (Gaussian-derivative alternative) and stage 3 (pixel -> metric derivatives).
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -39,12 +40,43 @@ void GaussianKernels(double sigma, int size, cv::Mat* g0, cv::Mat* g1, cv::Mat* 
 }
 
 cv::Mat PadOddReflect(const cv::Mat& image, int pad) {
-  cv::Mat rep, ref;
-  cv::copyMakeBorder(image, rep, pad, pad, pad, pad, cv::BORDER_REPLICATE);
-  if (image.rows < 2 || image.cols < 2) return rep;  // no slope to continue
-  cv::copyMakeBorder(image, ref, pad, pad, pad, pad, cv::BORDER_REFLECT_101);
-  // 2 f(edge) - f(edge + k): inside the image both terms equal f, so f is unchanged.
-  return 2 * rep - ref;
+  const int rows = image.rows, cols = image.cols;
+  if (rows < 2 || cols < 2) {  // no slope to continue
+    cv::Mat rep;
+    cv::copyMakeBorder(image, rep, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+    return rep;
+  }
+  cv::Mat out(rows + 2 * pad, cols + 2 * pad, CV_32F);
+  // Columns first (odd reflection about the first / last pixel of each row, indices mirrored
+  // as in BORDER_REFLECT_101), then whole padded rows about the first / last row.
+  std::vector<int> left(pad), right(pad);
+  for (int i = 0; i < pad; ++i) {
+    left[i] = cv::borderInterpolate(i - pad, cols, cv::BORDER_REFLECT_101);
+    right[i] = cv::borderInterpolate(cols + i, cols, cv::BORDER_REFLECT_101);
+  }
+  for (int y = 0; y < rows; ++y) {
+    const float* src = image.ptr<float>(y);
+    float* row = out.ptr<float>(y + pad);
+    std::copy(src, src + cols, row + pad);
+    for (int i = 0; i < pad; ++i) {
+      row[i] = 2 * src[0] - src[left[i]];
+      row[pad + cols + i] = 2 * src[cols - 1] - src[right[i]];
+    }
+  }
+  const int width = cols + 2 * pad;
+  for (int i = 0; i < pad; ++i) {
+    const float* first = out.ptr<float>(pad);
+    const float* last = out.ptr<float>(pad + rows - 1);
+    const float* mt = out.ptr<float>(pad + cv::borderInterpolate(i - pad, rows, cv::BORDER_REFLECT_101));
+    const float* mb = out.ptr<float>(pad + cv::borderInterpolate(rows + i, rows, cv::BORDER_REFLECT_101));
+    float* top = out.ptr<float>(i);
+    float* bottom = out.ptr<float>(pad + rows + i);
+    for (int x = 0; x < width; ++x) {
+      top[x] = 2 * first[x] - mt[x];
+      bottom[x] = 2 * last[x] - mb[x];
+    }
+  }
+  return out;
 }
 
 }  // namespace internal

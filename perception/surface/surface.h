@@ -74,6 +74,7 @@ PreprocessedDepth Preprocess(const Frame& frame, const PreprocessOptions& option
 // Stage 2: smoothing fit and derivatives on the pixel grid.
 
 /// A smoothed depth and its derivatives w.r.t. the pixel coordinates u (column), v (row).
+/// The maps may be views into wider buffers (not continuous): read them row by row.
 struct PixelDerivatives {
   cv::Mat z;                 ///< CV_32F [m] smoothed z-depth
   cv::Mat zu, zv;            ///< CV_32F [m/px]
