@@ -93,6 +93,29 @@ TEST(ExtractWrinkles, TripletsAreEmbeddedTrianglesOfTheirThreePoints) {
   }
 }
 
+// Two pieces of one crest in one 'ridge' region are one wrinkle (Eq. 3.7); its length counts a
+// short gap (a cut junction) but not a long one, whose in-between no ridge point supports.
+TEST(ExtractWrinkles, LengthBridgesShortGapsOnly) {
+  RidgeScene sc;
+  sc.angle = 0;
+  const Frame f = sc.Render(CameraModel::DefaultOverhead(320, 240));
+  const SurfaceMaps maps = AnalyticMaps(sc, f, kInset);
+  const double full = ExtractWrinkles(f, maps, WrinkleOptions{}).at(0).length;
+  for (const int gap_px : {6, 30}) {
+    SurfaceMaps cut = maps;
+    cut.ridges = maps.ridges.clone();
+    cut.ridges.colRange(160 - gap_px / 2, 160 - gap_px / 2 + gap_px).setTo(0);
+    const auto w = ExtractWrinkles(f, cut, WrinkleOptions{});
+    ASSERT_EQ(w.size(), 1u) << gap_px;
+    // The unsupported span: from one piece's end to the other's (gap + 1 px), less the support
+    // radius (TripletOptions::max_ridge_offset_px) reaching into it from both ends.
+    const double gap =
+        (gap_px + 1 - 2 * WrinkleOptions{}.triplets.max_ridge_offset_px) * maps.pixel_pitch;
+    const double expected = gap_px * 1.0 <= WrinkleOptions{}.curve.max_bridge_px ? full : full - gap;
+    EXPECT_NEAR(w[0].length, expected, 2.5 * maps.pixel_pitch) << gap_px;
+  }
+}
+
 TEST(ExtractWrinkles, ShortRidgesAreNotWrinkles) {
   RidgeScene sc;
   sc.height = 0.01;
