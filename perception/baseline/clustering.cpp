@@ -172,29 +172,38 @@ std::vector<Wrinkle> DetectWrinklesClustering(const Frame& frame, const Clusteri
   std::string why;
   if (!opt.IsValid(&why)) throw Error("clustering baseline: invalid options: " + why);
   if (!frame.IsValid(&why)) throw Error("clustering baseline: invalid frame: " + why);
-  const int rows = frame.depth.rows, cols = frame.depth.cols;
+  const int full_rows = frame.depth.rows, full_cols = frame.depth.cols;
   std::vector<Wrinkle> out;
   if (debug) *debug = ClusteringDebug{};
-  const cv::Mat support = ClothSupport(frame);
-  if (cv::countNonZero(support) < 3) return out;
+  const cv::Mat full_support = ClothSupport(frame);
+  if (cv::countNonZero(full_support) < 3) return out;
+  // Work inside the cloth's bounding box: outside it every map is zero, which the filters'
+  // zero constant border reproduces exactly. (u, v) below are box coordinates; the image pixel
+  // is (u + ox, v + oy).
+  const cv::Rect box = cv::boundingRect(full_support);
+  const int ox = box.x, oy = box.y;
+  const cv::Mat support = full_support(box);
+  const cv::Mat depth = frame.depth(box);
 
   // d_c: the cloth's reference depth (Eq. 3.1), see reference_plane.h.
   ReferencePlane plane;
   if (opt.fit_reference_plane) {
-    plane = FitReferencePlane(frame.depth, support);
+    plane = FitReferencePlane(depth, support);
+    plane.a -= plane.b * ox + plane.c * oy;  // box -> image pixel coordinates
   } else {
-    plane = ReferencePlane::Constant(cv::mean(frame.depth, support)[0]);
+    plane = ReferencePlane::Constant(cv::mean(depth, support)[0]);
   }
   if (!plane.valid) return out;
+  const int rows = box.height, cols = box.width;
 
   // |d_j - d_c| on the cloth, 0 elsewhere.
   cv::Mat dev(rows, cols, CV_32F, cv::Scalar(0));
   for (int v = 0; v < rows; ++v) {
-    const float* d = frame.depth.ptr<float>(v);
+    const float* d = depth.ptr<float>(v);
     const uint8_t* s = support.ptr<uint8_t>(v);
     float* o = dev.ptr<float>(v);
     for (int u = 0; u < cols; ++u)
-      if (s[u]) o[u] = std::abs(d[u] - float(plane.At(u, v)));
+      if (s[u]) o[u] = std::abs(d[u] - float(plane.At(u + ox, v + oy)));
   }
   cv::Mat support_f;
   support.convertTo(support_f, CV_32F, 1.0 / 255.0);
@@ -204,7 +213,10 @@ std::vector<Wrinkle> DetectWrinklesClustering(const Frame& frame, const Clusteri
   for (size_t i = 0; i < opt.patch_sizes.size(); ++i) {
     cv::Mat amd = PatchMean(dev, support_f, opt.patch_sizes[i]);
     merged += amd;
-    if (debug) debug->amd[i] = amd.mul(support_f);
+    if (debug) {
+      debug->amd[i] = cv::Mat::zeros(full_rows, full_cols, CV_32F);
+      cv::Mat(amd.mul(support_f)).copyTo(debug->amd[i](box));
+    }
   }
   merged *= 1.0 / double(opt.patch_sizes.size());
   cv::Mat feature = merged;
@@ -229,13 +241,15 @@ std::vector<Wrinkle> DetectWrinklesClustering(const Frame& frame, const Clusteri
     for (int u = 0; u < cols; ++u)
       if (s[u] && f[u] > opt.sigma1) {
         w[u] = 255;
-        pts.push_back({float(u), float(v)});
+        pts.push_back({float(u + ox), float(v + oy)});
       }
   }
   if (debug) {
-    debug->feature = feature;
-    debug->wrinkle_pixels = wrinkle_px;
-    debug->labels = cv::Mat(rows, cols, CV_32S, cv::Scalar(-1));
+    debug->feature = cv::Mat::zeros(full_rows, full_cols, CV_32F);
+    feature.copyTo(debug->feature(box));
+    debug->wrinkle_pixels = cv::Mat::zeros(full_rows, full_cols, CV_8U);
+    wrinkle_px.copyTo(debug->wrinkle_pixels(box));
+    debug->labels = cv::Mat(full_rows, full_cols, CV_32S, cv::Scalar(-1));
   }
   if (int(pts.size()) < opt.min_wrinkle_pixels) return out;
 
@@ -276,7 +290,7 @@ std::vector<Wrinkle> DetectWrinklesClustering(const Frame& frame, const Clusteri
   std::vector<int> centre_wrinkle(nc);
   for (int i = 0; i < nc; ++i) centre_wrinkle[i] = root_to_wrinkle[Find(parent, i)];
 
-  cv::Mat labels(rows, cols, CV_32S, cv::Scalar(-1));
+  cv::Mat labels(full_rows, full_cols, CV_32S, cv::Scalar(-1));  // image coordinates
   std::vector<std::vector<Pt>> members(roots.size());
   for (size_t i = 0; i < pts.size(); ++i) {
     const int w = centre_wrinkle[assign[i]];
@@ -331,7 +345,7 @@ std::vector<Wrinkle> DetectWrinklesClustering(const Frame& frame, const Clusteri
     double area = 0;
     for (const Pt& p : m) {
       const int u = int(p.u), v = int(p.v);
-      devs.push_back(dev.at<float>(v, u));
+      devs.push_back(dev.at<float>(v - oy, u - ox));
       const double z = frame.depth.at<float>(v, u);
       area += z * z * pixel_area;
     }
@@ -351,11 +365,12 @@ std::vector<Wrinkle> DetectWrinklesClustering(const Frame& frame, const Clusteri
     std::vector<Eigen::Vector3d> profile;
     for (int side = -1; side <= 1; side += 2) {
       std::vector<Eigen::Vector3d> half;
-      for (int t = (side < 0 ? 1 : 0); t < rows + cols; ++t) {
+      for (int t = (side < 0 ? 1 : 0); t < full_rows + full_cols; ++t) {
         // Exact sub-pixel samples (rounded ones would zig-zag and inflate the arc length).
         const double x = c0->u + side * t * nrm.x(), y = c0->v + side * t * nrm.y();
         const int u = int(std::lround(x)), v = int(std::lround(y));
-        if (u < 0 || v < 0 || u >= cols || v >= rows || labels.at<int>(v, u) != int(w)) break;
+        if (u < 0 || v < 0 || u >= full_cols || v >= full_rows || labels.at<int>(v, u) != int(w))
+          break;
         half.push_back(PointAtSubpixel(frame, plane, x, y));
       }
       if (side < 0) {

@@ -159,10 +159,15 @@ double GlobalInstability(const Frame& frame, const FlatnessOptions& opt, cv::Mat
   const int step = std::max(1, int(std::lround(opt.normal_step / pitch)));
 
   // Normalised Gaussian smoothing restricted to the cloth.
+  // Work inside the cloth's bounding box: outside it there is no support, and the zero
+  // constant border of the filters below equals the zeros that lie there (identical results).
+  const cv::Rect box = cv::boundingRect(support);
+  const int ox = box.x, oy = box.y;
+  const cv::Mat sup = support(box);
   cv::Mat sup_f, z0;
-  support.convertTo(sup_f, CV_32F, 1.0 / 255.0);
-  frame.depth.copyTo(z0);
-  z0.setTo(0, ~support);
+  sup.convertTo(sup_f, CV_32F, 1.0 / 255.0);
+  frame.depth(box).copyTo(z0);
+  z0.setTo(0, ~sup);
   cv::Mat z = z0;
   const double sigma_px = opt.smoothing_sigma / pitch;
   if (sigma_px > 0.3) {
@@ -175,18 +180,20 @@ double GlobalInstability(const Frame& frame, const FlatnessOptions& opt, cv::Mat
   // Normals n = dP/dv x dP/du (towards the camera) from central differences of the points.
   const double fx = frame.camera.fx, fy = frame.camera.fy, cx = frame.camera.cx,
                cy = frame.camera.cy;
+  // (u, v) are box coordinates; the camera sees pixel (u + ox, v + oy).
   auto point = [&](int u, int v) {
     const double d = z.at<float>(v, u);
-    return Eigen::Vector3d((u - cx) / fx * d, (v - cy) / fy * d, d);
+    return Eigen::Vector3d((u + ox - cx) / fx * d, (v + oy - cy) / fy * d, d);
   };
-  cv::Mat normals(rows, cols, CV_32FC3, cv::Scalar::all(0));
-  cv::Mat has(rows, cols, CV_8U, cv::Scalar(0));
+  const int bw = box.width, bh = box.height;
+  cv::Mat normals(bh, bw, CV_32FC3, cv::Scalar::all(0));
+  cv::Mat has(bh, bw, CV_8U, cv::Scalar(0));
   Eigen::Vector3d mean_n = Eigen::Vector3d::Zero();
-  for (int v = step; v < rows - step; ++v) {
-    const uint8_t* s = support.ptr<uint8_t>(v);
-    const uint8_t* sa = support.ptr<uint8_t>(v - step);
-    const uint8_t* sb = support.ptr<uint8_t>(v + step);
-    for (int u = step; u < cols - step; ++u) {
+  for (int v = step; v < bh - step; ++v) {
+    const uint8_t* s = sup.ptr<uint8_t>(v);
+    const uint8_t* sa = sup.ptr<uint8_t>(v - step);
+    const uint8_t* sb = sup.ptr<uint8_t>(v + step);
+    for (int u = step; u < bw - step; ++u) {
       if (!s[u] || !s[u - step] || !s[u + step] || !sa[u] || !sb[u]) continue;
       const Eigen::Vector3d pu = point(u + step, v) - point(u - step, v);
       const Eigen::Vector3d pv = point(u, v + step) - point(u, v - step);
@@ -213,10 +220,10 @@ double GlobalInstability(const Frame& frame, const FlatnessOptions& opt, cv::Mat
   std::vector<int> hist(size_t(tiles_x) * tiles_y * bins, 0);
   std::vector<int> filled(size_t(tiles_x) * tiles_y, 0);
   const double az_scale = opt.azimuth_bins / (2 * kPi);
-  for (int v = 0; v < rows; ++v) {
+  for (int v = 0; v < bh; ++v) {
     const uint8_t* h = has.ptr<uint8_t>(v);
     const cv::Vec3f* nr = normals.ptr<cv::Vec3f>(v);
-    for (int u = 0; u < cols; ++u) {
+    for (int u = 0; u < bw; ++u) {
       if (!h[u]) continue;
       const Eigen::Vector3d n(nr[u][0], nr[u][1], nr[u][2]);
       const double c = n.dot(axis);
@@ -228,7 +235,7 @@ double GlobalInstability(const Frame& frame, const FlatnessOptions& opt, cv::Mat
         const int sector = std::min(opt.azimuth_bins - 1, int(az * az_scale));
         bin = 1 + (ring - 1) * opt.azimuth_bins + sector;
       }
-      const size_t tile = size_t(v / win) * tiles_x + u / win;
+      const size_t tile = size_t((v + oy) / win) * tiles_x + (u + ox) / win;  // image-anchored
       ++hist[tile * bins + bin];
       ++filled[tile];
     }
