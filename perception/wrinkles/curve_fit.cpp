@@ -81,8 +81,7 @@ bool CurveOptions::IsValid(std::string* why) const {
     return SetWhy(why, "curve.hough_theta_step must be in (0, 10 deg]");
   if (!(hough_rho_step_px > 0 && hough_rho_step_px <= 10))
     return SetWhy(why, "curve.hough_rho_step_px must be in (0, 10]");
-  if (min_pixels < degree + 1)
-    return SetWhy(why, "curve.min_pixels must be at least degree + 1");
+  if (min_pixels < degree + 1) return SetWhy(why, "curve.min_pixels must be at least degree + 1");
   if (!(min_length >= 0 && std::isfinite(min_length)))
     return SetWhy(why, "curve.min_length must be finite and >= 0");
   if (!(sample_step_px > 0 && sample_step_px <= 10))
@@ -165,8 +164,8 @@ bool HoughTwoLines(const std::vector<Eigen::Vector2d>& points, const CurveOption
     const double ct = std::cos(k * theta_step), st = std::sin(k * theta_step);
     float* row = acc.data() + static_cast<size_t>(k) * n_rho;
     for (const auto& p : points) {
-      const double f = ((p.x() - c.x()) * ct + (p.y() - c.y()) * st + r_max) /
-                       options.hough_rho_step_px;
+      const double f =
+          ((p.x() - c.x()) * ct + (p.y() - c.y()) * st + r_max) / options.hough_rho_step_px;
       const int i0 = static_cast<int>(std::floor(f));
       const double w = f - i0;
       if (i0 < 0 || i0 + 1 >= n_rho) continue;

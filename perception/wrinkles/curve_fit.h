@@ -15,10 +15,10 @@ struct PolyCurve {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();     ///< [px]
   Eigen::Vector2d axis = Eigen::Vector2d::UnitX();    ///< e1, unit, the principal direction
   Eigen::Vector2d normal = Eigen::Vector2d::UnitY();  ///< e2 = e1 rotated by +90 degrees
-  double x_min = 0, x_max = 0;  ///< [px] extent of the points along e1
-  double scale = 1;             ///< [px] x is normalised by this before the polynomial
-  Eigen::VectorXd coeffs;       ///< f(x) = sum_k coeffs[k] (x / scale)^k
-  double rmse_px = 0;           ///< [px] root mean square of the points' residuals along e2
+  double x_min = 0, x_max = 0;                        ///< [px] extent of the points along e1
+  double scale = 1;        ///< [px] x is normalised by this before the polynomial
+  Eigen::VectorXd coeffs;  ///< f(x) = sum_k coeffs[k] (x / scale)^k
+  double rmse_px = 0;      ///< [px] root mean square of the points' residuals along e2
 
   /// f(x) [px].
   double F(double x) const;

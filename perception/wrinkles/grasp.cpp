@@ -46,7 +46,8 @@ class WindowIndex {
 
  private:
   std::pair<long, long> Key(const Eigen::Vector2d& p) const {
-    return {static_cast<long>(std::floor(p.x() / cell_)), static_cast<long>(std::floor(p.y() / cell_))};
+    return {static_cast<long>(std::floor(p.x() / cell_)),
+            static_cast<long>(std::floor(p.y() / cell_))};
   }
   const std::vector<Eigen::Vector2d>& px_;
   double half_, cell_;
@@ -105,10 +106,10 @@ std::vector<GraspCandidate> ComputeGraspCandidates(const Frame& frame, const Sur
   };
   if (frame.depth.empty() || frame.depth.type() != CV_32F) return finish();
   const cv::Size size = frame.depth.size();
-  const bool use_valid = !maps.valid.empty() && maps.valid.size() == size &&
-                         maps.valid.type() == CV_8U;
-  const bool use_mask = !frame.mask.empty() && frame.mask.size() == size &&
-                        frame.mask.type() == CV_8U;
+  const bool use_valid =
+      !maps.valid.empty() && maps.valid.size() == size && maps.valid.type() == CV_8U;
+  const bool use_mask =
+      !frame.mask.empty() && frame.mask.size() == size && frame.mask.type() == CV_8U;
 
   // All triplets, in (wrinkle, triplet) order.
   std::vector<Eigen::Vector2d> px;
@@ -128,8 +129,8 @@ std::vector<GraspCandidate> ComputeGraspCandidates(const Frame& frame, const Sur
     const Triplet& t = wrinkles[ref[i].first].triplets[ref[i].second];
     const double z_ref = t.ridge.z() > 0 ? t.ridge.z() : 1.0;
     // Radius in pixels at this point's depth (or through the maps' pitch when given).
-    const double r_px = std::max(
-        1.5, options.normal_radius / (pitch > 0 ? pitch : z_ref / frame.camera.fx));
+    const double r_px =
+        std::max(1.5, options.normal_radius / (pitch > 0 ? pitch : z_ref / frame.camera.fx));
     const int r = static_cast<int>(std::ceil(r_px)) + 1;
     const int cu = static_cast<int>(std::lround(t.ridge_px.x()));
     const int cv_ = static_cast<int>(std::lround(t.ridge_px.y()));
@@ -154,7 +155,7 @@ std::vector<GraspCandidate> ComputeGraspCandidates(const Frame& frame, const Sur
     for (const auto& p : cloud) cov += (p - mean) * (p - mean).transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
     Eigen::Vector3d n = es.eigenvectors().col(0);  // smallest eigenvalue first
-    if (n.dot(-t.ridge) < 0) n = -n;                // towards the camera
+    if (n.dot(-t.ridge) < 0) n = -n;               // towards the camera
     GraspCandidate g;
     g.px = t.ridge_px;
     g.position = t.ridge;

@@ -132,11 +132,10 @@ SurfaceSampler::SurfaceSampler(const Frame& frame, const SurfaceMaps& maps,
     valid_ = cv::Mat::zeros(size, CV_8U);
     for (int v = 0; v < size.height; ++v)
       for (int u = 0; u < size.width; ++u)
-        valid_.at<uint8_t>(v, u) =
-            std::isfinite(frame.depth.at<float>(v, u)) &&
-                    (frame.mask.empty() || frame.mask.at<uint8_t>(v, u))
-                ? 255
-                : 0;
+        valid_.at<uint8_t>(v, u) = std::isfinite(frame.depth.at<float>(v, u)) &&
+                                           (frame.mask.empty() || frame.mask.at<uint8_t>(v, u))
+                                       ? 255
+                                       : 0;
   }
   if (use_smoothed_height && !maps.height.empty() && maps.height.size() == size &&
       maps.height.type() == CV_32F) {
@@ -223,7 +222,8 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
     WalkResult r;
     auto at = [&](double k) -> Eigen::Vector2d { return start + (k * options.step_px) * dir; };
     contour_steps.assign(1, 0);
-    int pu = static_cast<int>(std::lround(start.x())), pv = static_cast<int>(std::lround(start.y()));
+    int pu = static_cast<int>(std::lround(start.x())),
+        pv = static_cast<int>(std::lround(start.y()));
     int event = -1, last = 0;
     for (int k = 1; k <= n_steps; ++k) {
       const Eigen::Vector2d q = at(k);
@@ -234,7 +234,8 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
       contour_steps.push_back(on_contour ? 1 : 0);
       // A diagonal move between pixels could slip through an 8-connected contour line: test
       // the two pixels beside the move too.
-      const bool hit = on_contour || (u != pu && v != pv && (is_contour(pu, v) || is_contour(u, pv)));
+      const bool hit =
+          on_contour || (u != pu && v != pv && (is_contour(pu, v) || is_contour(u, pv)));
       if (event < 0) {
         if (hit || (!maps.shape_type.empty() && IsConcaveType(maps.shape_type.at<uint8_t>(v, u)))) {
           event = k;
@@ -260,7 +261,8 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
     // The zero crossing (convex to concave) nearest to the map event, within the window.
     double pos = -1, best_dist = 1e300;
     if (refine_steps > 0 && have_d2) {
-      const int j_lo = std::max(0, event - refine_steps), j_hi = std::min(last, event + refine_steps);
+      const int j_lo = std::max(0, event - refine_steps),
+                j_hi = std::min(last, event + refine_steps);
       double prev = 0;
       bool prev_ok = d2_at(at(j_lo), &prev);
       for (int j = j_lo + 1; j <= j_hi; ++j) {
@@ -353,9 +355,9 @@ void MeasureWrinkle(const MeasureOptions& options, Wrinkle* w) {
     swh += t.width * t.height;
     sflat += t.geodesic - t.width;  // G - E (Eq. 4.7); E = |c_l - c_r| = the triplet width
   }
-  w->mean_width = sw / nt;    // Eq. 4.3
-  w->mean_height = sh / nt;   // Eq. 4.3
-  w->volume = w->length * swh / nt;  // Eq. 4.6
+  w->mean_width = sw / nt;                                     // Eq. 4.3
+  w->mean_height = sh / nt;                                    // Eq. 4.3
+  w->volume = w->length * swh / nt;                            // Eq. 4.6
   w->flattening_distance = sflat / nt * options.coeff_spring;  // Eq. 4.7
   // Eq. 3.9 in millimetres: ln(length [mm] x mean height [mm]).
   const double lh = (w->length * 1e3) * (w->mean_height * 1e3);
@@ -387,8 +389,9 @@ std::vector<Wrinkle> ExtractWrinkles(const Frame& frame, const SurfaceMaps& maps
       (!maps.shape_type.empty() && maps.shape_type.type() != CV_8U) ||
       (!maps.valid.empty() && maps.valid.type() != CV_8U) ||
       (!maps.height.empty() && maps.height.type() != CV_32F) || frame.depth.type() != CV_32F)
-    throw Error("ExtractWrinkles: map types must be CV_8U (ridges, contours, shape_type, valid) "
-                "and CV_32F (height, frame depth)");
+    throw Error(
+        "ExtractWrinkles: map types must be CV_8U (ridges, contours, shape_type, valid) "
+        "and CV_32F (height, frame depth)");
 
   // Stage 1: junction cut (Fig. 4.5) and tracking (Alg. 3).
   auto t0 = std::chrono::steady_clock::now();

@@ -108,8 +108,8 @@ class SurfaceSampler {
 
  private:
   const Frame& frame_;
-  cv::Mat valid_;  // CV_8U
-  cv::Mat z_;      // CV_32F depth used for the points
+  cv::Mat valid_;      // CV_8U
+  cv::Mat z_;          // CV_32F depth used for the points
   int w_ = 0, h_ = 0;  // size of valid_ and z_ (0 when there is nothing to read)
 };
 
@@ -124,10 +124,11 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
                                    const TripletOptions& options, double sample_step_px);
 
 /// Fills the measures of `w` from its length (set by the curve stage: 3D along the sampled curve
-/// where ridge pixels support it, CurveOptions::max_bridge_px) and its triplets: mean width / height (Eq. 4.3), score (Eq. 3.9: ln(length [mm] x mean height [mm]), i.e.
-/// ln(N_r h) with lengths in millimetres, so the thesis's calibration bounds ln(10 x 10) and
-/// ln(600 x 50) of 3.7.2 keep their meaning in mm), volume (Eq. 4.6 [m^3]), flattening distance
-/// (Eq. 4.7 [m]: mean over triplets of geodesic - Euclidean contour distance, x coeff_spring).
+/// where ridge pixels support it, CurveOptions::max_bridge_px) and its triplets: mean width /
+/// height (Eq. 4.3), score (Eq. 3.9: ln(length [mm] x mean height [mm]), i.e. ln(N_r h) with
+/// lengths in millimetres, so the thesis's calibration bounds ln(10 x 10) and ln(600 x 50) of 3.7.2
+/// keep their meaning in mm), volume (Eq. 4.6 [m^3]), flattening distance (Eq. 4.7 [m]: mean over
+/// triplets of geodesic - Euclidean contour distance, x coeff_spring).
 void MeasureWrinkle(const MeasureOptions& options, Wrinkle* w);
 
 /// The whole chain of this header on one frame and its surface maps. Returns no wrinkle (never

@@ -72,7 +72,8 @@ TEST_P(RidgeGrasp, NormalsPointUpAndFingersCloseAcrossTheRidge) {
   ASSERT_GT(g.size(), 10u);
   ASSERT_LT(g.size(), wrinkles[0].triplets.size());  // the ends were filtered out
   // World up in the camera frame (the camera looks straight down: -z of the camera).
-  const Eigen::Vector3d up = f.camera.world_T_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up =
+      f.camera.world_T_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
   // Fingers close across the ridge: world direction Normal() = (-sin a, cos a). In the
   // tangent-plane frame (e1 = camera x = world x, e2 = n x e1 = world y for n = up) its angle
   // is a + 90 degrees, modulo a half turn.
@@ -116,8 +117,8 @@ TEST(ComputeGraspCandidates, RankingsFollowWorldHeightAndFlatness) {
   SurfaceMaps maps;
   maps.pixel_pitch = 1.0 / cam.fx;
   std::vector<Wrinkle> w(3);
-  const double top[3] = {0.02, 0.05, 0.01};       // world height of the ridge points [m]
-  const double flat[3] = {0.5, 0.1, 0.3};         // h / w
+  const double top[3] = {0.02, 0.05, 0.01};  // world height of the ridge points [m]
+  const double flat[3] = {0.5, 0.1, 0.3};    // h / w
   for (int k = 0; k < 3; ++k) {
     for (int i = 0; i < 40; ++i) {
       Triplet t;

@@ -11,10 +11,9 @@
 // G = 2 int_0^sigma sqrt(1 + h'(s)^2) ds, h'(s) = -A s / sigma^2 e^{-s^2 / (2 sigma^2)}, so the
 // flattening distance of Eq. 4.7 is 1.10 (G - 2 sigma).
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <utility>
 
 #include "perception/surface/surface_maps.h"
@@ -23,10 +22,10 @@
 namespace cb::perception::testing {
 
 struct RidgeScene {
-  double height = 0.03;  ///< A [m]
-  double sigma = 0.02;   ///< [m]
-  double angle = 0.0;    ///< [rad] ridge direction from world +x
-  double base = 0.005;   ///< [m] base plane height (synthetic_depth.h default)
+  double height = 0.03;               ///< A [m]
+  double sigma = 0.02;                ///< [m]
+  double angle = 0.0;                 ///< [rad] ridge direction from world +x
+  double base = 0.005;                ///< [m] base plane height (synthetic_depth.h default)
   double size_x = 0.5, size_y = 0.4;  ///< [m] cloth rectangle
 
   Eigen::Vector2d Dir() const { return {std::cos(angle), std::sin(angle)}; }
@@ -103,8 +102,7 @@ inline void DrawWorldLine(const RidgeScene& sc, const CameraModel& cam, double o
   const cv::Point2d a = at(t0), b = at(t1);
   constexpr int kShift = 4;
   cv::line(*img, cv::Point(cvRound(a.x * 16), cvRound(a.y * 16)),
-           cv::Point(cvRound(b.x * 16), cvRound(b.y * 16)), cv::Scalar(255), 1, cv::LINE_8,
-           kShift);
+           cv::Point(cvRound(b.x * 16), cvRound(b.y * 16)), cv::Scalar(255), 1, cv::LINE_8, kShift);
 }
 
 /// Surface maps drawn from the analytic truth (no surface stage): valid = mask, height = -depth,

@@ -41,13 +41,13 @@ void PrintCase(const Case& c, const RidgeScene& sc, const std::vector<Wrinkle>& 
   std::printf("A %.3f sigma %.3f angle %.0f @%d: %zu wrinkle(s)", c.height, c.sigma, c.angle_deg,
               c.width_px, w.size());
   if (!w.empty()) {
-    std::printf(" | h %.2f mm (true %.2f) w %.2f mm (true %.2f) len %.1f mm (true %.1f) "
-                "flat %.2f mm (true %.2f) triplets %zu rmse %.2f px",
-                w[0].mean_height * 1e3, sc.TrueTripletHeight() * 1e3, w[0].mean_width * 1e3,
-                sc.TrueWidth() * 1e3, w[0].length * 1e3, sc.TrueLength(0) * 1e3,
-                w[0].flattening_distance * 1e3,
-                1.1e3 * (sc.TrueContourGeodesic() - sc.TrueWidth()), w[0].triplets.size(),
-                w[0].fit_rmse_px);
+    std::printf(
+        " | h %.2f mm (true %.2f) w %.2f mm (true %.2f) len %.1f mm (true %.1f) "
+        "flat %.2f mm (true %.2f) triplets %zu rmse %.2f px",
+        w[0].mean_height * 1e3, sc.TrueTripletHeight() * 1e3, w[0].mean_width * 1e3,
+        sc.TrueWidth() * 1e3, w[0].length * 1e3, sc.TrueLength(0) * 1e3,
+        w[0].flattening_distance * 1e3, 1.1e3 * (sc.TrueContourGeodesic() - sc.TrueWidth()),
+        w[0].triplets.size(), w[0].fit_rmse_px);
   }
   std::printf("\n  surface: %s\n  wrinkles: %s\n", maps.timings.Summary().c_str(),
               tm.Summary().c_str());
@@ -81,11 +81,10 @@ TEST_P(GaussianRidgeE2E, OneWrinkleWithTheTrueHeightWidthLengthAndDirection) {
   EXPECT_LT(AxisAngle(w[0].direction_px, sc.ImageDir()), 3 * kDeg);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    HeightsWidthsAngles, GaussianRidgeE2E,
-    ::testing::Values(Case{0.03, 0.02, 20, 640}, Case{0.02, 0.015, 0, 640},
-                      Case{0.04, 0.025, 60, 320}, Case{0.015, 0.02, 90, 320},
-                      Case{0.03, 0.02, 135, 320}));
+INSTANTIATE_TEST_SUITE_P(HeightsWidthsAngles, GaussianRidgeE2E,
+                         ::testing::Values(Case{0.03, 0.02, 20, 640}, Case{0.02, 0.015, 0, 640},
+                                           Case{0.04, 0.025, 60, 320}, Case{0.015, 0.02, 90, 320},
+                                           Case{0.03, 0.02, 135, 320}));
 
 TEST(WrinklesE2E, FlatteningDistanceMatchesTheArcLengthExcess) {
   RidgeScene sc;  // A 3 cm, sigma 2 cm
@@ -221,9 +220,10 @@ TEST(WrinklesE2E, RealSpreadGarmentsGiveSaneWrinkles) {
       EXPECT_NEAR(c.normal.norm(), 1.0, 1e-9);
       EXPECT_TRUE(std::isfinite(c.gripper_rotation));
     }
-    std::printf("%s: %zu wrinkle(s), largest mean height %.1f mm, %zu grasp candidates; %s, "
-                "grasps %.2f ms\n",
-                name, w.size(), max_h * 1e3, g.size(), tm.Summary().c_str(), g_ms);
+    std::printf(
+        "%s: %zu wrinkle(s), largest mean height %.1f mm, %zu grasp candidates; %s, "
+        "grasps %.2f ms\n",
+        name, w.size(), max_h * 1e3, g.size(), tm.Summary().c_str(), g_ms);
     EXPECT_LT(max_h, 0.02) << name;  // spread flat: no wrinkle 2 cm high
   }
 }

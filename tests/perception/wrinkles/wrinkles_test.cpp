@@ -111,7 +111,8 @@ TEST(ExtractWrinkles, LengthBridgesShortGapsOnly) {
     // radius (TripletOptions::max_ridge_offset_px) reaching into it from both ends.
     const double gap =
         (gap_px + 1 - 2 * WrinkleOptions{}.triplets.max_ridge_offset_px) * maps.pixel_pitch;
-    const double expected = gap_px * 1.0 <= WrinkleOptions{}.curve.max_bridge_px ? full : full - gap;
+    const double expected =
+        gap_px * 1.0 <= WrinkleOptions{}.curve.max_bridge_px ? full : full - gap;
     EXPECT_NEAR(w[0].length, expected, 2.5 * maps.pixel_pitch) << gap_px;
   }
 }
@@ -147,8 +148,8 @@ TEST(ExtractWrinkles, EmptyAndDegenerateInputsGiveNoWrinkle) {
   EXPECT_TRUE(ExtractWrinkles(f, no_contours, o).empty());
   // NaN depth and an empty valid map: nothing to read.
   Frame nan_frame = f;
-  nan_frame.depth = cv::Mat(f.depth.size(), CV_32F,
-                            cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  nan_frame.depth =
+      cv::Mat(f.depth.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   SurfaceMaps nan_maps = maps;
   nan_maps.valid = cv::Mat::zeros(f.depth.size(), CV_8U);
   nan_maps.height = cv::Mat();
