@@ -31,6 +31,9 @@ constexpr double kTableThickness = 0.1;
 // stretches a few per cent in normal use, issue item 3).
 constexpr double kTornStretch = 3.0;
 
+// A node deeper than this below the table top came from below the edge: not projected up.
+constexpr float kBelowEdge = 0.02f;
+
 // Fraction of nodes far below the table top at which the cloth counts as having left the table.
 constexpr double kOffTableFraction = 0.25;
 
@@ -107,7 +110,8 @@ struct ClothWorld::Impl {
   // self-collision scratch, reused between steps
   std::vector<int> cell_start, cell_of, order, fill;
   std::vector<std::pair<int, int>> pairs;
-  std::vector<float> depth;
+  std::vector<float> depth;  // predicted node heights of this step
+  std::vector<float> push;   // table contact's normal correction of this step
   btAlignedObjectArray<btVector3> pushed;  // this step's layer-separation displacement
   std::unique_ptr<btSoftBodySolver> soft_solver;
 
@@ -209,7 +213,8 @@ struct ClothWorld::Impl {
     cfg.kCHR = static_cast<btScalar>(opt.contact_hardness);
     cfg.kDG = 0;
     cfg.kLF = 0;
-    cfg.collisions = btSoftBody::fCollision::SDF_RS;
+    // table contact is ours (ProjectOntoTable): Bullet's soft-rigid collision is off
+    cfg.collisions = 0;
     cloth->setActivationState(DISABLE_DEACTIVATION);
     world->addSoftBody(cloth);
   }
@@ -318,6 +323,22 @@ struct ClothWorld::Impl {
     }
   }
 
+  // The table top as an exact half-space constraint: a node over the table footprint and
+  // below its contact height (half the thickness) goes back to that height. Bullet's SDF
+  // contact against a box rests nodes at a margin-dependent, jittering height (0.17 mm up and
+  // down every step at 240 Hz), which defeats a Coulomb friction bound; the plane is exact.
+  void ProjectOntoTable() {
+    const float ground = static_cast<float>(mat.thickness / 2);
+    const float hx = static_cast<float>(opt.table_size_x / 2);
+    const float hy = static_cast<float>(opt.table_size_y / 2);
+    for (int k = 0; k < cloth->m_nodes.size(); ++k) {
+      btVector3& p = cloth->m_nodes[k].m_x;
+      if (p.z() < ground && p.z() > ground - kBelowEdge && std::abs(p.x()) < hx &&
+          std::abs(p.y()) < hy)
+        p.setZ(ground);
+    }
+  }
+
   // Inelastic layer contacts: removes the approach velocity of every pair in contact.
   void RemoveApproach() {
     const float d = static_cast<float>(mat.self_collision_distance) * 1.05f;
@@ -342,18 +363,15 @@ struct ClothWorld::Impl {
   void SolvePositions() {
     btSoftBody* psb = cloth;
     if (opt.self_collision) CollectPairs();
-    // predicted depth below the contact height, for table friction (Coulomb: the friction
-    // bound is proportional to the normal correction, thesis 3.3 / Bridson et al. 2002)
+    // predicted heights, to measure the table's normal correction for friction (Coulomb: the
+    // friction bound is proportional to the normal push, thesis 3.3 / Bridson et al. 2002)
     const int n = psb->m_nodes.size();
     const float ground = static_cast<float>(mat.thickness / 2);
     const float hx = static_cast<float>(opt.table_size_x / 2);
     const float hy = static_cast<float>(opt.table_size_y / 2);
     depth.resize(n);
-    for (int k = 0; k < n; ++k) {
-      const btVector3& p = psb->m_nodes[k].m_x;
-      const bool over = std::abs(p.x()) < hx && std::abs(p.y()) < hy && p.z() > -0.01f;
-      depth[k] = over ? std::max(0.f, ground - p.z()) : 0.f;
-    }
+    for (int k = 0; k < n; ++k) depth[k] = psb->m_nodes[k].m_x.z();
+    push.assign(n, 0.f);
     pushed.resize(n);
     for (int k = 0; k < n; ++k) pushed[k].setZero();
     const int iters = psb->m_cfg.piterations;
@@ -362,24 +380,30 @@ struct ClothWorld::Impl {
       for (int q = 0; q < psb->m_cfg.m_psequence.size(); ++q)
         btSoftBody::getSolver(psb->m_cfg.m_psequence[q])(psb, 1, ti);
       if (!pairs.empty()) SeparateLayers();
+      ProjectOntoTable();
     }
     const float mu_s = static_cast<float>(mat.friction_static);
     const float mu_k = static_cast<float>(mat.friction_kinetic);
     for (int k = 0; k < n; ++k) {
       btSoftBody::Node& nd = psb->m_nodes[k];
       btVector3& p = nd.m_x;
-      const bool over = std::abs(p.x()) < hx && std::abs(p.y()) < hy && p.z() > -0.01f;
+      const bool over = std::abs(p.x()) < hx && std::abs(p.y()) < hy;
       if (!over || nd.m_im == 0) continue;
-      // never leave a node inside the table top (the separation pass may push one down)
-      if (p.z() < ground) p.setZ(ground);
-      // table friction on the step's sliding: static below mu_s * depth, else kinetic
-      if (depth[k] <= 0) continue;
-      const float sx = p.x() - nd.m_q.x(), sy = p.y() - nd.m_q.y();
-      const float sl = std::sqrt(sx * sx + sy * sy);
-      if (sl <= 0) continue;
-      const float keep = sl < mu_s * depth[k] ? 0.f : std::max(0.f, 1 - mu_k * depth[k] / sl);
-      p.setX(nd.m_q.x() + sx * keep);
-      p.setY(nd.m_q.y() + sy * keep);
+      // table contact this step: how far the contact lifted the node (within 1 mm of its
+      // resting height); used for friction once velocities are known
+      push[k] = p.z() <= ground + 0.001f ? std::max(0.f, p.z() - depth[k]) : 0.f;
+      // Static friction on positions while nothing holds the cloth: position-based links
+      // move resting nodes a little every step (residual bending stress of a fold), which
+      // friction on velocities alone cannot stop, so a slide below mu_s * push sticks. While
+      // a gripper drives the cloth this is off: sticking would block the tension that has to
+      // travel through the cloth within a step (docs/simulation.md).
+      if (held.empty() && push[k] > 0) {
+        const float sx = p.x() - nd.m_q.x(), sy = p.y() - nd.m_q.y();
+        if (sx * sx + sy * sy < (mu_s * push[k]) * (mu_s * push[k])) {
+          p.setX(nd.m_q.x());
+          p.setY(nd.m_q.y());
+        }
+      }
     }
     // Velocities follow from positions (position-based dynamics), except the layer
     // separation's pushes: a pile landing at 2 m/s overlaps by several mm in one step, and
@@ -392,6 +416,21 @@ struct ClothWorld::Impl {
       nd.m_f.setZero();
     }
     if (!pairs.empty()) RemoveApproach();
+    // Coulomb table friction on velocities (thesis 3.3: static and sliding friction, Bridson
+    // et al. 2002): the normal impulse per mass is push / dt; sliding slower than mu_s times
+    // that stops, faster sliding loses mu_k times that. Positions are left to the links, so
+    // that a pull's tension still travels through the cloth within the step.
+    const float isdt = static_cast<float>(psb->m_sst.isdt);
+    for (int k = 0; k < n; ++k) {
+      if (push[k] <= 0) continue;
+      btVector3& v = psb->m_nodes[k].m_v;
+      const float vn = push[k] * isdt;
+      const float vt = std::sqrt(v.x() * v.x() + v.y() * v.y());
+      if (vt <= 0) continue;
+      const float keep = vt <= mu_s * vn ? 0.f : 1 - mu_k * vn / vt;
+      v.setX(v.x() * keep);
+      v.setY(v.y() * keep);
+    }
   }
 
   ClothHealth CheckHealth() {

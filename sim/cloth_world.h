@@ -19,9 +19,10 @@ namespace cb::sim {
 /// Numerical and scene options of the world (not properties of the cloth).
 struct ClothWorldOptions {
   double time_step = 1.0 / 240.0;  ///< [s] fixed step (DESIGN.md 7: 240 Hz classic world)
-  /// Bullet position-solver iterations. 4 keeps stretch under 10 % at 1.9 ms/step (DESIGN.md 7;
-  /// measured again in docs/simulation.md).
-  int solver_iterations = 4;
+  /// Bullet position-solver iterations. Position-based links pass a pull's tension only a few
+  /// nodes per iteration: with table friction, 4 iterations let a pulled corner stretch and
+  /// snap back ~6 cm after release, 10 iterations ~2.5 cm, 20 ~1.4 cm (docs/simulation.md).
+  int solver_iterations = 10;
   /// Keep fold layers apart (our node-node pass inside the position iterations; Bullet 3.24's
   /// classic CL_SELF had no effect, DESIGN.md 7). Off by default: it removes interpenetration
   /// but piles of layers then creep across the table and do not settle (docs/simulation.md).

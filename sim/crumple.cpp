@@ -25,7 +25,8 @@ bool CrumpleOptions::IsValid(std::string* why) const {
   if (drops < 0 || drops > 50) return fail("crumple: drops must be in [0, 50]");
   if (!(lift_min >= 0 && lift_max >= lift_min && lift_max < 2))
     return fail("crumple: need 0 <= lift_min <= lift_max < 2 m");
-  if (!(sideways_max >= 0 && sideways_max < 1)) return fail("crumple: sideways_max in [0, 1) m");
+  if (!(sideways_min >= 0 && sideways_max >= sideways_min && sideways_max < 1))
+    return fail("crumple: need 0 <= sideways_min <= sideways_max < 1 m");
   if (!(recentre >= 0 && recentre <= 1)) return fail("crumple: recentre must be in [0, 1]");
   if (!(grasp_radius > 0 && speed > 0)) return fail("crumple: grasp_radius, speed must be > 0");
   return action.IsValid(why);
@@ -49,7 +50,7 @@ CrumpleResult Crumple(ClothWorld* world, const CrumpleOptions& o) {
     a.speed = o.speed;
     a.lift_height = Uniform(rng, o.lift_min, o.lift_max);
     const double angle = Uniform(rng, 0, 2 * M_PI);
-    const double dist = Uniform(rng, 0, o.sideways_max);
+    const double dist = Uniform(rng, o.sideways_min, o.sideways_max);
     a.sideways = Eigen::Vector2d(std::cos(angle), std::sin(angle)) * dist - o.recentre * centroid;
     const Outcome out = ExecuteGraspLiftDrop(world, a, o.action);
     result.drops.push_back(a);
@@ -61,6 +62,30 @@ CrumpleResult Crumple(ClothWorld* world, const CrumpleOptions& o) {
   }
   result.sim_time = world->Time() - t0;
   return result;
+}
+
+}  // namespace cb::sim
+
+namespace cb::sim {
+
+std::vector<Flatten8Entry> Flatten8Plan() {
+  const int drops[8] = {1, 2, 3, 4, 5, 3, 4, 5};
+  std::vector<Flatten8Entry> plan;
+  for (int k = 0; k < 8; ++k)
+    plan.push_back({"state" + std::to_string(k + 1) + ".snap", static_cast<uint64_t>(k + 1),
+                    drops[k]});
+  return plan;
+}
+
+Snapshot MakeCrumpled(const ClothMaterial& material, uint64_t seed, int drops,
+                      const ClothWorldOptions& world_options) {
+  ClothWorld world(material, world_options, 0.0);
+  CrumpleOptions o;
+  o.seed = seed;
+  o.drops = drops;
+  const CrumpleResult r = Crumple(&world, o);
+  if (!r.ok) throw Error("crumple seed " + std::to_string(seed) + ": " + r.reason);
+  return {material, world.State()};
 }
 
 }  // namespace cb::sim

@@ -9,6 +9,7 @@
 #include "cell/action.h"
 #include "sim/actions.h"
 #include "sim/cloth_world.h"
+#include "sim/snapshot.h"
 
 namespace cb::sim {
 
@@ -16,9 +17,10 @@ namespace cb::sim {
 struct CrumpleOptions {
   uint64_t seed = 1;
   int drops = 3;                 ///< 1-5 in the thesis (Fig. 3.10)
-  double lift_min = 0.06;        ///< [m] a lift lower than the cloth's half size makes folds,
+  double lift_min = 0.08;        ///< [m] a lift lower than the cloth's half size makes folds,
   double lift_max = 0.20;        ///< [m] higher ones let it hang and pile; both occur in Fig. 3.10
-  double sideways_max = 0.20;    ///< [m] random sideways move while lifted
+  double sideways_min = 0.08;    ///< [m] random sideways move while lifted: folds the cloth
+  double sideways_max = 0.20;    ///< [m] over itself rather than dropping it in a heap
   /// Fraction of the cloth centroid's offset from the table centre undone by each sideways
   /// move, so that crumpled states stay in the camera's view (issue item 6).
   double recentre = 0.7;
@@ -40,5 +42,24 @@ struct CrumpleResult {
 /// Applies `options.drops` random grasp-lift-drops to the world (normally a flat cloth at
 /// rest). The grasp point is a uniformly drawn node's (x, y). Same seed and world, same result.
 CrumpleResult Crumple(ClothWorld* world, const CrumpleOptions& options);
+
+}  // namespace cb::sim
+
+namespace cb::sim {
+
+/// One of the eight flattening benchmark states (thesis Fig. 3.10).
+struct Flatten8Entry {
+  std::string file;  ///< snapshot file name inside scenes/flatten8/
+  uint64_t seed;     ///< crumple seed
+  int drops;         ///< number of grasp-lift-drops (1-5, thesis Fig. 3.10)
+};
+
+/// The fixed plan of the eight states: seeds 1-8, drops 1, 2, 3, 4, 5, 3, 4, 5.
+std::vector<Flatten8Entry> Flatten8Plan();
+
+/// A flat cloth of `material` at rest, crumpled with `seed` and `drops` (default options
+/// otherwise). Throws cb::Error naming the seed when the simulation fails.
+Snapshot MakeCrumpled(const ClothMaterial& material, uint64_t seed, int drops,
+                      const ClothWorldOptions& world = {});
 
 }  // namespace cb::sim

@@ -8,6 +8,8 @@ namespace cb::app {
 
 // Add one line per command group here and in main.cpp.
 // void RegisterSimCommands(CLI::App& app);
+/// clothbench crumple, render, scene check, scenes flatten8 (sim_commands.cpp).
+void RegisterSimCommands(CLI::App& app);
 /// clothbench parse (perception_commands.cpp).
 void RegisterPerceptionCommands(CLI::App& app);
 

@@ -13,6 +13,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"clothbench: benchmark harness for robotic cloth perception and manipulation"};
   app.require_subcommand(1);
+  cb::app::RegisterSimCommands(app);
   cb::app::RegisterPerceptionCommands(app);
   cb::app::RegisterReportCommands(app);
   // Logs and progress go to stderr; stdout is kept for what the user asked to print.

@@ -1,0 +1,12 @@
+cb_add_test(sim_test
+  material_test.cpp
+  cloth_world_test.cpp
+  actions_test.cpp
+  snapshot_test.cpp
+  crumple_test.cpp
+)
+target_link_libraries(sim_test PRIVATE cb_sim)
+if(TARGET cb_sim_cell)
+  cb_add_test(sim_cell_test sim_cell_test.cpp)
+  target_link_libraries(sim_cell_test PRIVATE cb_sim_cell)
+endif()
