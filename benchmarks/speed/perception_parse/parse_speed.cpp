@@ -53,7 +53,12 @@ const Frame& Cached(int width) {
   return width == 640 ? f640 : width == 1280 ? f1280 : f2464;
 }
 
+// Per-stage wall times of the last iteration (ms), so a slow stage can be found.
 void Report(benchmark::State& state, const Parse& p) {
+  state.counters["surface_ms"] = p.timings.surface_ms;
+  state.counters["wrinkles_ms"] = p.timings.wrinkles_ms;
+  state.counters["grasps_ms"] = p.timings.grasps_ms;
+  state.counters["flatness_ms"] = p.timings.flatness_ms;
   state.counters["wrinkles"] = double(p.wrinkles.size());
   state.counters["grasps"] = double(p.grasps.size());
   state.counters["global_%"] = p.flatness.global_percent;
