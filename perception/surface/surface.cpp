@@ -3,6 +3,9 @@
 
 #include <chrono>
 #include <cstdio>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "cell/error.h"
 
@@ -38,6 +41,13 @@ void FillEmpty(const cv::Size size, SurfaceStage last, SurfaceMaps* m) {
 }
 
 }  // namespace
+
+void KeepFreedMemory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
 
 std::string StageTimings::Summary() const {
   char buf[200];

@@ -294,4 +294,13 @@ struct SurfaceOptions {
 /// the stages run zero-filled). Per-stage timings in the result's `timings`.
 SurfaceMaps ComputeSurfaceMaps(const Frame& frame, const SurfaceOptions& options = {});
 
+/// Asks the C library to keep freed memory in the process (glibc: mmap threshold 256 MB, trim
+/// threshold 1 GB; no-op elsewhere). A ComputeSurfaceMaps call allocates ~30 MB of maps at
+/// 640 x 480; with glibc's defaults they go back to the kernel and page-fault again on the next
+/// call, which on the 2-core VM cost more than the computation (chain 60 -> 17 ms CPU). A
+/// process that parses frames in a loop (the clothbench app, the trial runner, the benchmarks)
+/// should call this once at start; it changes process-wide allocator settings, so the library
+/// never calls it by itself.
+void KeepFreedMemory();
+
 }  // namespace cb::perception

@@ -38,7 +38,9 @@ struct SurfaceMaps {
   cv::Mat valid;   ///< CV_8U 255 where the surface is defined (mask and depth, holes handled)
   double pixel_pitch = 0;  ///< [m] per pixel at the reference (median cloth) depth: z_ref / fx
   double reference_depth = 0;  ///< [m] median camera z-depth over `valid`
-  cv::Mat depth;   ///< [m] camera z-depth after pre-processing (holes filled), finite on `valid`
+  /// [m] camera z-depth after pre-processing: holes and the outside of the mask filled by a
+  /// smooth interpolation of the cloth, finite everywhere (only `valid` pixels are measured)
+  cv::Mat depth;
   cv::Mat height;  ///< [m] smoothed (B-spline fitted) height h = -z
   cv::Mat fx, fy, fxx, fyy, fxy;  ///< derivatives of h w.r.t. metric x, y ([-], [1/m])
   /// CV_32FC4 (x_u, x_v, y_u, y_v) [m/px]: how the metric camera-plane coordinates of the surface

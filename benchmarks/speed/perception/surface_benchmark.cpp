@@ -3,7 +3,6 @@
 // Run: surface_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // (CB_BENCH_DEFAULT_MALLOC=1 keeps glibc's default trimming, see main()).
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -88,12 +87,9 @@ BENCHMARK(BM_SurfaceChain)->Arg(640)->Arg(1280)->Arg(2464)->Unit(benchmark::kMil
 int main(int argc, char** argv) {
   // glibc hands large freed blocks back to the kernel (mmap threshold, heap trimming), so each
   // call's ~30 MB of fresh maps page-faults again; on a 2-core VM that costs more than the
-  // computation itself (measured: chain 144 -> 29 ms CPU). Keep freed memory in the process,
+  // computation itself (measured: chain 60 -> 17 ms CPU). Keep freed memory in the process,
   // as a perception loop should (docs/perception.md, "Speed").
-  if (std::getenv("CB_BENCH_DEFAULT_MALLOC") == nullptr) {
-    mallopt(M_MMAP_THRESHOLD, 256 << 20);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  }
+  if (std::getenv("CB_BENCH_DEFAULT_MALLOC") == nullptr) cb::perception::KeepFreedMemory();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
