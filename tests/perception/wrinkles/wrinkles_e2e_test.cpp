@@ -148,6 +148,31 @@ TEST(WrinklesE2E, NoisyPlaneHasNoWrinkle) {
   EXPECT_TRUE(ComputeGraspCandidates(f, maps, w, GraspOptions{}).empty());
 }
 
+// The same noisy plane through a surface stage made five times more sensitive (ridge thresholds
+// / 5, planar curvedness / 6): noise now makes ridges and contours, and it is the wrinkle stages'
+// own minima (2 cm length, 2 mm mean triplet height) that reject every candidate.
+TEST(WrinklesE2E, NoisyPlaneThroughSensitiveSurfaceStageHasNoWrinkle) {
+  cb::testing::SyntheticOptions opt;
+  opt.noise_sigma = 0.0005;
+  opt.seed = 7;
+  const Frame f = cb::testing::RenderHeightField(
+      CameraModel::DefaultOverhead(640, 480), [](double, double) { return 0.005; },
+      cb::testing::Rectangle(0.5, 0.4), opt);
+  SurfaceOptions so;
+  for (double& t : so.ridges.thresholds) t /= 5;
+  so.shape_index.planar_curvedness /= 6;
+  so.contours.laplacian_min_step /= 6;
+  const SurfaceMaps maps = ComputeSurfaceMaps(f, so);
+  ASSERT_GT(cv::countNonZero(maps.ridges), 500);  // the premise: plenty of noise ridges
+  EXPECT_TRUE(ExtractWrinkles(f, maps, WrinkleOptions{}).empty());
+  WrinkleOptions no_minima;
+  no_minima.curve.min_length = 0;
+  no_minima.measure.min_mean_height = 0;
+  const auto w = ExtractWrinkles(f, maps, no_minima);
+  EXPECT_FALSE(w.empty());  // without the minima, noise candidates would pass
+  for (const Wrinkle& k : w) EXPECT_LT(k.mean_height, 0.001);
+}
+
 TEST(WrinklesE2E, GraspCandidatesOnARidgeSitOnItsCrest) {
   RidgeScene sc;
   sc.angle = 50 * kDeg;
