@@ -3,6 +3,7 @@ add_executable(clothbench
   clothbench/main.cpp
   clothbench/perception_commands.cpp
   clothbench/report_commands.cpp
+  clothbench/run_commands.cpp
   clothbench/sim_commands.cpp
 )
 target_link_libraries(clothbench PRIVATE cb_cell CLI11::CLI11 spdlog::spdlog)
@@ -10,3 +11,4 @@ target_link_libraries(clothbench PRIVATE cb_perception)
 target_link_libraries(clothbench PRIVATE cb_report)
 cb_warnings(clothbench)
 target_link_libraries(clothbench PRIVATE cb_sim_cell)
+target_link_libraries(clothbench PRIVATE cb_flatten_suite)

@@ -16,4 +16,7 @@ void RegisterPerceptionCommands(CLI::App& app);
 /// clothbench report (report_commands.cpp).
 void RegisterReportCommands(CLI::App& app);
 
+/// clothbench run flatten8, regress flatten (run_commands.cpp); argv is recorded in run.json.
+void RegisterRunCommands(CLI::App& app, int argc, char** argv);
+
 }  // namespace cb::app
