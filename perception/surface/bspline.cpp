@@ -2,10 +2,10 @@
 #include "perception/surface/bspline.h"
 
 #include <Eigen/Dense>
-#include <opencv2/imgproc.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
@@ -44,9 +44,8 @@ inline void FitPatchRows(const float* __restrict z, size_t stride, const float* 
 // Fitted control net of one tiling, before evaluation. The image is accessed through a
 // replicate-padded copy with `pad` pixels on each side.
 __attribute__((target_clones("avx2", "default"))) BSplineTiling FitTilingPadded(
-    const cv::Mat& padded, int pad, int rows, int cols,
-                              const PatchBasis& basis, int offset, bool c1,
-                              const cv::Mat& valid_count = cv::Mat()) {
+    const cv::Mat& padded, int pad, int rows, int cols, const PatchBasis& basis, int offset,
+    bool c1, const cv::Mat& valid_count = cv::Mat()) {
   const int s = basis.patch_size;
   BSplineTiling t;
   t.patch_size = s;
@@ -63,10 +62,14 @@ __attribute__((target_clones("avx2", "default"))) BSplineTiling FitTilingPadded(
     std::vector<char> owns(t.patches_u * t.patches_v, 0);
     for (int pj = 0; pj < t.patches_v; ++pj) {
       for (int pi = 0; pi < t.patches_u; ++pi) {
-        const int r0 = std::clamp(t.origin_v + pj * s, 0, rows), r1 = std::clamp(t.origin_v + (pj + 1) * s, 0, rows);
-        const int c0 = std::clamp(t.origin_u + pi * s, 0, cols), c1 = std::clamp(t.origin_u + (pi + 1) * s, 0, cols);
+        const int r0 = std::clamp(t.origin_v + pj * s, 0, rows),
+                  r1 = std::clamp(t.origin_v + (pj + 1) * s, 0, rows);
+        const int c0 = std::clamp(t.origin_u + pi * s, 0, cols),
+                  c1 = std::clamp(t.origin_u + (pi + 1) * s, 0, cols);
         owns[pj * t.patches_u + pi] = valid_count.at<int>(r1, c1) - valid_count.at<int>(r0, c1) -
-                                          valid_count.at<int>(r1, c0) + valid_count.at<int>(r0, c0) > 0;
+                                          valid_count.at<int>(r1, c0) +
+                                          valid_count.at<int>(r0, c0) >
+                                      0;
       }
     }
     needed.assign(owns.size(), 0);
@@ -75,7 +78,8 @@ __attribute__((target_clones("avx2", "default"))) BSplineTiling FitTilingPadded(
         for (int dj = -1; dj <= 1; ++dj)
           for (int di = -1; di <= 1; ++di) {
             const int qj = pj + dj, qi = pi + di;
-            if (qj >= 0 && qi >= 0 && qj < t.patches_v && qi < t.patches_u && owns[qj * t.patches_u + qi])
+            if (qj >= 0 && qi >= 0 && qj < t.patches_v && qi < t.patches_u &&
+                owns[qj * t.patches_u + qi])
               needed[pj * t.patches_u + pi] = 1;
           }
   }
@@ -183,15 +187,16 @@ Eigen::Matrix<double, 5, 1> CubicOpenBasis(double t, int derivative) {
   t = std::clamp(t, kKnots.front(), kKnots.back());
   double n[kOrder + 1][8] = {}, d1[kOrder + 1][8] = {}, d2[kOrder + 1][8] = {};
   for (int i = 0; i < 8; ++i) {
-    const bool last_span = t == kKnots.back() && kKnots[i + 1] == kKnots.back() &&
-                           kKnots[i] < kKnots[i + 1];
+    const bool last_span =
+        t == kKnots.back() && kKnots[i + 1] == kKnots.back() && kKnots[i] < kKnots[i + 1];
     n[1][i] = ((kKnots[i] <= t && t < kKnots[i + 1]) || last_span) ? 1.0 : 0.0;
   }
   auto div = [](double a, double b) { return b == 0 ? 0.0 : a / b; };
   for (int k = 2; k <= kOrder; ++k) {
     for (int i = 0; i + k < static_cast<int>(kKnots.size()); ++i) {
       const double l = kKnots[i + k - 1] - kKnots[i], r = kKnots[i + k] - kKnots[i + 1];
-      n[k][i] = div((t - kKnots[i]) * n[k - 1][i], l) + div((kKnots[i + k] - t) * n[k - 1][i + 1], r);
+      n[k][i] =
+          div((t - kKnots[i]) * n[k - 1][i], l) + div((kKnots[i + k] - t) * n[k - 1][i + 1], r);
       d1[k][i] = (k - 1) * (div(n[k - 1][i], l) - div(n[k - 1][i + 1], r));
       d2[k][i] = (k - 1) * (div(d1[k - 1][i], l) - div(d1[k - 1][i + 1], r));
     }
@@ -234,8 +239,8 @@ double BSplineTiling::Evaluate(double u, double v, int du_order, int dv_order, i
 BSplineTiling FitBSplineTiling(const cv::Mat& depth, int patch_size, int offset, bool c1) {
   CheckDepth(depth, "FitBSplineTiling");
   const PatchBasis basis = PatchBasis::Make(patch_size);
-  return FitTilingPadded(internal::PadOddReflect(depth, patch_size + 8), patch_size + 8, depth.rows, depth.cols,
-                         basis, offset, c1);
+  return FitTilingPadded(internal::PadOddReflect(depth, patch_size + 8), patch_size + 8, depth.rows,
+                         depth.cols, basis, offset, c1);
 }
 
 bool BSplineFitOptions::IsValid(std::string* why) const {
@@ -261,50 +266,50 @@ static __attribute__((target_clones("avx2", "default"))) void EvaluateTiling(
   auto has_valid = [&](int r0, int r1, int c0, int c1) {
     if (count.empty()) return true;
     return count.at<int>(r1, c1) - count.at<int>(r0, c1) - count.at<int>(r1, c0) +
-               count.at<int>(r0, c0) > 0;
+               count.at<int>(r0, c0) >
+           0;
   };
   for (int pj = 0; pj < t.patches_v; ++pj) {
-  const int v0 = t.origin_v + pj * s;
-  const int r_begin = std::max(0, -v0), r_end = std::min(s, rows - v0);
-  if (r_begin >= r_end) continue;
-  for (int pi = 0; pi < t.patches_u; ++pi) {
-    const int u0 = t.origin_u + pi * s;
-    const int c_begin = std::max(0, -u0), c_end = std::min(s, cols - u0);
-    if (c_begin >= c_end) continue;
-    if (!has_valid(v0 + r_begin, v0 + r_end, u0 + c_begin, u0 + c_end)) continue;
-    // Control values relative to the patch's centre one: the derivative sums then add
-    // small numbers instead of cancelling ~1 m values in float (basis derivatives sum to 0;
-    // the values' basis sums to 1, so z uses T_0 + ref).
-    const double ref = t.net(4 * pj + 2, 4 * pi + 2);
-    float om[kBasis][kBasis];
-    for (int i = 0; i < kBasis; ++i)
-      for (int j = 0; j < kBasis; ++j)
-        om[i][j] = static_cast<float>(t.net(4 * pj + i, 4 * pi + j) - ref);
-    for (int a = 0; a < 3; ++a) {
-      for (int r = r_begin; r < r_end; ++r) {
-        const float* b = &bv[a][r * kBasis];
-        float* out = &tv[(a * s + r) * kBasis];
+    const int v0 = t.origin_v + pj * s;
+    const int r_begin = std::max(0, -v0), r_end = std::min(s, rows - v0);
+    if (r_begin >= r_end) continue;
+    for (int pi = 0; pi < t.patches_u; ++pi) {
+      const int u0 = t.origin_u + pi * s;
+      const int c_begin = std::max(0, -u0), c_end = std::min(s, cols - u0);
+      if (c_begin >= c_end) continue;
+      if (!has_valid(v0 + r_begin, v0 + r_end, u0 + c_begin, u0 + c_end)) continue;
+      // Control values relative to the patch's centre one: the derivative sums then add
+      // small numbers instead of cancelling ~1 m values in float (basis derivatives sum to 0;
+      // the values' basis sums to 1, so z uses T_0 + ref).
+      const double ref = t.net(4 * pj + 2, 4 * pi + 2);
+      float om[kBasis][kBasis];
+      for (int i = 0; i < kBasis; ++i)
         for (int j = 0; j < kBasis; ++j)
-          out[j] = b[0] * om[0][j] + b[1] * om[1][j] + b[2] * om[2][j] + b[3] * om[3][j] +
-                   b[4] * om[4][j];
+          om[i][j] = static_cast<float>(t.net(4 * pj + i, 4 * pi + j) - ref);
+      for (int a = 0; a < 3; ++a) {
+        for (int r = r_begin; r < r_end; ++r) {
+          const float* b = &bv[a][r * kBasis];
+          float* out = &tv[(a * s + r) * kBasis];
+          for (int j = 0; j < kBasis; ++j)
+            out[j] = b[0] * om[0][j] + b[1] * om[1][j] + b[2] * om[2][j] + b[3] * om[3][j] +
+                     b[4] * om[4][j];
+        }
       }
-    }
-    const float fref = static_cast<float>(ref);
-    for (int r = r_begin; r < r_end; ++r)
-      for (int j = 0; j < kBasis; ++j)
-        tv[(3 * s + r) * kBasis + j] = tv[r * kBasis + j] + fref;
-    // Interior patches run the padded full-width loop; patches cut by the left image border
-    // the clipped one.
-    const int cb = c_begin == 0 ? 0 : c_begin, ce = c_begin == 0 ? s8 : c_end;
-    for (int r = r_begin; r < r_end; ++r) {
-      for (int o = 0; o < kOut; ++o) {
-        float* dst = acc[o].ptr<float>(v0 + r) + u0;
-        const int a = o == 0 ? 3 : kVOrder[o];
-        AccumulateRow(dst, but[kUOrder[o]].data(), s8, cb, ce, &tv[(a * s + r) * kBasis]);
+      const float fref = static_cast<float>(ref);
+      for (int r = r_begin; r < r_end; ++r)
+        for (int j = 0; j < kBasis; ++j) tv[(3 * s + r) * kBasis + j] = tv[r * kBasis + j] + fref;
+      // Interior patches run the padded full-width loop; patches cut by the left image border
+      // the clipped one.
+      const int cb = c_begin == 0 ? 0 : c_begin, ce = c_begin == 0 ? s8 : c_end;
+      for (int r = r_begin; r < r_end; ++r) {
+        for (int o = 0; o < kOut; ++o) {
+          float* dst = acc[o].ptr<float>(v0 + r) + u0;
+          const int a = o == 0 ? 3 : kVOrder[o];
+          AccumulateRow(dst, but[kUOrder[o]].data(), s8, cb, ce, &tv[(a * s + r) * kBasis]);
+        }
       }
     }
   }
-}
 }
 
 PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions& options,
@@ -348,7 +353,8 @@ PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions
   std::vector<float> tv(4 * s * kBasis);
   for (int k = 0; k < options.shifts; ++k) {
     const int offset = k * s / options.shifts;
-    const BSplineTiling t = FitTilingPadded(padded, pad, rows, cols, basis, offset, options.c1, count);
+    const BSplineTiling t =
+        FitTilingPadded(padded, pad, rows, cols, basis, offset, options.c1, count);
     EvaluateTiling(t, s, s8, rows, cols, bv, but, count, tv.data(), acc);
   }
   // Views without the right margin (rows are not continuous; read them through ptr()).

@@ -25,9 +25,9 @@ Eigen::Matrix<double, 5, 1> CubicOpenBasis(double t, int derivative);
 /// pixel coordinate (dt/du = 2 / patch_size), and the least-squares pseudo-inverse of the value
 /// basis (Eq. A.5), computed once and shared by every full patch.
 struct PatchBasis {
-  int patch_size = 0;                ///< [px] intervals per patch side
-  Eigen::MatrixXd b[3];              ///< (s+1) x 5: basis, d/du [1/px], d2/du2 [1/px^2]
-  Eigen::MatrixXd pinv;              ///< 5 x (s+1): (B^T B)^-1 B^T
+  int patch_size = 0;    ///< [px] intervals per patch side
+  Eigen::MatrixXd b[3];  ///< (s+1) x 5: basis, d/du [1/px], d2/du2 [1/px^2]
+  Eigen::MatrixXd pinv;  ///< 5 x (s+1): (B^T B)^-1 B^T
   /// Builds the basis of a patch of `patch_size` (>= 4) intervals.
   static PatchBasis Make(int patch_size);
 };

@@ -15,9 +15,11 @@ bool ContourOptions::IsValid(std::string* why) const {
     if (why) *why = "ContourOptions: " + m;
     return false;
   };
-  if (method != ContourMethod::kShapeIndexBoundary && method != ContourMethod::kLaplacianZeroCrossing)
+  if (method != ContourMethod::kShapeIndexBoundary &&
+      method != ContourMethod::kLaplacianZeroCrossing)
     return fail("unknown method");
-  if (laplacian_window < 4 || laplacian_window > 64) return fail("laplacian_window must be in [4, 64] px");
+  if (laplacian_window < 4 || laplacian_window > 64)
+    return fail("laplacian_window must be in [4, 64] px");
   if (!(laplacian_min_step >= 0 && std::isfinite(laplacian_min_step)))
     return fail("laplacian_min_step must be finite and >= 0 [1/m]");
   return true;
@@ -41,7 +43,8 @@ void DetectContours(const ContourOptions& options, SurfaceMaps* maps) {
         if (t == ShapeType::kNone || !IsConcave(t)) continue;
         for (int k = 0; k < 4; ++k) {
           const int x = u + kDu[k], y = v + kDv[k];
-          if (x < 0 || y < 0 || x >= size.width || y >= size.height || !maps->valid.at<uint8_t>(y, x))
+          if (x < 0 || y < 0 || x >= size.width || y >= size.height ||
+              !maps->valid.at<uint8_t>(y, x))
             continue;
           if (IsConvex(static_cast<ShapeType>(maps->shape_type.at<uint8_t>(y, x)))) {
             raw.at<uint8_t>(v, u) = 255;
@@ -65,8 +68,11 @@ void DetectContours(const ContourOptions& options, SurfaceMaps* maps) {
       for (int u = 0; u < size.width; ++u) {
         if (!maps->valid.at<uint8_t>(v, u)) continue;
         const cv::Vec4f j = maps->jacobian.at<cv::Vec4f>(v, u);
-        const double area = std::abs(static_cast<double>(j[0]) * j[3] - static_cast<double>(j[1]) * j[2]);
-        if (area > 0) lap.at<float>(v, u) = static_cast<float>(-(lxx.at<float>(v, u) + lyy.at<float>(v, u)) / area);
+        const double area =
+            std::abs(static_cast<double>(j[0]) * j[3] - static_cast<double>(j[1]) * j[2]);
+        if (area > 0)
+          lap.at<float>(v, u) =
+              static_cast<float>(-(lxx.at<float>(v, u) + lyy.at<float>(v, u)) / area);
       }
     }
     // Contour on the concave side (Laplacian of h > 0) next to the convex side (< 0).
@@ -77,7 +83,8 @@ void DetectContours(const ContourOptions& options, SurfaceMaps* maps) {
         if (!(c > 0)) continue;
         for (int k = 0; k < 4; ++k) {
           const int x = u + kDu[k], y = v + kDv[k];
-          if (x < 0 || y < 0 || x >= size.width || y >= size.height || !maps->valid.at<uint8_t>(y, x))
+          if (x < 0 || y < 0 || x >= size.width || y >= size.height ||
+              !maps->valid.at<uint8_t>(y, x))
             continue;
           const float n = lap.at<float>(y, x);
           if (n < 0 && c - n >= options.laplacian_min_step) {

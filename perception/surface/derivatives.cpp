@@ -67,8 +67,10 @@ cv::Mat PadOddReflect(const cv::Mat& image, int pad) {
   for (int i = 0; i < pad; ++i) {
     const float* first = out.ptr<float>(pad);
     const float* last = out.ptr<float>(pad + rows - 1);
-    const float* mt = out.ptr<float>(pad + cv::borderInterpolate(i - pad, rows, cv::BORDER_REFLECT_101));
-    const float* mb = out.ptr<float>(pad + cv::borderInterpolate(rows + i, rows, cv::BORDER_REFLECT_101));
+    const float* mt =
+        out.ptr<float>(pad + cv::borderInterpolate(i - pad, rows, cv::BORDER_REFLECT_101));
+    const float* mb =
+        out.ptr<float>(pad + cv::borderInterpolate(rows + i, rows, cv::BORDER_REFLECT_101));
     float* top = out.ptr<float>(i);
     float* bottom = out.ptr<float>(pad + rows + i);
     for (int x = 0; x < width; ++x) {
@@ -90,7 +92,8 @@ bool GaussianDerivativeOptions::IsValid(std::string* why) const {
   return true;
 }
 
-PixelDerivatives GaussianDerivatives(const cv::Mat& depth, const GaussianDerivativeOptions& options) {
+PixelDerivatives GaussianDerivatives(const cv::Mat& depth,
+                                     const GaussianDerivativeOptions& options) {
   if (depth.empty() || depth.type() != CV_32FC1)
     throw Error("GaussianDerivatives: depth must be a non-empty CV_32F map [m]");
   std::string why;
@@ -137,14 +140,16 @@ void ToMetricDerivatives(const PixelDerivatives& d, const cv::Mat& valid, const 
     const float *pz = d.z.ptr<float>(v), *pu = d.zu.ptr<float>(v), *pv = d.zv.ptr<float>(v);
     const float *puu = d.zuu.ptr<float>(v), *pvv = d.zvv.ptr<float>(v), *puv = d.zuv.ptr<float>(v);
     uint8_t* ok = maps->valid.ptr<uint8_t>(v);
-    float *h = maps->height.ptr<float>(v), *hx = maps->fx.ptr<float>(v), *hy = maps->fy.ptr<float>(v);
-    float *hxx = maps->fxx.ptr<float>(v), *hyy = maps->fyy.ptr<float>(v), *hxy = maps->fxy.ptr<float>(v);
+    float *h = maps->height.ptr<float>(v), *hx = maps->fx.ptr<float>(v),
+          *hy = maps->fy.ptr<float>(v);
+    float *hxx = maps->fxx.ptr<float>(v), *hyy = maps->fyy.ptr<float>(v),
+          *hxy = maps->fxy.ptr<float>(v);
     cv::Vec4f* jac = maps->jacobian.ptr<cv::Vec4f>(v);
     const double b = (v - camera.cy) * ify;
     for (int u = box.x; u < box.x + box.width; ++u) {
       if (!ok[u]) continue;
-      const internal::MetricPoint m =
-          internal::ToMetric(pz[u], pu[u], pv[u], puu[u], pvv[u], puv[u], (u - camera.cx) * ifx, b, ifx, ify);
+      const internal::MetricPoint m = internal::ToMetric(
+          pz[u], pu[u], pv[u], puu[u], pvv[u], puv[u], (u - camera.cx) * ifx, b, ifx, ify);
       if (!m.ok) {
         ok[u] = 0;
         continue;
@@ -155,8 +160,8 @@ void ToMetricDerivatives(const PixelDerivatives& d, const cv::Mat& valid, const 
       hxx[u] = static_cast<float>(m.hxx);
       hyy[u] = static_cast<float>(m.hyy);
       hxy[u] = static_cast<float>(m.hxy);
-      jac[u] = cv::Vec4f(static_cast<float>(m.xu), static_cast<float>(m.xv), static_cast<float>(m.yu),
-                         static_cast<float>(m.yv));
+      jac[u] = cv::Vec4f(static_cast<float>(m.xu), static_cast<float>(m.xv),
+                         static_cast<float>(m.yu), static_cast<float>(m.yv));
     }
   }
 }

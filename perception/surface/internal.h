@@ -12,8 +12,10 @@ namespace cb::perception::internal {
 /// A zero-filled map (plain memset: faster than cv::Mat::zeros' scalar fill).
 inline cv::Mat Zeros(cv::Size size, int type) {
   cv::Mat m(size, type);
-  if (m.isContinuous()) std::memset(m.data, 0, m.total() * m.elemSize());
-  else m.setTo(0);
+  if (m.isContinuous())
+    std::memset(m.data, 0, m.total() * m.elemSize());
+  else
+    m.setTo(0);
   return m;
 }
 

@@ -93,7 +93,8 @@ PreprocessedDepth Preprocess(const Frame& frame, const PreprocessOptions& option
     uint8_t* d = data.ptr<uint8_t>(y);
     uint8_t* c = cloth.ptr<uint8_t>(y);
     for (int x = 0; x < cols; ++x) {
-      d[x] = (std::isfinite(z[x]) && z[x] >= options.min_depth && z[x] <= options.max_depth) ? 255 : 0;
+      d[x] =
+          (std::isfinite(z[x]) && z[x] >= options.min_depth && z[x] <= options.max_depth) ? 255 : 0;
       c[x] = (m == nullptr || m[x] != 0) ? 255 : 0;
     }
   }
@@ -122,7 +123,8 @@ PreprocessedDepth Preprocess(const Frame& frame, const PreprocessOptions& option
       const int* l = labels.ptr<int>(y);
       uint8_t* v = valid.ptr<uint8_t>(y);
       for (int x = 0; x < cols; ++x) {
-        if (l[x] != 0 && !open[l[x]] && stats.at<int>(l[x], cv::CC_STAT_AREA) <= options.max_hole_area)
+        if (l[x] != 0 && !open[l[x]] &&
+            stats.at<int>(l[x], cv::CC_STAT_AREA) <= options.max_hole_area)
           v[x] = 255;
       }
     }

@@ -45,7 +45,8 @@ void DetectRidges(const RidgeOptions& options, const CameraModel& camera, Surfac
     frame_border.setTo(255);
     cv::rectangle(frame_border, {0, 0}, {size.width - 1, size.height - 1}, 0, 1);
     cv::erode(core & frame_border, core,
-              cv::getStructuringElement(cv::MORPH_RECT, {2 * options.border + 1, 2 * options.border + 1}));
+              cv::getStructuringElement(cv::MORPH_RECT,
+                                        {2 * options.border + 1, 2 * options.border + 1}));
   }
   // Level 1: the full-resolution k_max.
   cv::Mat raw = (maps->k_max > options.thresholds[0]) & core;
@@ -91,7 +92,8 @@ void DetectRidges(const RidgeOptions& options, const CameraModel& camera, Surfac
         const internal::MetricPoint m = internal::ToMetric(
             g.z.at<float>(v, u), g.zu.at<float>(v, u), g.zv.at<float>(v, u), g.zuu.at<float>(v, u),
             g.zvv.at<float>(v, u), g.zuv.at<float>(v, u), (u - next.cx) * ifx, b, ifx, ify);
-        if (m.ok && internal::CurvaturesOf(m.hx, m.hy, m.hxx, m.hxy, m.hyy).kmax > options.thresholds[l])
+        if (m.ok &&
+            internal::CurvaturesOf(m.hx, m.hy, m.hxx, m.hxy, m.hyy).kmax > options.thresholds[l])
           out[u] = 255;
       }
     }

@@ -21,7 +21,8 @@ bool ShapeIndexOptions::IsValid(std::string* why) const {
   };
   if (!(planar_curvedness >= 0 && std::isfinite(planar_curvedness)))
     return fail("planar_curvedness must be finite and >= 0 [1/m]");
-  if (majority_radius < 0 || majority_radius > 50) return fail("majority_radius must be in [0, 50] px");
+  if (majority_radius < 0 || majority_radius > 50)
+    return fail("majority_radius must be in [0, 50] px");
   return true;
 }
 
@@ -132,11 +133,10 @@ void ComputeShapeIndex(const ShapeIndexOptions& options, SurfaceMaps* maps) {
       t[u] = static_cast<uint8_t>(ShapeTypeOf(s));
     }
   }
-  maps->shape_type =
-      options.majority_radius > 0
-          ? MajorityFilter(raw, maps->valid, options.majority_radius,
-                           static_cast<uint8_t>(ShapeType::kNone))
-          : raw;
+  maps->shape_type = options.majority_radius > 0
+                         ? MajorityFilter(raw, maps->valid, options.majority_radius,
+                                          static_cast<uint8_t>(ShapeType::kNone))
+                         : raw;
 }
 
 }  // namespace cb::perception

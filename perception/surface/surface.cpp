@@ -51,10 +51,11 @@ void KeepFreedMemory() {
 
 std::string StageTimings::Summary() const {
   char buf[200];
-  std::snprintf(buf, sizeof(buf),
-                "pre %.2f fit %.2f metric %.2f curv %.2f si %.2f ridge %.2f cont %.2f total %.2f ms",
-                preprocess_ms, fit_ms, metric_ms, curvature_ms, shape_index_ms, ridges_ms,
-                contours_ms, total_ms);
+  std::snprintf(
+      buf, sizeof(buf),
+      "pre %.2f fit %.2f metric %.2f curv %.2f si %.2f ridge %.2f cont %.2f total %.2f ms",
+      preprocess_ms, fit_ms, metric_ms, curvature_ms, shape_index_ms, ridges_ms, contours_ms,
+      total_ms);
   return buf;
 }
 

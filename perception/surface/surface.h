@@ -56,9 +56,9 @@ struct PreprocessOptions {
 /// outside of the mask filled by a smooth push-pull interpolation of the valid depth, so that
 /// fits near the mask's rim are not pulled towards the table), and where the result is defined.
 struct PreprocessedDepth {
-  cv::Mat depth;  ///< CV_32F [m] camera z-depth, finite everywhere (0 everywhere if empty)
-  cv::Mat valid;  ///< CV_8U 255 where results are defined (mask, depth, small filled holes)
-  int valid_count = 0;         ///< number of valid pixels
+  cv::Mat depth;        ///< CV_32F [m] camera z-depth, finite everywhere (0 everywhere if empty)
+  cv::Mat valid;        ///< CV_8U 255 where results are defined (mask, depth, small filled holes)
+  int valid_count = 0;  ///< number of valid pixels
   double reference_depth = 0;  ///< [m] median depth over `valid` (0 if empty)
   CameraModel camera;          ///< the frame's camera
   /// True when there is nothing to analyse (fewer than min_valid_pixels valid pixels).
@@ -76,9 +76,9 @@ PreprocessedDepth Preprocess(const Frame& frame, const PreprocessOptions& option
 /// A smoothed depth and its derivatives w.r.t. the pixel coordinates u (column), v (row).
 /// The maps may be views into wider buffers (not continuous): read them row by row.
 struct PixelDerivatives {
-  cv::Mat z;                 ///< CV_32F [m] smoothed z-depth
-  cv::Mat zu, zv;            ///< CV_32F [m/px]
-  cv::Mat zuu, zvv, zuv;     ///< CV_32F [m/px^2]
+  cv::Mat z;              ///< CV_32F [m] smoothed z-depth
+  cv::Mat zu, zv;         ///< CV_32F [m/px]
+  cv::Mat zuu, zvv, zuv;  ///< CV_32F [m/px^2]
 };
 
 /// Options of FitBSplineSurface (appendix A; the author's code for the open facts).
@@ -112,7 +112,7 @@ PixelDerivatives FitBSplineSurface(const cv::Mat& depth, const BSplineFitOptions
 
 /// Options of GaussianDerivatives (thesis 3.5, footnote: sigma 0.8, 7 x 7 template).
 struct GaussianDerivativeOptions {
-  double sigma = 0.8;  ///< [px] thesis 3.5 footnote 1
+  double sigma = 0.8;   ///< [px] thesis 3.5 footnote 1
   int kernel_size = 7;  ///< [px] odd, thesis 3.5 footnote 1
   /// True when sigma > 0 and the kernel size is odd and >= 3.
   bool IsValid(std::string* why) const;
@@ -120,7 +120,8 @@ struct GaussianDerivativeOptions {
 
 /// Smoothed depth and derivatives by separable Gaussian-derivative convolution (the thesis's
 /// primary method in 3.5). Border pixels replicate. Throws cb::Error on a non-CV_32F input.
-PixelDerivatives GaussianDerivatives(const cv::Mat& depth, const GaussianDerivativeOptions& options);
+PixelDerivatives GaussianDerivatives(const cv::Mat& depth,
+                                     const GaussianDerivativeOptions& options);
 
 /// Which smoother produces the pixel derivatives.
 enum class DerivativeMethod {
@@ -153,7 +154,7 @@ enum class DirectionMethod {
 
 /// Options of ComputeCurvatures.
 struct CurvatureOptions {
-  DirectionMethod direction = DirectionMethod::kPrincipal;
+  DirectionMethod direction = DirectionMethod::kPrincipal;  ///< see DirectionMethod
   /// True when the values are in range.
   bool IsValid(std::string* why) const;
 };
@@ -199,8 +200,8 @@ cv::Mat MajorityFilter(const cv::Mat& labels, const cv::Mat& valid, int radius, 
 
 /// What decides the non-maximum suppression along the maximal-curvature direction.
 enum class RidgeMagnitude {
-  kHeight,       ///< Alg. 2: keep the pixel whose height is largest among its two neighbours
-  kMaxCurvature, ///< Def. 2 literally: keep the positive extremum of k_max
+  kHeight,        ///< Alg. 2: keep the pixel whose height is largest among its two neighbours
+  kMaxCurvature,  ///< Def. 2 literally: keep the positive extremum of k_max
 };
 
 /// Options of DetectRidges.
@@ -250,7 +251,7 @@ enum class ContourMethod {
 
 /// Options of DetectContours.
 struct ContourOptions {
-  ContourMethod method = ContourMethod::kShapeIndexBoundary;
+  ContourMethod method = ContourMethod::kShapeIndexBoundary;  ///< thesis 3.5 (default)
   /// [px] Laplacian window (thesis 4.4.3: 16 x 16); the kernel is a Laplacian of Gaussian of
   /// sigma = window / 6 (the window spans +-3 sigma), sampled on an odd (window + 1) grid.
   int laplacian_window = 16;
@@ -270,15 +271,15 @@ void DetectContours(const ContourOptions& options, SurfaceMaps* maps);
 
 /// Options of the whole surface chain.
 struct SurfaceOptions {
-  PreprocessOptions preprocess;
-  DerivativeMethod derivatives = DerivativeMethod::kBSpline;  ///< thesis 4.4.2
-  BSplineFitOptions bspline;
-  GaussianDerivativeOptions gaussian;
-  CurvatureOptions curvature;
-  ShapeIndexOptions shape_index;
-  RidgeOptions ridges;
-  ContourOptions contours;
-  SurfaceStage stop_after = SurfaceStage::kContours;  ///< the last stage to run
+  PreprocessOptions preprocess;                               ///< stage 1
+  DerivativeMethod derivatives = DerivativeMethod::kBSpline;  ///< stage 2 method (thesis 4.4.2)
+  BSplineFitOptions bspline;                                  ///< stage 2, kBSpline
+  GaussianDerivativeOptions gaussian;                         ///< stage 2, kGaussian
+  CurvatureOptions curvature;                                 ///< stage 4
+  ShapeIndexOptions shape_index;                              ///< stage 5
+  RidgeOptions ridges;                                        ///< stage 6
+  ContourOptions contours;                                    ///< stage 7
+  SurfaceStage stop_after = SurfaceStage::kContours;          ///< the last stage to run
 
   /// Defaults for a real Kinect-like VGA sensor about 1.2 m above the table (the CTU
   /// spread-garment maps): its depth comes in ~4 mm steps at that range (disparity

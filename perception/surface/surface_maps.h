@@ -35,34 +35,42 @@ struct StageTimings {
 };
 
 struct SurfaceMaps {
-  cv::Mat valid;   ///< CV_8U 255 where the surface is defined (mask and depth, holes handled)
-  double pixel_pitch = 0;  ///< [m] per pixel at the reference (median cloth) depth: z_ref / fx
+  cv::Mat valid;  ///< CV_8U 255 where the surface is defined (mask and depth, holes handled)
+  double pixel_pitch = 0;      ///< [m] per pixel at the reference (median cloth) depth: z_ref / fx
   double reference_depth = 0;  ///< [m] median camera z-depth over `valid`
   /// [m] camera z-depth after pre-processing: holes and the outside of the mask filled by a
   /// smooth interpolation of the cloth, finite everywhere (only `valid` pixels are measured)
   cv::Mat depth;
-  cv::Mat height;  ///< [m] smoothed (B-spline fitted) height h = -z
+  cv::Mat height;                 ///< [m] smoothed (B-spline fitted) height h = -z
   cv::Mat fx, fy, fxx, fyy, fxy;  ///< derivatives of h w.r.t. metric x, y ([-], [1/m])
   /// CV_32FC4 (x_u, x_v, y_u, y_v) [m/px]: how the metric camera-plane coordinates of the surface
   /// move per pixel step; maps metric directions to image directions and pixel steps to metres.
   cv::Mat jacobian;
   cv::Mat mean_curvature, gaussian_curvature;  ///< [1/m], [1/m^2] (Eq. 3.2, 3.3)
-  cv::Mat k_max, k_min;     ///< [1/m] principal curvatures (Eq. 3.4), k_max >= k_min
+  cv::Mat k_max, k_min;  ///< [1/m] principal curvatures (Eq. 3.4), k_max >= k_min
   /// [rad] direction of maximal curvature in the image: angle of the pixel-space direction
   /// (du, dv) across which the surface bends most, atan2(dv, du) in (-pi/2, pi/2] (v points down).
   /// Across a ridge it is perpendicular to the ridge line.
   cv::Mat k_max_direction;
-  cv::Mat shape_index;      ///< [-1, 1] (Eq. 3.6); 0 where planar (see shape_type)
-  cv::Mat shape_type;       ///< CV_8U ShapeType after the majority rank filter
-  cv::Mat ridges;           ///< CV_8U 255 on one-pixel-wide ridge lines (after Alg. 2)
-  cv::Mat contours;         ///< CV_8U 255 on one-pixel-wide wrinkle contours
-  StageTimings timings;     ///< per-stage wall-clock times of the call that produced these maps
+  cv::Mat shape_index;   ///< [-1, 1] (Eq. 3.6); 0 where planar (see shape_type)
+  cv::Mat shape_type;    ///< CV_8U ShapeType after the majority rank filter
+  cv::Mat ridges;        ///< CV_8U 255 on one-pixel-wide ridge lines (after Alg. 2)
+  cv::Mat contours;      ///< CV_8U 255 on one-pixel-wide wrinkle contours
+  StageTimings timings;  ///< per-stage wall-clock times of the call that produced these maps
 };
 
 /// The nine shape-index types (Koenderink & van Doorn), in order of increasing shape index.
 /// Class edges at +-0.125, +-0.375, +-0.625, +-0.875 (the thesis author's code; DESIGN.md 6).
 enum class ShapeType : uint8_t {
-  kCup = 0, kTrough, kRut, kSaddleRut, kSaddle, kSaddleRidge, kRidge, kDome, kCap,
+  kCup = 0,
+  kTrough,
+  kRut,
+  kSaddleRut,
+  kSaddle,
+  kSaddleRidge,
+  kRidge,
+  kDome,
+  kCap,
   kNone = 255,  ///< outside the valid region or planar (|k| below the planarity threshold)
 };
 

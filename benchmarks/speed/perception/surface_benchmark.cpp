@@ -28,7 +28,8 @@ cb::Frame WrinkledCloth(int width, int height) {
       const double x = (u - f.camera.cx) / f.camera.fx, y = -(v - f.camera.cy) / f.camera.fy;
       double h = 0.002;
       for (int k = 0; k < 12; ++k) {
-        const double a = 0.7 * k, s = (x - 0.02 * k + 0.1) * -std::sin(a) + (y + 0.015 * k - 0.08) * std::cos(a);
+        const double a = 0.7 * k,
+                     s = (x - 0.02 * k + 0.1) * -std::sin(a) + (y + 0.015 * k - 0.08) * std::cos(a);
         h += (0.005 + 0.001 * (k % 10)) * std::exp(-0.5 * s * s / (0.012 * 0.012));
       }
       const bool cloth = std::abs(x) < 0.25 && std::abs(y) < 0.2;

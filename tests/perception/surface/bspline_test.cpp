@@ -21,8 +21,10 @@ TEST(CubicOpenBasisTest, PartitionOfUnityAndDerivativesMatchFiniteDifferences) {
     EXPECT_NEAR(CubicOpenBasis(t, 2).sum(), 0.0, 1e-12);
     const double h = 1e-5;
     if (t > 2 * h && t < 2.0 - 2 * h && std::abs(t - 1.0) > 2 * h) {
-      const Eigen::Matrix<double, 5, 1> fd1 = (CubicOpenBasis(t + h, 0) - CubicOpenBasis(t - h, 0)) / (2 * h);
-      const Eigen::Matrix<double, 5, 1> fd2 = (CubicOpenBasis(t + h, 1) - CubicOpenBasis(t - h, 1)) / (2 * h);
+      const Eigen::Matrix<double, 5, 1> fd1 =
+          (CubicOpenBasis(t + h, 0) - CubicOpenBasis(t - h, 0)) / (2 * h);
+      const Eigen::Matrix<double, 5, 1> fd2 =
+          (CubicOpenBasis(t + h, 1) - CubicOpenBasis(t - h, 1)) / (2 * h);
       EXPECT_LT((fd1 - CubicOpenBasis(t, 1)).cwiseAbs().maxCoeff(), 1e-6) << "t = " << t;
       EXPECT_LT((fd2 - CubicOpenBasis(t, 2)).cwiseAbs().maxCoeff(), 1e-5) << "t = " << t;
     }
@@ -50,8 +52,8 @@ TEST(FitBSplineSurfaceTest, ReproducesABicubicPolynomialExactly) {
   for (int v = margin; v < rows - margin; ++v) {
     for (int u = margin; u < cols - margin; ++u) {
       const double x = u / 100.0, y = v / 100.0;
-      const double fu = (0.02 + 0.06 * x - 0.02 * y + 0.03 * x * x - 0.008 * x * y +
-                         0.006 * y * y * y) / 100.0;
+      const double fu =
+          (0.02 + 0.06 * x - 0.02 * y + 0.03 * x * x - 0.008 * x * y + 0.006 * y * y * y) / 100.0;
       const double fuu = (0.06 + 0.06 * x - 0.008 * y) / 1e4;
       const double fuv = (-0.02 - 0.008 * x + 0.018 * y * y) / 1e4;
       max_err = std::max(max_err, std::abs(d.z.at<float>(v, u) - f(u, v)));
@@ -60,9 +62,9 @@ TEST(FitBSplineSurfaceTest, ReproducesABicubicPolynomialExactly) {
       max_fuv = std::max(max_fuv, std::abs(d.zuv.at<float>(v, u) - fuv));
     }
   }
-  EXPECT_LT(max_err, 2e-6);   // [m]: float rounding of a ~1 m value
-  EXPECT_LT(max_fu, 1e-7);    // [m/px]
-  EXPECT_LT(max_fuu, 1e-8);   // [m/px^2] (the exact values are ~6e-6)
+  EXPECT_LT(max_err, 2e-6);  // [m]: float rounding of a ~1 m value
+  EXPECT_LT(max_fu, 1e-7);   // [m/px]
+  EXPECT_LT(max_fuu, 1e-8);  // [m/px^2] (the exact values are ~6e-6)
   EXPECT_LT(max_fuv, 1e-8);
 }
 
@@ -70,14 +72,16 @@ TEST(FitBSplineSurfaceTest, ReproducesABicubicPolynomialExactly) {
 TEST(FitBSplineSurfaceTest, ReproducesAPlaneUpToTheImageBorder) {
   cv::Mat depth(50, 70, CV_32F);
   for (int v = 0; v < 50; ++v)
-    for (int u = 0; u < 70; ++u) depth.at<float>(v, u) = static_cast<float>(0.8 + 1e-3 * u - 2e-3 * v);
+    for (int u = 0; u < 70; ++u)
+      depth.at<float>(v, u) = static_cast<float>(0.8 + 1e-3 * u - 2e-3 * v);
   const PixelDerivatives d = FitBSplineSurface(depth, BSplineFitOptions{});
   double e = 0;
   for (int v = 0; v < 50; ++v) {
     for (int u = 0; u < 70; ++u) {
       e = std::max({e, std::abs(d.z.at<float>(v, u) - depth.at<float>(v, u)) / 10.0,
                     std::abs(d.zu.at<float>(v, u) - 1e-3), std::abs(d.zv.at<float>(v, u) + 2e-3),
-                    std::abs(double(d.zuu.at<float>(v, u))), std::abs(double(d.zuv.at<float>(v, u)))});
+                    std::abs(double(d.zuu.at<float>(v, u))),
+                    std::abs(double(d.zuv.at<float>(v, u)))});
     }
   }
   EXPECT_LT(e, 1e-6);
@@ -90,7 +94,8 @@ TEST(BSplineTilingTest, IsC1AcrossPatchBorders) {
   cv::Mat depth(rows, cols, CV_32F);
   for (int v = 0; v < rows; ++v)
     for (int u = 0; u < cols; ++u)
-      depth.at<float>(v, u) = static_cast<float>(0.95 + 0.01 * std::sin(u / 9.0) * std::cos(v / 13.0));
+      depth.at<float>(v, u) =
+          static_cast<float>(0.95 + 0.01 * std::sin(u / 9.0) * std::cos(v / 13.0));
   const BSplineTiling t = FitBSplineTiling(depth, 22, 7, /*c1=*/true);
   const BSplineTiling c0 = FitBSplineTiling(depth, 22, 7, /*c1=*/false);
   double jump_c1 = 0, jump_c0_fu = 0, jump_c1_value = 0;
@@ -99,8 +104,8 @@ TEST(BSplineTilingTest, IsC1AcrossPatchBorders) {
     for (int pj = 0; pj < t.patches_v; ++pj) {
       for (double dv : {0.0, 3.5, 11.0, 17.25}) {
         const double v = t.origin_v + pj * t.patch_size + dv;
-        jump_c1_value = std::max(jump_c1_value,
-                                 std::abs(t.Evaluate(u, v, 0, 0, pi - 1, pj) - t.Evaluate(u, v, 0, 0, pi, pj)));
+        jump_c1_value = std::max(jump_c1_value, std::abs(t.Evaluate(u, v, 0, 0, pi - 1, pj) -
+                                                         t.Evaluate(u, v, 0, 0, pi, pj)));
         for (auto [a, b] : {std::pair{1, 0}, std::pair{0, 1}})
           jump_c1 = std::max(jump_c1, std::abs(t.Evaluate(u, v, a, b, pi - 1, pj) -
                                                t.Evaluate(u, v, a, b, pi, pj)));
@@ -128,11 +133,15 @@ TEST(BSplineTilingTest, IsC1AcrossPatchBorders) {
 
 TEST(FitBSplineSurfaceTest, FitsASmoothRenderedSurfaceWithinTwoTenthsOfAMillimetre) {
   // A Gaussian bump (height 2 cm, sigma 3 cm) seen from 0.6 m, 0.66 mm per pixel.
-  const CameraModel cam = CameraModel::LookAt(240, 200, 20 * 3.14159265358979 / 180, {0, 0, 0.6}, {0, 0, 0}, {0, 1, 0});
-  auto h = [](double x, double y) { return 0.01 + 0.02 * std::exp(-(x * x + y * y) / (2 * 0.03 * 0.03)); };
+  const CameraModel cam =
+      CameraModel::LookAt(240, 200, 20 * 3.14159265358979 / 180, {0, 0, 0.6}, {0, 0, 0}, {0, 1, 0});
+  auto h = [](double x, double y) {
+    return 0.01 + 0.02 * std::exp(-(x * x + y * y) / (2 * 0.03 * 0.03));
+  };
   testing::SyntheticOptions so;
   so.z_max = 0.031;
-  const Frame f = testing::RenderHeightField(cam, h, [](double, double) { return true; }, so);
+  const Frame f = testing::RenderHeightField(
+      cam, h, [](double, double) { return true; }, so);
   const PixelDerivatives d = FitBSplineSurface(f.depth, BSplineFitOptions{});
   double max_err = 0;
   for (int v = 0; v < f.depth.rows; ++v)
@@ -152,7 +161,8 @@ TEST(FitBSplineSurfaceTest, RejectsBadInput) {
   EXPECT_EQ(why, "BSplineFitOptions: patch_size must be in [4, 256] px");
   EXPECT_THROW(FitBSplineSurface(cv::Mat::zeros(10, 10, CV_32F), bad), Error);
   // Tiny images work (the border is replicated into full patches).
-  const PixelDerivatives one = FitBSplineSurface(cv::Mat(1, 1, CV_32F, cv::Scalar(0.8)), BSplineFitOptions{});
+  const PixelDerivatives one =
+      FitBSplineSurface(cv::Mat(1, 1, CV_32F, cv::Scalar(0.8)), BSplineFitOptions{});
   EXPECT_NEAR(one.z.at<float>(0, 0), 0.8f, 1e-6);
   EXPECT_NEAR(one.zuu.at<float>(0, 0), 0.0f, 1e-6);
 }

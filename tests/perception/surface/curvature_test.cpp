@@ -32,11 +32,11 @@ SurfaceOptions UpTo(SurfaceStage s, DerivativeMethod m = DerivativeMethod::kBSpl
 }
 
 struct SphereCase {
-  double radius;     // [m]
+  double radius;  // [m]
   DerivativeMethod method;
-  double tilt_deg;   // camera tilt from straight down
-  double view;       // the image's half-height sees view * rho at the cap's top
-  double inner;      // pixels with r < inner * rho are checked
+  double tilt_deg;  // camera tilt from straight down
+  double view;      // the image's half-height sees view * rho at the cap's top
+  double inner;     // pixels with r < inner * rho are checked
 };
 
 class SphereCurvatureTest : public ::testing::TestWithParam<SphereCase> {};
@@ -55,14 +55,17 @@ TEST_P(SphereCurvatureTest, CurvatureIsOneOverRadiusWithinTwoPercent) {
   const double r = c.radius, base = 0.005, rho = r * std::sin(40 * kPi / 180);
   const double top = base + r * (1 - std::cos(40 * kPi / 180));
   const double tilt = c.tilt_deg * kPi / 180, dist = 0.6;
-  const double vfov = 2 * std::atan(c.view * rho / dist), hfov = 2 * std::atan(std::tan(vfov / 2) * 4 / 3);
+  const double vfov = 2 * std::atan(c.view * rho / dist),
+               hfov = 2 * std::atan(std::tan(vfov / 2) * 4 / 3);
   const Eigen::Vector3d target(0, 0, top);
   const CameraModel cam = CameraModel::LookAt(
-      320, 240, hfov, target + dist * Eigen::Vector3d(std::sin(tilt), 0, std::cos(tilt)), target, {0, 1, 0});
+      320, 240, hfov, target + dist * Eigen::Vector3d(std::sin(tilt), 0, std::cos(tilt)), target,
+      {0, 1, 0});
   testing::SyntheticOptions so;
   so.z_max = top + 1e-3;
   so.march_step = 2e-4;
-  const Frame f = testing::RenderHeightField(cam, testing::SphereCap(r, top, 0, 0, base), Everywhere, so);
+  const Frame f =
+      testing::RenderHeightField(cam, testing::SphereCap(r, top, 0, 0, base), Everywhere, so);
   const SurfaceMaps m = ComputeSurfaceMaps(f, UpTo(SurfaceStage::kCurvatures, c.method));
   std::vector<double> err;
   double worst = 0;
@@ -99,7 +102,8 @@ TEST(MetricDerivativesTest, TiltedPlaneHasTheAnalyticSlopeAndNoCurvature) {
   const CameraModel cam = Camera(160, 120, 40, {0.4, -0.2, 0.7});
   testing::SyntheticOptions so;
   so.z_max = 0.011;
-  const Frame f = testing::RenderHeightField(cam, [](double, double) { return 0.01; }, Everywhere, so);
+  const Frame f = testing::RenderHeightField(
+      cam, [](double, double) { return 0.01; }, Everywhere, so);
   const SurfaceMaps m = ComputeSurfaceMaps(f, UpTo(SurfaceStage::kCurvatures));
   const Eigen::Vector3d n = cam.world_T_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
   const double hx = n.x() / n.z(), hy = n.y() / n.z();
@@ -112,7 +116,8 @@ TEST(MetricDerivativesTest, TiltedPlaneHasTheAnalyticSlopeAndNoCurvature) {
   for (int v = 0; v < 120; ++v) {
     for (int u = 0; u < 160; ++u) {
       ASSERT_TRUE(m.valid.at<uint8_t>(v, u));
-      e_slope = std::max({e_slope, std::abs(m.fx.at<float>(v, u) - hx), std::abs(m.fy.at<float>(v, u) - hy)});
+      e_slope = std::max(
+          {e_slope, std::abs(m.fx.at<float>(v, u) - hx), std::abs(m.fy.at<float>(v, u) - hy)});
       const double k = std::max(std::abs(double(m.k_max.at<float>(v, u))),
                                 std::abs(double(m.k_min.at<float>(v, u))));
       const bool interior = u >= 22 && v >= 22 && u < 160 - 22 && v < 120 - 22;
@@ -120,8 +125,8 @@ TEST(MetricDerivativesTest, TiltedPlaneHasTheAnalyticSlopeAndNoCurvature) {
     }
   }
   EXPECT_LT(e_slope, 5e-3);
-  EXPECT_LT(e_curv, 0.05);         // [1/m]; a 5 cm sphere has 20
-  EXPECT_LT(e_curv_border, 1.5);   // [1/m]; a 1.5 mm high, 3 cm wide wrinkle has 7
+  EXPECT_LT(e_curv, 0.05);        // [1/m]; a 5 cm sphere has 20
+  EXPECT_LT(e_curv_border, 1.5);  // [1/m]; a 1.5 mm high, 3 cm wide wrinkle has 7
 }
 
 struct ShapeCase {
@@ -137,11 +142,17 @@ TEST(ShapeIndexTest, AnalyticPatchesGetTheirTypes) {
   auto cyl = [r](double y) { return std::sqrt(std::max(0.0, r * r - y * y)); };
   const std::vector<ShapeCase> cases = {
       {"cap (sphere)", testing::SphereCap(r, 0.03, 0, 0, 0.005), 0.031, ShapeType::kCap},
-      {"cup (bowl)", [r](double x, double y) { return 0.005 + r - std::sqrt(std::max(0.0, r * r - x * x - y * y)); },
+      {"cup (bowl)",
+       [r](double x, double y) {
+         return 0.005 + r - std::sqrt(std::max(0.0, r * r - x * x - y * y));
+       },
        0.06, ShapeType::kCup},
-      {"ridge (cylinder)", [&](double, double y) { return 0.03 - r + cyl(y); }, 0.031, ShapeType::kRidge},
-      {"rut (cylindrical trough)", [&](double, double y) { return 0.005 + r - cyl(y); }, 0.04, ShapeType::kRut},
-      {"saddle", [r](double x, double y) { return 0.03 + (x * x - y * y) / (2 * r); }, 0.05, ShapeType::kSaddle},
+      {"ridge (cylinder)", [&](double, double y) { return 0.03 - r + cyl(y); }, 0.031,
+       ShapeType::kRidge},
+      {"rut (cylindrical trough)", [&](double, double y) { return 0.005 + r - cyl(y); }, 0.04,
+       ShapeType::kRut},
+      {"saddle", [r](double x, double y) { return 0.03 + (x * x - y * y) / (2 * r); }, 0.05,
+       ShapeType::kSaddle},
       {"plane", [](double, double) { return 0.01; }, 0.011, ShapeType::kNone},
   };
   const CameraModel cam = Camera(200, 160, 30, {0, 0, 0.6});
@@ -197,7 +208,7 @@ TEST(MajorityFilterTest, RemovesOutliersKeepsBoundaries) {
   cv::Mat valid(4, 7, CV_8U, cv::Scalar(255));
   valid.at<uint8_t>(2, 6) = 0;
   const cv::Mat out = MajorityFilter(labels, valid, 1, 255);
-  EXPECT_EQ(out.at<uint8_t>(2, 2), 1);    // outlier replaced
+  EXPECT_EQ(out.at<uint8_t>(2, 2), 1);  // outlier replaced
   EXPECT_EQ(out.at<uint8_t>(0, 0), 1);
   EXPECT_EQ(out.at<uint8_t>(1, 5), 2);
   EXPECT_EQ(out.at<uint8_t>(2, 6), 255);  // invalid
@@ -205,7 +216,8 @@ TEST(MajorityFilterTest, RemovesOutliersKeepsBoundaries) {
     EXPECT_EQ(out.at<uint8_t>(v, 1), 1);
     EXPECT_EQ(out.at<uint8_t>(v, 5), 2);
   }
-  EXPECT_EQ(cv::countNonZero(MajorityFilter(labels, valid, 0, 255) != labels), 1);  // only the invalid
+  EXPECT_EQ(cv::countNonZero(MajorityFilter(labels, valid, 0, 255) != labels),
+            1);  // only the invalid
 }
 
 }  // namespace

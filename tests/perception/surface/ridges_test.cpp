@@ -18,8 +18,8 @@ constexpr double kA = 0.008, kSigma = 0.008, kBase = 0.005;
 
 struct RidgeScene {
   Frame frame;
-  Eigen::Vector2d crest_a, crest_b;        // two image points on the crest line
-  Eigen::Vector2d infl_a[2], infl_b[2];    // two image points on each inflection line
+  Eigen::Vector2d crest_a, crest_b;      // two image points on the crest line
+  Eigen::Vector2d infl_a[2], infl_b[2];  // two image points on each inflection line
 };
 
 Eigen::Vector2d ToPixel(const CameraModel& cam, const Eigen::Vector3d& w) {
@@ -32,9 +32,11 @@ RidgeScene MakeRidge(double angle) {
       CameraModel::LookAt(320, 240, 40 * kPi / 180, {0, 0, 0.6}, {0, 0, 0}, {0, 1, 0});
   testing::SyntheticOptions so;
   so.z_max = kBase + kA + 1e-3;
-  s.frame = testing::RenderHeightField(cam, testing::GaussianRidge(kA, kSigma, angle, 0, 0, kBase),
-                                       [](double, double) { return true; }, so);
-  const Eigen::Vector3d d(std::cos(angle), std::sin(angle), 0), n(-std::sin(angle), std::cos(angle), 0);
+  s.frame = testing::RenderHeightField(
+      cam, testing::GaussianRidge(kA, kSigma, angle, 0, 0, kBase),
+      [](double, double) { return true; }, so);
+  const Eigen::Vector3d d(std::cos(angle), std::sin(angle), 0),
+      n(-std::sin(angle), std::cos(angle), 0);
   const Eigen::Vector3d top(0, 0, kBase + kA), infl(0, 0, kBase + kA * std::exp(-0.5));
   s.crest_a = ToPixel(cam, top - 0.2 * d);
   s.crest_b = ToPixel(cam, top + 0.2 * d);
@@ -59,7 +61,9 @@ TEST_P(GaussianRidgeTest, OnePixelWideRidgeOnTheCrestAndContoursAtTheInflections
   const RidgeScene s = MakeRidge(angle);
   const SurfaceMaps m = ComputeSurfaceMaps(s.frame);
   const int w = s.frame.depth.cols, h = s.frame.depth.rows, margin = 25;
-  auto inside = [&](int u, int v) { return u >= margin && v >= margin && u < w - margin && v < h - margin; };
+  auto inside = [&](int u, int v) {
+    return u >= margin && v >= margin && u < w - margin && v < h - margin;
+  };
 
   // Ridge pixels: all within 1 px of the crest; exactly one per column (the ridge is closer to
   // horizontal than to vertical in the image, so a one-pixel-wide 8-connected line has one).
@@ -135,8 +139,9 @@ TEST(RidgeNoiseTest, NoisyPlaneGivesNoRidges) {
   cv::minMaxLoc(k, nullptr, &mx);
   const double planar = cv::countNonZero(m.shape_type == static_cast<uint8_t>(ShapeType::kNone));
   RecordProperty("max_abs_kmax", std::to_string(mx));
-  std::printf("noise 0.5 mm: max |k_max| %.1f 1/m, mean |k_max| %.2f 1/m, planar %.1f %%, contour px %d\n",
-              mx, cv::mean(k)[0], 100.0 * planar / (640 * 480), cv::countNonZero(m.contours));
+  std::printf(
+      "noise 0.5 mm: max |k_max| %.1f 1/m, mean |k_max| %.2f 1/m, planar %.1f %%, contour px %d\n",
+      mx, cv::mean(k)[0], 100.0 * planar / (640 * 480), cv::countNonZero(m.contours));
 }
 
 }  // namespace

@@ -33,9 +33,9 @@ bool AllFinite(const cv::Mat& m) {
 }
 
 void ExpectNoNaN(const SurfaceMaps& m) {
-  for (const cv::Mat* x : {&m.depth, &m.height, &m.fx, &m.fy, &m.fxx, &m.fyy, &m.fxy,
-                           &m.mean_curvature, &m.gaussian_curvature, &m.k_max, &m.k_min,
-                           &m.k_max_direction, &m.shape_index})
+  for (const cv::Mat* x :
+       {&m.depth, &m.height, &m.fx, &m.fy, &m.fxx, &m.fyy, &m.fxy, &m.mean_curvature,
+        &m.gaussian_curvature, &m.k_max, &m.k_min, &m.k_max_direction, &m.shape_index})
     EXPECT_TRUE(AllFinite(*x));
 }
 
@@ -155,8 +155,8 @@ TEST(ComputeSurfaceMapsTest, FlatClothRimMakesNoRidges) {
   const CameraModel cam = CameraModel::DefaultOverhead(320, 240);
   testing::SyntheticOptions so;
   so.z_max = 0.006;
-  const Frame f = testing::RenderHeightField(cam, [](double, double) { return 0.005; },
-                                             testing::Rectangle(0.5, 0.4), so);
+  const Frame f = testing::RenderHeightField(
+      cam, [](double, double) { return 0.005; }, testing::Rectangle(0.5, 0.4), so);
   ASSERT_GT(cv::countNonZero(f.mask), 10000);
   ASSERT_LT(cv::countNonZero(f.mask), 320 * 240);
   const SurfaceMaps m = ComputeSurfaceMaps(f);
