@@ -385,6 +385,9 @@ std::vector<Wrinkle> ExtractWrinkles(const Frame& frame, const SurfaceMaps& maps
   CheckSize(maps.contours, size, "contours");
   CheckSize(maps.valid, size, "valid");
   CheckSize(maps.height, size, "height");
+  CheckSize(maps.fxx, size, "fxx");
+  CheckSize(maps.fyy, size, "fyy");
+  CheckSize(maps.fxy, size, "fxy");
   if (maps.ridges.type() != CV_8U || (!maps.contours.empty() && maps.contours.type() != CV_8U) ||
       (!maps.shape_type.empty() && maps.shape_type.type() != CV_8U) ||
       (!maps.valid.empty() && maps.valid.type() != CV_8U) ||
