@@ -132,13 +132,21 @@ TEST(WrinklesE2E, TwoCrossingRidgesGiveTwoWrinkles) {
   EXPECT_NEAR(w[first_is_1 ? 1 : 0].length, s2.TrueLength(margin), 0.10 * s2.TrueLength(margin));
 }
 
+// A flat 5 mm cloth with 0.5 mm Gaussian depth noise (rendered once: two tests use it).
+const Frame& NoisyPlane() {
+  static const Frame f = [] {
+    cb::testing::SyntheticOptions opt;
+    opt.noise_sigma = 0.0005;  // 0.5 mm
+    opt.seed = 7;
+    return cb::testing::RenderHeightField(
+        CameraModel::DefaultOverhead(640, 480), [](double, double) { return 0.005; },
+        cb::testing::Rectangle(0.5, 0.4), opt);
+  }();
+  return f;
+}
+
 TEST(WrinklesE2E, NoisyPlaneHasNoWrinkle) {
-  cb::testing::SyntheticOptions opt;
-  opt.noise_sigma = 0.0005;  // 0.5 mm
-  opt.seed = 7;
-  const Frame f = cb::testing::RenderHeightField(
-      CameraModel::DefaultOverhead(640, 480), [](double, double) { return 0.005; },
-      cb::testing::Rectangle(0.5, 0.4), opt);
+  const Frame& f = NoisyPlane();
   const SurfaceMaps maps = ComputeSurfaceMaps(f);
   WrinkleTimings tm;
   const auto w = ExtractWrinkles(f, maps, WrinkleOptions{}, &tm);
@@ -152,12 +160,7 @@ TEST(WrinklesE2E, NoisyPlaneHasNoWrinkle) {
 // / 5, planar curvedness / 6): noise now makes ridges and contours, and it is the wrinkle stages'
 // own minima (2 cm length, 2 mm mean triplet height) that reject every candidate.
 TEST(WrinklesE2E, NoisyPlaneThroughSensitiveSurfaceStageHasNoWrinkle) {
-  cb::testing::SyntheticOptions opt;
-  opt.noise_sigma = 0.0005;
-  opt.seed = 7;
-  const Frame f = cb::testing::RenderHeightField(
-      CameraModel::DefaultOverhead(640, 480), [](double, double) { return 0.005; },
-      cb::testing::Rectangle(0.5, 0.4), opt);
+  const Frame& f = NoisyPlane();
   SurfaceOptions so;
   for (double& t : so.ridges.thresholds) t /= 5;
   so.shape_index.planar_curvedness /= 6;

@@ -122,7 +122,9 @@ TEST(ExtractWrinkles, ShortRidgesAreNotWrinkles) {
   sc.height = 0.01;
   sc.sigma = 0.005;
   sc.size_x = sc.size_y = 0.035;  // the drawn crest is 1.5 cm long: below the 2 cm minimum
-  const Frame f = sc.Render(CameraModel::DefaultOverhead(640, 480));
+  // A narrow (15 deg) 160 x 120 camera: 1.7 mm pixels, like 640 x 480 at 60 deg, on a small image.
+  const Frame f =
+      sc.Render(CameraModel::LookAt(160, 120, 15 * kDeg, {0, 0, 1}, {0, 0, 0}, {0, 1, 0}));
   const SurfaceMaps maps = AnalyticMaps(sc, f);
   WrinkleOptions o;
   EXPECT_TRUE(ExtractWrinkles(f, maps, o).empty());
