@@ -71,8 +71,7 @@ Outcome ExecutePull(ClothWorld* w, const PullAction& a, const ActionOptions& o) 
   if (!health.ok) return Outcome::Failed(health.reason);
   if (w->Grasp(a.grasp_point.head<2>(), a.grasp_radius) == 0)
     return Outcome::Refused("pull: no cloth within grasp_radius of the grasp point");
-  if (MoveAlong(w, Eigen::Vector3d(a.displacement.x(), a.displacement.y(), 0), a.speed,
-                &health) &&
+  if (MoveAlong(w, Eigen::Vector3d(a.displacement.x(), a.displacement.y(), 0), a.speed, &health) &&
       o.pause_before_release > 0)
     health = w->Step(static_cast<int>(std::ceil(o.pause_before_release / w->options().time_step)));
   w->Release();

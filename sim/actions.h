@@ -27,8 +27,7 @@ Outcome ExecuteGraspLiftDrop(ClothWorld* world, const GraspLiftDropAction& actio
 
 /// In-plane pull (issue item 5b, thesis 3.7.1): grasp at the point, drag by `displacement` in
 /// the table plane at `speed` keeping the grasped nodes' height, release, settle.
-Outcome ExecutePull(ClothWorld* world, const PullAction& action,
-                    const ActionOptions& options = {});
+Outcome ExecutePull(ClothWorld* world, const PullAction& action, const ActionOptions& options = {});
 
 /// Settle (issue item 5c): step until at rest or `max_time`.
 Outcome ExecuteSettle(ClothWorld* world, const SettleAction& action,

@@ -29,11 +29,11 @@ std::string Num(double v) {
 struct Field {
   const char* key;
   enum Kind { kString, kInt, kDouble } kind;
-  double lo, hi;           // inclusive range for numbers
-  bool lo_open;            // true: value must be > lo
-  std::string ClothMaterial::* s = nullptr;
-  int ClothMaterial::* i = nullptr;
-  double ClothMaterial::* d = nullptr;
+  double lo, hi;  // inclusive range for numbers
+  bool lo_open;   // true: value must be > lo
+  std::string ClothMaterial::*s = nullptr;
+  int ClothMaterial::*i = nullptr;
+  double ClothMaterial::*d = nullptr;
 };
 
 // The schema. Ranges are sanity limits (a cloth that fits a table in front of one camera, a
@@ -79,8 +79,8 @@ bool ClothMaterial::IsValid(std::string* why) const {
     if (f.kind == Field::kString) continue;
     const double v = f.kind == Field::kInt ? static_cast<double>(this->*(f.i)) : this->*(f.d);
     if (!InRange(f, v))
-      return Fail(why, std::string("material: ") + f.key + " = " + Num(v) + " is outside " +
-                           RangeText(f));
+      return Fail(
+          why, std::string("material: ") + f.key + " = " + Num(v) + " is outside " + RangeText(f));
   }
   if (name.empty()) return Fail(why, "material: name must not be empty");
   if (friction_static < friction_kinetic)
@@ -171,8 +171,7 @@ std::vector<std::string> CheckMaterialYamlText(const std::string& text, const st
       const char* kind = field->kind == Field::kInt      ? "an integer"
                          : field->kind == Field::kDouble ? "a number"
                                                          : "a non-empty string";
-      errors.push_back(at(vline) + "'" + key + "' must be " + kind + ", got '" + v.Scalar() +
-                       "'");
+      errors.push_back(at(vline) + "'" + key + "' must be " + kind + ", got '" + v.Scalar() + "'");
     }
   }
   if (errors.empty()) {

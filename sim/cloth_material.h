@@ -18,11 +18,11 @@ struct ClothMaterial {
   int nodes_x = 54;             ///< nodes along x (thesis Fig. 3.3: 54 x 45 particles)
   int nodes_y = 45;             ///< nodes along y
   double mass = 0.08;           ///< [kg] total; a 0.2 m^2 cotton towel at ~400 g/m^2
-  double stretch_stiffness = 1.0;  ///< structural links (kLST); cotton barely stretches
-  double shear_stiffness = 0.6;    ///< diagonal links (kLST)
-  double bending_stiffness = 0.08; ///< distance-2 links (kLST); low: cloth folds easily
-  double damping = 0.01;           ///< Bullet kDP velocity damping per step, [0, 1)
-  double thickness = 0.003;        ///< [m]; the table contact margin is half of it
+  double stretch_stiffness = 1.0;   ///< structural links (kLST); cotton barely stretches
+  double shear_stiffness = 0.6;     ///< diagonal links (kLST)
+  double bending_stiffness = 0.08;  ///< distance-2 links (kLST); low: cloth folds easily
+  double damping = 0.01;            ///< Bullet kDP velocity damping per step, [0, 1)
+  double thickness = 0.003;         ///< [m]; the table contact margin is half of it
   /// [m] fold layers are kept at least this far apart when self-collision is on; about 0.85
   /// node spacings so that a node cannot slip through the gap between four nodes of a layer.
   double self_collision_distance = 0.008;

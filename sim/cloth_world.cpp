@@ -102,16 +102,16 @@ struct ClothWorld::Impl {
   std::unique_ptr<btRigidBody> table;
   btSoftBody* cloth = nullptr;  // owned; removed from the world before deletion
   double time = 0.0;
-  float node_im = 0.f;      // 1 / node mass
-  int structural_links = 0; // the first links are the structural ones
+  float node_im = 0.f;       // 1 / node mass
+  int structural_links = 0;  // the first links are the structural ones
   std::vector<int> held;
   ClothHealth health;
   double max_speed = 0.0;
   // self-collision scratch, reused between steps
   std::vector<int> cell_start, cell_of, order, fill;
   std::vector<std::pair<int, int>> pairs;
-  std::vector<float> depth;  // predicted node heights of this step
-  std::vector<float> push;   // table contact's normal correction of this step
+  std::vector<float> depth;                // predicted node heights of this step
+  std::vector<float> push;                 // table contact's normal correction of this step
   btAlignedObjectArray<btVector3> pushed;  // this step's layer-separation displacement
   std::unique_ptr<btSoftBodySolver> soft_solver;
 
@@ -129,9 +129,8 @@ struct ClothWorld::Impl {
     broadphase = std::make_unique<btDbvtBroadphase>();
     solver = std::make_unique<btSequentialImpulseConstraintSolver>();
     soft_solver = std::make_unique<ClothSolver>([this] { SolvePositions(); });
-    world = std::make_unique<btSoftRigidDynamicsWorld>(dispatcher.get(), broadphase.get(),
-                                                       solver.get(), config.get(),
-                                                       soft_solver.get());
+    world = std::make_unique<btSoftRigidDynamicsWorld>(
+        dispatcher.get(), broadphase.get(), solver.get(), config.get(), soft_solver.get());
     const btVector3 g(0, 0, static_cast<btScalar>(-opt.gravity));
     world->setGravity(g);
     btSoftBodyWorldInfo& wi = world->getWorldInfo();
@@ -194,8 +193,7 @@ struct ClothWorld::Impl {
           if (i + 2 < nx) cloth->appendLink(Idx(i, j), Idx(i + 2, j), bend, false);
           if (j + 2 < ny) cloth->appendLink(Idx(i, j), Idx(i, j + 2), bend, false);
         }
-    for (int k = structural_links; k < cloth->m_links.size(); ++k)
-      cloth->m_links[k].m_bbending = 1;
+    for (int k = structural_links; k < cloth->m_links.size(); ++k) cloth->m_links[k].m_bbending = 1;
     // Rest lengths are the flat lengths. Compute them and the link constants now, while the
     // cloth is flat, and clear the "update runtime constants" flag: predictMotion would
     // otherwise reset the rest lengths to whatever shape the cloth has at its first step
@@ -315,8 +313,7 @@ struct ClothWorld::Impl {
       slide -= nrm * btDot(slide, nrm);
       const btScalar sl = slide.length();
       if (sl <= 1e-9f) continue;
-      const btScalar keep =
-          sl < mu_s * pen ? 0 : std::max<btScalar>(0, 1 - mu_k * pen / sl);
+      const btScalar keep = sl < mu_s * pen ? 0 : std::max<btScalar>(0, 1 - mu_k * pen / sl);
       const btVector3 fix = slide * ((1 - keep) / (wa + wb));
       na.m_x += fix * wa;
       nb.m_x -= fix * wb;
@@ -521,7 +518,8 @@ SettleStatus ClothWorld::Settle(const SettleOptions& options, ClothHealth* healt
   // The speed is measured as each node's displacement over a window of `hold` divided by
   // `hold`: nodes resting on the table or on another layer jitter by one step's fall
   // (g dt^2 = 0.17 mm at 240 Hz) and back, which a per-step velocity reads as 4 cm/s.
-  const int window = std::max(1, static_cast<int>(std::lround(options.hold / impl_->opt.time_step)));
+  const int window =
+      std::max(1, static_cast<int>(std::lround(options.hold / impl_->opt.time_step)));
   const int max_steps = static_cast<int>(std::ceil(options.max_time / impl_->opt.time_step - 1e-9));
   ClothHealth h = impl_->health;
   std::vector<Eigen::Vector3f> start = NodePositions();
@@ -598,9 +596,9 @@ TriangleMesh ClothWorld::ClothMesh() const {
 
 TriangleMesh ClothWorld::TableMesh() const {
   const auto& o = impl_->opt;
-  TriangleMesh m = MakeBox(Eigen::Vector3f(0, 0, -kTableThickness / 2),
-                           Eigen::Vector3f(o.table_size_x, o.table_size_y, kTableThickness),
-                           MeshLabel::kTable);
+  TriangleMesh m =
+      MakeBox(Eigen::Vector3f(0, 0, -kTableThickness / 2),
+              Eigen::Vector3f(o.table_size_x, o.table_size_y, kTableThickness), MeshLabel::kTable);
   m.color = {150, 120, 90};
   return m;
 }
@@ -686,9 +684,8 @@ double LayerPenetration(const ClothMaterial& m, const std::vector<Eigen::Vector3
   // sort by x so that candidate pairs are a sliding window (n log n, fine for a metric)
   std::vector<int> idx(n);
   for (int k = 0; k < n; ++k) idx[k] = k;
-  std::sort(idx.begin(), idx.end(), [&p](int a, int b) {
-    return p[a].x() < p[b].x() || (p[a].x() == p[b].x() && a < b);
-  });
+  std::sort(idx.begin(), idx.end(),
+            [&p](int a, int b) { return p[a].x() < p[b].x() || (p[a].x() == p[b].x() && a < b); });
   std::vector<char> hit(n, 0);
   const float d = static_cast<float>(distance), d2 = d * d;
   for (int s = 0; s < n; ++s) {

@@ -32,9 +32,9 @@ struct ClothWorldOptions {
   double contact_hardness = 0.1;
   /// [m] sparse SDF cell; Bullet's 0.25 m default lets nodes sink ~2 cm (DESIGN.md 7).
   double sdf_cell = 0.05;
-  double gravity = 9.81;        ///< [m/s^2] along -z
-  double table_size_x = 1.6;    ///< [m] table top, centred at the origin (camera sees 1.15 m)
-  double table_size_y = 1.2;    ///< [m]
+  double gravity = 9.81;      ///< [m/s^2] along -z
+  double table_size_x = 1.6;  ///< [m] table top, centred at the origin (camera sees 1.15 m)
+  double table_size_y = 1.2;  ///< [m]
   /// Health limits (issue item 9): any node faster than this means the solver exploded.
   double max_node_speed = 30.0;  ///< [m/s]; a dropped cloth reaches ~2.5 m/s from 0.3 m
   /// Nodes this far below the table top have left the table (fell over its edge or through it).
@@ -52,9 +52,9 @@ struct ClothHealth {
 /// Rest criterion (docs/simulation.md): every node's displacement over a window of `hold`
 /// seconds, divided by `hold`, is below `speed`; at most `max_time` of simulated time.
 struct SettleOptions {
-  double speed = 0.005;  ///< [m/s] issue item 3: "every node slower than 5 mm/s"
-  double hold = 0.1;     ///< [s] window over which node speed is averaged
-  double max_time = 3.0; ///< [s] time cap
+  double speed = 0.005;   ///< [m/s] issue item 3: "every node slower than 5 mm/s"
+  double hold = 0.1;      ///< [s] window over which node speed is averaged
+  double max_time = 3.0;  ///< [s] time cap
   bool IsValid(std::string* why) const;
 };
 

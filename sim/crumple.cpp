@@ -72,8 +72,8 @@ std::vector<Flatten8Entry> Flatten8Plan() {
   const int drops[8] = {1, 2, 3, 4, 5, 3, 4, 5};
   std::vector<Flatten8Entry> plan;
   for (int k = 0; k < 8; ++k)
-    plan.push_back({"state" + std::to_string(k + 1) + ".snap", static_cast<uint64_t>(k + 1),
-                    drops[k]});
+    plan.push_back(
+        {"state" + std::to_string(k + 1) + ".snap", static_cast<uint64_t>(k + 1), drops[k]});
   return plan;
 }
 

@@ -16,17 +16,17 @@ namespace cb::sim {
 /// Ranges the random drops are drawn from (uniformly, std::mt19937_64).
 struct CrumpleOptions {
   uint64_t seed = 1;
-  int drops = 3;                 ///< 1-5 in the thesis (Fig. 3.10)
-  double lift_min = 0.08;        ///< [m] a lift lower than the cloth's half size makes folds,
-  double lift_max = 0.20;        ///< [m] higher ones let it hang and pile; both occur in Fig. 3.10
-  double sideways_min = 0.08;    ///< [m] random sideways move while lifted: folds the cloth
-  double sideways_max = 0.20;    ///< [m] over itself rather than dropping it in a heap
+  int drops = 3;               ///< 1-5 in the thesis (Fig. 3.10)
+  double lift_min = 0.08;      ///< [m] a lift lower than the cloth's half size makes folds,
+  double lift_max = 0.20;      ///< [m] higher ones let it hang and pile; both occur in Fig. 3.10
+  double sideways_min = 0.08;  ///< [m] random sideways move while lifted: folds the cloth
+  double sideways_max = 0.20;  ///< [m] over itself rather than dropping it in a heap
   /// Fraction of the cloth centroid's offset from the table centre undone by each sideways
   /// move, so that crumpled states stay in the camera's view (issue item 6).
   double recentre = 0.7;
-  double grasp_radius = 0.015;   ///< [m] a small pinch, as a gripper
-  double speed = 0.5;            ///< [m/s] gripper speed
-  ActionOptions action;          ///< settle criterion after each drop
+  double grasp_radius = 0.015;  ///< [m] a small pinch, as a gripper
+  double speed = 0.5;           ///< [m/s] gripper speed
+  ActionOptions action;         ///< settle criterion after each drop
 
   bool IsValid(std::string* why) const;
 };
@@ -34,7 +34,7 @@ struct CrumpleOptions {
 /// What a crumple did.
 struct CrumpleResult {
   bool ok = true;
-  std::string reason;  ///< why it failed (a drop's Outcome reason)
+  std::string reason;                      ///< why it failed (a drop's Outcome reason)
   std::vector<GraspLiftDropAction> drops;  ///< the drops carried out, in order
   double sim_time = 0.0;                   ///< [s] simulated
 };

@@ -54,16 +54,19 @@ void RegisterSimCommands(CLI::App& app) {
   }
   // render
   {
-    auto* cmd = app.add_subcommand("render", "Render a snapshot: depth PNG, mask, RGB, camera, PLY");
+    auto* cmd =
+        app.add_subcommand("render", "Render a snapshot: depth PNG, mask, RGB, camera, PLY");
     auto snap = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto width = std::make_shared<int>(640);
     auto height = std::make_shared<int>(480);
     cmd->add_option("snapshot", *snap, "snapshot file (.snap)")->required();
     cmd->add_option("--out", *out, "output folder")->required();
-    cmd->add_option("--width", *width, "image width [px]")->capture_default_str()
+    cmd->add_option("--width", *width, "image width [px]")
+        ->capture_default_str()
         ->check(CLI::Range(16, 8192));
-    cmd->add_option("--height", *height, "image height [px]")->capture_default_str()
+    cmd->add_option("--height", *height, "image height [px]")
+        ->capture_default_str()
         ->check(CLI::Range(16, 8192));
     cmd->callback([=] {
       const sim::Snapshot s = sim::LoadSnapshot(*snap);

@@ -1,8 +1,8 @@
+#include "sim/actions.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "sim/actions.h"
 
 namespace cb::sim {
 namespace {

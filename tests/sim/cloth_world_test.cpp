@@ -1,10 +1,11 @@
+#include "sim/cloth_world.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 
 #include "cell/error.h"
-#include "sim/cloth_world.h"
 
 namespace cb::sim {
 namespace {

@@ -1,9 +1,9 @@
+#include "sim/crumple.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
-
-#include "sim/crumple.h"
 
 namespace cb::sim {
 namespace {
@@ -58,9 +58,9 @@ TEST(CrumpleTest, CommittedStatesAreCrumpledOnTheTableInView) {
     EXPECT_LT(hi.x(), 1.15f / 2);
     EXPECT_GT(lo.y(), -0.87f / 2);
     EXPECT_LT(hi.y(), 0.87f / 2);
-    EXPECT_GT(lo.z(), -0.001f);  // on the table
-    EXPECT_LT(hi.z(), 0.10f);    // not a tall ball
-    EXPECT_GT(raised, 100);      // folds: layers on layers
+    EXPECT_GT(lo.z(), -0.001f);                        // on the table
+    EXPECT_LT(hi.z(), 0.10f);                          // not a tall ball
+    EXPECT_GT(raised, 100);                            // folds: layers on layers
     EXPECT_GT((hi - lo).head<2>().minCoeff(), 0.12f);  // spread, not a ball
   }
 }

@@ -16,7 +16,8 @@ std::string Write(const std::string& name, const std::string& text) {
 }
 
 TEST(MaterialTest, PresetLoadsAndEqualsDefaults) {
-  const ClothMaterial m = LoadMaterialYaml(std::string(CB_SOURCE_DIR) + "/scenes/materials/cotton.yaml");
+  const ClothMaterial m =
+      LoadMaterialYaml(std::string(CB_SOURCE_DIR) + "/scenes/materials/cotton.yaml");
   EXPECT_EQ(m, ClothMaterial{});
   EXPECT_EQ(m.nodes_x, 54);
   EXPECT_EQ(m.nodes_y, 45);
@@ -37,11 +38,11 @@ TEST(MaterialTest, YamlRoundTrip) {
 
 TEST(MaterialTest, ErrorsNameFileAndLine) {
   const std::string path = Write("cb_bad_material.yaml",
-                                 "name: x\n"             // line 1
-                                 "nodes_x: many\n"       // line 2: wrong type
-                                 "colour: red\n"         // line 3: unknown key
-                                 "mass: -1\n"            // line 4: out of range
-                                 "damping: [1, 2]\n");   // line 5: not a scalar
+                                 "name: x\n"            // line 1
+                                 "nodes_x: many\n"      // line 2: wrong type
+                                 "colour: red\n"        // line 3: unknown key
+                                 "mass: -1\n"           // line 4: out of range
+                                 "damping: [1, 2]\n");  // line 5: not a scalar
   const std::vector<std::string> e = CheckMaterialYaml(path);
   ASSERT_EQ(e.size(), 4u);
   EXPECT_EQ(e[0], path + ":2: 'nodes_x' must be an integer, got 'many'");

@@ -1,8 +1,8 @@
+#include "sim/sim_cell.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "sim/sim_cell.h"
 
 namespace cb::sim {
 namespace {

@@ -1,3 +1,5 @@
+#include "sim/snapshot.h"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -5,7 +7,6 @@
 #include <fstream>
 
 #include "cell/error.h"
-#include "sim/snapshot.h"
 
 namespace cb::sim {
 namespace {
@@ -80,9 +81,9 @@ class SnapshotErrorTest : public ::testing::Test {
 
 TEST_F(SnapshotErrorTest, Truncated) {
   WriteBytes(bad_, bytes_.substr(0, bytes_.size() / 2));
-  EXPECT_EQ(ErrorOf(bad_), "snapshot " + bad_ + ": truncated: " +
-                               std::to_string(bytes_.size() / 2) + " bytes, header says " +
-                               std::to_string(bytes_.size()));
+  EXPECT_EQ(ErrorOf(bad_), "snapshot " + bad_ +
+                               ": truncated: " + std::to_string(bytes_.size() / 2) +
+                               " bytes, header says " + std::to_string(bytes_.size()));
   WriteBytes(bad_, bytes_.substr(0, 10));
   EXPECT_EQ(ErrorOf(bad_), "snapshot " + bad_ + ": truncated: 10 bytes, too short for a header");
 }

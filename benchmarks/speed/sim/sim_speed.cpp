@@ -30,8 +30,13 @@ void BM_Step(benchmark::State& state) {
   for (auto _ : state) w->Step(1);
   state.counters["layer_pen_3mm"] = LayerPenetration(w->material(), w->NodePositions(), 0.003);
 }
-BENCHMARK(BM_Step)->ArgNames({"iters", "self"})->Args({4, 0})->Args({10, 0})->Args({4, 1})
-    ->Args({2, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Step)
+    ->ArgNames({"iters", "self"})
+    ->Args({4, 0})
+    ->Args({10, 0})
+    ->Args({4, 1})
+    ->Args({2, 0})
+    ->Unit(benchmark::kMillisecond);
 
 // A fresh world from a snapshot (what each flattening trial does first).
 void BM_WorldFromSnapshot(benchmark::State& state) {
@@ -51,7 +56,10 @@ void BM_SettleDrop(benchmark::State& state) {
   }
   state.counters["sim_s"] = sim;
 }
-BENCHMARK(BM_SettleDrop)->ArgNames({"iters", "self"})->Args({4, 0})->Args({10, 0})
+BENCHMARK(BM_SettleDrop)
+    ->ArgNames({"iters", "self"})
+    ->Args({4, 0})
+    ->Args({10, 0})
     ->Unit(benchmark::kMillisecond);
 
 // One in-plane pull of 0.15 m at 0.2 m/s from a crumpled border, released and settled.
@@ -78,8 +86,13 @@ void BM_PullAndSettle(benchmark::State& state) {
   state.counters["sim_s"] = sim;
   state.counters["settled"] = settled;
 }
-BENCHMARK(BM_PullAndSettle)->ArgNames({"iters", "self"})->Args({4, 0})->Args({10, 0})
-    ->Args({4, 1})->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PullAndSettle)
+    ->ArgNames({"iters", "self"})
+    ->Args({4, 0})
+    ->Args({10, 0})
+    ->Args({4, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 // One grasp-lift-drop cycle (0.2 m lift at 0.5 m/s, 0.1 m sideways), released and settled.
 void BM_GraspLiftDrop(benchmark::State& state) {
@@ -101,8 +114,13 @@ void BM_GraspLiftDrop(benchmark::State& state) {
   state.counters["sim_s"] = sim;
   state.counters["settled"] = settled;
 }
-BENCHMARK(BM_GraspLiftDrop)->ArgNames({"iters", "self"})->Args({4, 0})->Args({10, 0})
-    ->Args({4, 1})->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_GraspLiftDrop)
+    ->ArgNames({"iters", "self"})
+    ->Args({4, 0})
+    ->Args({10, 0})
+    ->Args({4, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 }  // namespace cb::sim
