@@ -73,7 +73,7 @@ bool FitPolyCurve(const std::vector<Eigen::Vector2d>& points, int degree, PolyCu
 /// One piece of a wrinkle after splitting: its points and fitted curve.
 struct CurvePiece {
   std::vector<Eigen::Vector2d> points;  ///< [px]
-  PolyCurve curve;
+  PolyCurve curve;  ///< the Eq. 4.1 fit of `points`
 };
 
 /// Alg. 6, applied recursively: fits the curve; when its RMSE exceeds `split_rmse_px`, finds the
