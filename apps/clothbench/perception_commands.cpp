@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <cmath>
 #include <memory>
 
 #include "apps/clothbench/commands.h"
@@ -13,6 +14,10 @@
 #include "cell/io/frame_io.h"
 #include "perception/parse.h"
 #include "perception/viz/viz.h"
+#include "sim/cloth_material.h"
+#include "sim/crumple.h"
+#include "sim/sim_cell.h"
+#include "sim/snapshot.h"
 
 namespace cb::app {
 namespace {
@@ -25,11 +30,15 @@ void RunParse(const ParseArgs& a) {
   namespace fs = std::filesystem;
   using namespace cb::perception;
   const std::string ext = fs::path(a.input).extension().string();
-  if (ext == ".snap")
-    throw Error(a.input + ": parsing a snapshot needs the simulator's SimCell, which this build "
-                          "does not have yet; render it to depth.png + camera.yaml first");
-  if (a.camera.empty()) throw Error(a.input + ": --camera CAM.yaml is required for a depth PNG");
-  const Frame frame = io::LoadFrame(a.input, a.camera, a.mask);
+  Frame frame;
+  if (ext == ".snap") {
+    // A cloth snapshot: the simulated cell's virtual camera renders it (default overhead).
+    sim::SimCell cell(sim::LoadSnapshot(a.input));
+    frame = cell.Sensor().Capture();
+  } else {
+    if (a.camera.empty()) throw Error(a.input + ": --camera CAM.yaml is required for a depth PNG");
+    frame = io::LoadFrame(a.input, a.camera, a.mask);
+  }
   ParseOptions opt;
   opt.method = ParseMethodFromName(a.method);
   if (!a.calibration.empty()) opt.calibration = ReadFlatnessCalibration(a.calibration);
@@ -48,9 +57,80 @@ void RunParse(const ParseArgs& a) {
   std::cout << p.Summary() << "\n";
 }
 
+struct CalibrateArgs {
+  std::string material, out = "results/calibration/flatness.yaml";
+  int drops = 20;
+  uint64_t seed = 1;
+};
+
+// Thesis 3.7.2: 100 % = a flat cloth, 0 % = the worst state over 20 grasp-and-drops.
+void RunCalibrateFlatness(const CalibrateArgs& a) {
+  using namespace cb::perception;
+  if (a.drops < 1) throw Error("calibrate flatness: --drops must be >= 1");
+  const sim::ClothMaterial material =
+      a.material.empty() ? sim::ClothMaterial{} : sim::LoadMaterialYaml(a.material);
+  sim::SimCell cell(material);
+  ParseOptions geo, clu;
+  geo.compute_flatness = clu.compute_flatness = false;
+  geo.keep_maps = clu.keep_maps = false;
+  clu.method = ParseMethod::kClustering;
+  const FlatnessOptions fo;
+  auto largest_score = [&](const Frame& f) {
+    double s = -1e300;
+    for (const ParseOptions* o : {&geo, &clu})
+      for (const Wrinkle& w : ParseFrame(f, *o).wrinkles) s = std::max(s, w.score);
+    return s;
+  };
+  const Frame flat = cell.Sensor().Capture();
+  FlatnessCalibration c;
+  c.global_flat = GlobalInstability(flat, fo);
+  // A flat cloth has no wrinkle worth the name; the thesis's lower bound ln(10 x 10) (3.7.2, in
+  // mm) is the 100 % reference unless the flat cloth itself scores more.
+  c.local_flat = std::max(std::log(10.0 * 10.0), largest_score(flat));
+  c.flat_area = VisibleArea(flat);
+  c.global_worst = c.global_flat;
+  c.local_worst = c.local_flat;
+  for (int k = 1; k <= a.drops; ++k) {
+    sim::CrumpleOptions co;
+    co.seed = a.seed + uint64_t(k - 1);
+    co.drops = 1;
+    const sim::CrumpleResult r = sim::Crumple(&cell.world(), co);
+    if (!r.ok) throw Error("calibrate flatness: drop " + std::to_string(k) + ": " + r.reason);
+    const Frame f = cell.Sensor().Capture();
+    const double g = GlobalInstability(f, fo), l = largest_score(f);
+    if (std::isfinite(g)) c.global_worst = std::max(c.global_worst, g);
+    c.local_worst = std::max(c.local_worst, l);
+    spdlog::info("drop {}/{}: global instability {:.3f} nats, largest score {:.2f}", k, a.drops,
+                 g, l);
+  }
+  c.provisional = false;
+  c.source = "clothbench calibrate flatness: material '" + material.name + "', flat cloth, then " +
+             std::to_string(a.drops) + " successive random grasp-lift-drops (sim::Crumple, one drop "
+             "each, seeds " + std::to_string(a.seed) + ".." +
+             std::to_string(a.seed + uint64_t(a.drops) - 1) +
+             "); worst = max over the drops, local over both methods";
+  std::string why;
+  if (!c.IsValid(&why)) throw Error("calibrate flatness: the measured constants are unusable: " + why);
+  WriteFlatnessCalibration(a.out, c);
+  std::cout << "global flat " << c.global_flat << " worst " << c.global_worst << "; local flat "
+            << c.local_flat << " worst " << c.local_worst << "; flat area " << c.flat_area
+            << " m^2 -> " << a.out << "\n";
+}
+
 }  // namespace
 
 void RegisterPerceptionCommands(CLI::App& app) {
+  auto cal = std::make_shared<CalibrateArgs>();
+  CLI::App* calibrate = app.add_subcommand("calibrate", "Measure calibration constants");
+  calibrate->require_subcommand(1);
+  CLI::App* flat = calibrate->add_subcommand(
+      "flatness", "Flatness 0-100 % constants from a flat cloth and 20 grasp-drops (thesis 3.7.2)");
+  flat->add_option("--material", cal->material, "material preset YAML (default: built-in cotton)");
+  flat->add_option("--drops", cal->drops, "grasp-lift-drops")->capture_default_str();
+  flat->add_option("--seed", cal->seed, "seed of the first drop")->capture_default_str();
+  flat->add_option("--out", cal->out, "calibration YAML to write")->capture_default_str();
+  flat->callback([cal] { RunCalibrateFlatness(*cal); });
+
   auto args = std::make_shared<ParseArgs>();
   CLI::App* parse = app.add_subcommand(
       "parse", "Parse a depth frame: wrinkles, grasp candidates, flatness (JSON, pictures)");

@@ -60,15 +60,16 @@ bool FlatnessCalibration::IsValid(std::string* why) const {
 }
 
 FlatnessCalibration DefaultFlatnessCalibration() {
-  // Keep in step with results/calibration/flatness.yaml (flatness_test checks they agree).
+  // Keep in step with results/calibration/flatness.yaml (flatness_test checks they agree); made
+  // by `clothbench calibrate flatness` (defaults: cotton, 20 drops, seed 1).
   FlatnessCalibration c;
   c.global_flat = 0.0;
-  c.global_worst = 1.08;  // synthetic crumpled cloth, see the YAML
-  c.local_flat = 4.605170185988092;   // ln(10 mm x 10 mm)
-  c.local_worst = 10.572597051473935;  // ln(781 mm x 50 mm)
-  c.flat_area = 0.30;
-  c.provisional = true;
-  c.source = "provisional (no simulator yet), see results/calibration/flatness.yaml";
+  c.global_worst = 1.2502143851223220e+00;
+  c.local_flat = 4.6051701859880918e+00;  // ln(10 mm x 10 mm), thesis 3.7.2
+  c.local_worst = 9.0021439997112829e+00;
+  c.flat_area = 2.0029619000033122e-01;
+  c.provisional = false;
+  c.source = "clothbench calibrate flatness (cotton, 20 drops, seed 1)";
   return c;
 }
 

@@ -58,7 +58,7 @@ struct FlatnessCalibration {
   double local_flat = 0.0;     ///< score of the flat cloth (no wrinkle: this value)
   double local_worst = 0.0;    ///< largest score over the calibration drops
   double flat_area = 0.0;      ///< [m^2] visible area of the flat cloth (0 = coverage unknown)
-  bool provisional = true;     ///< true while not measured in the simulator
+  bool provisional = true;     ///< true unless measured in the simulator
   std::string source;          ///< how the constants were made (free text)
 
   /// True when worst > flat for both scales and the area is >= 0.

@@ -45,7 +45,7 @@ TEST(FlatnessTest, PlaneIsPerfectlyFlat) {
   // Coverage: 0.5 x 0.4 m = 0.2 m^2 seen; pixel quantisation of the outline (perimeter 1.8 m x
   // half a 3.47 mm pixel) bounds the error by ~0.0031 m^2.
   EXPECT_NEAR(fl.visible_area, 0.2, 0.0031);
-  EXPECT_NEAR(fl.coverage, fl.visible_area / 0.30, 1e-12);
+  EXPECT_NEAR(fl.coverage, fl.visible_area / DefaultFlatnessCalibration().flat_area, 1e-12);
 }
 
 TEST(FlatnessTest, TiltedPlaneIsFlatToo) {
@@ -85,12 +85,10 @@ TEST(FlatnessTest, GlobalFlatnessFallsMonotonicallyWithWrinkleAmplitude) {
   }
 }
 
-// The provisional global_worst of results/calibration/flatness.yaml is, by its documented
-// recipe, the instability of this synthetic crumpled cloth: 40 Gaussian bumps (heights 1-5 cm,
-// sigma 1-4 cm, uniform over the 0.5 x 0.4 m cloth, std::mt19937_64 seed 1, heights capped at
-// 9.9 cm) seen by the default camera at 320 x 240. Fails if the measure changes without a new
-// calibration.
-TEST(FlatnessTest, ProvisionalCalibrationFollowsItsRecipe) {
+// A heavily crumpled synthetic cloth (40 Gaussian bumps 1-5 cm high, sigma 1-4 cm, seed 1)
+// lies low on the simulator-calibrated global scale: well below the flat 100 % and within the
+// range of the 20 grasp-drops (its instability is of the order of the worst drop's).
+TEST(FlatnessTest, CrumpledSyntheticClothIsLowOnTheCalibratedScale) {
   std::mt19937_64 rng(1);
   auto uniform = [&](double a, double b) { return a + (b - a) * double(rng() >> 11) * 0x1.0p-53; };
   struct Bump {
@@ -113,16 +111,15 @@ TEST(FlatnessTest, ProvisionalCalibrationFollowsItsRecipe) {
   o.march_step = 0.001;
   const Frame f = testing::RenderHeightField(CameraModel::DefaultOverhead(320, 240), field,
                                              testing::Rectangle(0.5, 0.4), o);
-  const FlatnessCalibration cal = DefaultFlatnessCalibration();
-  ASSERT_TRUE(cal.provisional);
-  EXPECT_NEAR(GlobalInstability(f, {}), cal.global_worst, 0.02 * cal.global_worst);
+  const Flatness fl = ComputeFlatness(f, {}, DefaultFlatnessCalibration());
+  EXPECT_LT(fl.global_percent, 50.0);
 }
 
 TEST(FlatnessTest, LocalFlatnessIsTheLargestWrinkleScore) {
   const FlatnessCalibration cal = DefaultFlatnessCalibration();
   Wrinkle small, big;
   small.score = std::log(50.0 * 5.0);    // 5 cm x 5 mm
-  big.score = std::log(400.0 * 30.0);    // 40 cm x 3 cm
+  big.score = std::log(200.0 * 20.0);    // 20 cm x 2 cm
   const Frame f = Render([](double, double) { return 0.005; });
   const Flatness fl = ComputeFlatness(f, {small, big}, cal);
   EXPECT_EQ(fl.local_score, big.score);
