@@ -9,8 +9,12 @@
 
 #include "apps/clothbench/commands.h"
 #include "cell/error.h"
+#include "perception/surface/surface.h"
 
 int main(int argc, char** argv) {
+  // Parses allocate ~30 MB of maps per frame; keeping freed memory avoids re-faulting it on
+  // every call (perception/surface/surface.h, KeepFreedMemory).
+  cb::perception::KeepFreedMemory();
   CLI::App app{"clothbench: benchmark harness for robotic cloth perception and manipulation"};
   app.require_subcommand(1);
   cb::app::RegisterSimCommands(app);

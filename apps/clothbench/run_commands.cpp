@@ -27,7 +27,7 @@ struct FlattenArgs {
   std::vector<std::string> only;
   int max_iterations = 30;
   double target = 100.0;
-  double metres_per_score = bench::FlattenSuiteOptions{}.loop.policy.metres_per_score;
+  double metres_per_score = policies::SingleArmOptions{}.metres_per_score;
   bool no_strips = false;
   bool no_report = false;
 };
