@@ -119,14 +119,14 @@ void RegisterRunCommands(CLI::App& app, int argc, char** argv) {
   static double tol_points = bench::RegressionTolerance{}.final_global_points;
   static int tol_rni = bench::RegressionTolerance{}.rni_iterations;
   reg.out = "out/regress/flatten";
-  reg.only = {"exp1", "exp5"};
+  reg.only = {"exp5", "exp7"};  // states whose RNI is above 0, so an RNI regression shows
   reg.methods = {"geometry"};
   reg.max_iterations = 8;
   auto* regress = app.add_subcommand("regress", "CI regressions against committed baselines");
   regress->require_subcommand(1);
   auto* rf = regress->add_subcommand(
       "flatten",
-      "short deterministic flattening subset (default exp1, exp5 x geometry x 8 iterations) "
+      "short deterministic flattening subset (default exp5, exp7 x geometry x 8 iterations) "
       "compared with a baseline; exit 1 and name the state when flattening got worse");
   rf->add_option("--baseline", baseline, "baseline JSON (results/flatten8/ci_baseline.json)")
       ->required();
