@@ -81,7 +81,11 @@ FlattenTrialResult RunFlattenLoop(Cell& cell, const PerceiveFn& perceive,
                               {"stages", p.stage_ms}};
 
     std::string halt;
-    if (p.wrinkles.empty()) {
+    const int on_border = ClothPixelsOnImageBorder(frame);
+    it["border_pixels"] = on_border;
+    if (options.max_border_pixels >= 0 && on_border >= options.max_border_pixels) {
+      halt = "out_of_view";
+    } else if (p.wrinkles.empty()) {
       halt = "no_wrinkle";
     } else if (options.flatness_target && p.global_flatness >= *options.flatness_target) {
       halt = "target";
@@ -123,6 +127,18 @@ FlattenTrialResult RunFlattenLoop(Cell& cell, const PerceiveFn& perceive,
   }
   rec["wall_time_s"] = MsSince(trial_t0) / 1000.0;
   return result;
+}
+
+int ClothPixelsOnImageBorder(const Frame& frame) {
+  auto cloth = [&](int v, int u) {
+    if (!frame.mask.empty()) return frame.mask.at<uint8_t>(v, u) != 0;
+    return std::isfinite(frame.depth.at<float>(v, u));
+  };
+  const int w = frame.depth.cols, h = frame.depth.rows;
+  int n = 0;
+  for (int u = 0; u < w; ++u) n += cloth(0, u) + (h > 1 ? cloth(h - 1, u) : 0);
+  for (int v = 1; v + 1 < h; ++v) n += cloth(v, 0) + (w > 1 ? cloth(v, w - 1) : 0);
+  return n;
 }
 
 cv::Mat DepthPicture(const Frame& frame, const policies::SingleArmDecision* decision) {

@@ -36,6 +36,10 @@ struct FlattenLoopOptions {
   std::optional<double> flatness_target;
   policies::SingleArmOptions policy;
   bool keep_pictures = true;  ///< keep a small depth picture per iteration (for strips)
+  /// Halt ("out_of_view") once this many cloth pixels lie on the image's outermost rows and
+  /// columns: the pulls have walked the cloth out of the camera's view, and flatness of the
+  /// visible part no longer describes the cloth (20 px ~ 4 cm of edge at 1 m; < 0 = never).
+  int max_border_pixels = 20;
 
   bool IsValid(std::string* why) const;
 };
@@ -53,6 +57,9 @@ FlattenTrialResult RunFlattenLoop(Cell& cell, const PerceiveFn& perceive,
 /// A colour picture of the frame's depth (cloth region stretched to the colour map), with the
 /// pull drawn as an arrow when given. Used for strips.
 cv::Mat DepthPicture(const Frame& frame, const policies::SingleArmDecision* decision = nullptr);
+
+/// Cloth pixels (mask, or finite depth without a mask) on the image's outermost rows/columns.
+int ClothPixelsOnImageBorder(const Frame& frame);
 
 /// First, middle and last pictures side by side with their iteration numbers.
 cv::Mat PictureStrip(const std::vector<cv::Mat>& pictures);

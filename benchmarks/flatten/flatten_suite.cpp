@@ -191,6 +191,7 @@ nlohmann::json OptionsJson(const FlattenSuiteOptions& o) {
           {"max_iterations", o.loop.max_iterations},
           {"flatness_target", o.loop.flatness_target ? *o.loop.flatness_target : 100.0},
           {"jobs", o.runner.jobs},
+          {"max_border_pixels", o.loop.max_border_pixels},
           {"policy",
            {{"metres_per_score", p.metres_per_score},
             {"min_pull", p.min_pull},

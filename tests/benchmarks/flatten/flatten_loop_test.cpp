@@ -126,3 +126,22 @@ TEST(FlattenLoopTest, PullsGoAwayFromTheWrinkleAtTheNearestBorder) {
 
 }  // namespace
 }  // namespace cb::bench
+
+namespace cb::bench {
+namespace {
+
+TEST(FlattenLoopOutOfViewTest, ClothOnTheImageBorderHaltsTheLoop) {
+  Frame f;
+  f.camera = CameraModel::DefaultOverhead(40, 30);
+  f.depth = cv::Mat(30, 40, CV_32F, cv::Scalar(1.0f));
+  f.mask = cv::Mat::zeros(30, 40, CV_8U);
+  f.mask(cv::Rect(5, 5, 10, 10)).setTo(255);
+  EXPECT_EQ(ClothPixelsOnImageBorder(f), 0);
+  f.mask(cv::Rect(0, 10, 3, 7)).setTo(255);  // 7 pixels in column 0
+  EXPECT_EQ(ClothPixelsOnImageBorder(f), 7);
+  f.mask.setTo(255);  // every border pixel: 2 x 40 + 2 x 28
+  EXPECT_EQ(ClothPixelsOnImageBorder(f), 136);
+}
+
+}  // namespace
+}  // namespace cb::bench
