@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -28,6 +29,7 @@ struct FlattenArgs {
   int max_iterations = 30;
   double target = 100.0;
   double metres_per_score = policies::SingleArmOptions{}.metres_per_score;
+  double camera_height = 1.0;
   bool no_strips = false;
   bool no_report = false;
 };
@@ -53,6 +55,11 @@ void AddFlattenOptions(CLI::App* c, FlattenArgs* a) {
   c->add_option("--metres-per-score", a->metres_per_score,
                 "pull length per unit wrinkle score [m] (docs/policies.md)")
       ->capture_default_str();
+  c->add_option("--camera-height", a->camera_height,
+                "height [m] of the overhead camera (60 deg horizontal field of view, 640 x 480); "
+                "1.0 sees 1.15 x 0.87 m of table, 1.4 the whole 1.6 x 1.2 m table")
+      ->check(CLI::Range(0.3, 5.0))
+      ->capture_default_str();
   c->add_flag("--no-strips", a->no_strips, "do not write depth picture strips");
   c->add_flag("--no-report", a->no_report, "do not write tables and plots at the end");
 }
@@ -68,6 +75,9 @@ bench::FlattenSuiteOptions SuiteOptions(const FlattenArgs& a, const std::string&
   if (a.target < 100.0) o.loop.flatness_target = a.target;
   o.loop.policy.metres_per_score = a.metres_per_score;
   o.runner.jobs = a.jobs;
+  const CameraModel d = CameraModel::DefaultOverhead();
+  o.cell.camera = CameraModel::LookAt(d.width, d.height, 2.0 * std::atan(0.5 * d.width / d.fx),
+                                      {0, 0, a.camera_height}, {0, 0, 0}, {0, 1, 0});
   o.write_strips = !a.no_strips;
   o.write_report = !a.no_report;
   o.command_line = command;

@@ -199,7 +199,11 @@ nlohmann::json OptionsJson(const FlattenSuiteOptions& o) {
             {"speed", p.speed},
             {"grasp_radius", p.grasp_radius},
             {"border_inset", p.border_inset}}},
-          {"camera", {{"width", o.cell.camera.width}, {"height", o.cell.camera.height}}},
+          {"camera",
+           {{"width", o.cell.camera.width},
+            {"height", o.cell.camera.height},
+            {"fx", o.cell.camera.fx},
+            {"elevation", o.cell.camera.world_T_camera.translation().z()}}},
           {"calibration", o.parse.calibration.source},
           {"calibration_provisional", o.parse.calibration.provisional}};
 }
