@@ -10,6 +10,7 @@
 #include <random>
 
 #include "perception/parse.h"
+#include "perception/surface/surface.h"
 
 namespace {
 
@@ -118,4 +119,14 @@ BENCHMARK(BM_Flatness) CB_SIZES;
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// Like the clothbench app, keep freed memory in the process: a parse allocates ~30 MB of maps,
+// which glibc would otherwise hand back and page-fault in again on every call
+// (perception/surface/surface.h, KeepFreedMemory).
+int main(int argc, char** argv) {
+  cb::perception::KeepFreedMemory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
