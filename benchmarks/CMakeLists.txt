@@ -10,4 +10,5 @@ if(CB_BUILD_BENCHMARKS)
   endfunction()
 
   cb_add_subdirs(speed/sim speed/render speed/perception speed/perception_parse)
+  cb_add_subdirs(speed/pcl_compare)
 endif()
