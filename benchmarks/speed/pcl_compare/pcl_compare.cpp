@@ -13,23 +13,23 @@
 // projected normal t / R, so pc1 = var(t) / R^2; for neighbours filling a disk of radius rho
 // uniformly var(t) = rho^2 / 4, hence k = 2 sqrt(pc1) / rho [1/m] (the conversion used here).
 //
-// Counters: wall_ms (mean per call), med_err / p90_err (relative error of |k| against 1 / R on
-// the cap's interior pixels), n_interior, and on BM_Pcl ratio (PCL wall time / ours) and
-// pc1_med with pc1_expected = rho^2 / (4 R^2).
+// Counters: wall_ms (mean per call; PCL's split into tree_ms, normals_ms, curv_ms), med_err /
+// p90_err (relative error of |k| against 1 / R on the cap's interior pixels), n_interior, and on
+// BM_Pcl ratio (PCL wall time / ours) and pc1_med with pc1_expected = rho^2 / (4 R^2).
 //
 // Run: pcl_compare --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
+#include <pcl/features/normal_3d.h>
+#include <pcl/features/principal_curvatures.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <opencv2/core.hpp>
-#include <pcl/features/normal_3d.h>
-#include <pcl/features/principal_curvatures.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
 #include <vector>
 
 #include "perception/surface/surface.h"
@@ -50,8 +50,8 @@ constexpr double kPclRadius = 0.01;
 struct Scene {
   cb::Frame frame;
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
-  pcl::IndicesPtr cloth;          ///< cloud indices (v * width + u) of the cloth pixels
-  std::vector<int> interior;      ///< pixel indices of the cap's interior
+  pcl::IndicesPtr cloth;      ///< cloud indices (v * width + u) of the cloth pixels
+  std::vector<int> interior;  ///< pixel indices of the cap's interior
 };
 
 // Built once (static), outside every timing loop.
@@ -109,8 +109,8 @@ void BM_Ours(benchmark::State& state) {
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     maps = cb::perception::ComputeSurfaceMaps(s.frame, options);
-    total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                    .count();
+    total_ms +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     benchmark::DoNotOptimize(maps.k_max.data);
   }
   std::vector<double> err;
@@ -132,17 +132,26 @@ void BM_Pcl(benchmark::State& state) {
   const Scene& s = GetScene();
   pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
   pcl::PointCloud<pcl::PrincipalCurvatures> curv;
-  double total_ms = 0;
+  double total_ms = 0, tree_ms = 0, normals_ms = 0;
+  using Clock = std::chrono::steady_clock;
+  auto ms_since = [](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  };
   for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = Clock::now();
+    // Built here explicitly to time it; both features then reuse it (Feature::initCompute only
+    // rebuilds when the search surface changes).
     pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+    tree->setInputCloud(s.cloud);
+    tree_ms += ms_since(t0);
     pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
     ne.setInputCloud(s.cloud);
     ne.setIndices(s.cloth);
     ne.setSearchMethod(tree);
     ne.setRadiusSearch(kPclRadius);
     ne.setViewPoint(0, 0, 0);  // the camera: normals point towards it
-    ne.compute(*normals);  // one normal per index, in index order
+    ne.compute(*normals);      // one normal per index, in index order
+    normals_ms += ms_since(t0);
     // PrincipalCurvaturesEstimation needs a normal per point of its search surface: scatter
     // the cloth normals into an organised normal cloud (NaN elsewhere).
     pcl::PointCloud<pcl::Normal>::Ptr all(
@@ -158,8 +167,7 @@ void BM_Pcl(benchmark::State& state) {
     pc.setRadiusSearch(kPclRadius);
     pc.compute(curv);
     benchmark::DoNotOptimize(curv.points.data());
-    total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                    .count();
+    total_ms += ms_since(t0);
   }
   // curv[j] belongs to cloud index (*s.cloth)[j]; map the interior pixels to j.
   std::vector<int> slot(s.cloud->size(), -1);
@@ -173,8 +181,12 @@ void BM_Pcl(benchmark::State& state) {
     const double k = 2.0 * std::sqrt(pc1) / kPclRadius;  // disk model, see the header comment
     err.push_back(std::abs(k * kRadius - 1.0));
   }
-  const double ms = total_ms / static_cast<double>(state.iterations());
+  const double n = static_cast<double>(state.iterations());
+  const double ms = total_ms / n;
   state.counters["wall_ms"] = ms;
+  state.counters["tree_ms"] = tree_ms / n;                    // KdTree build over the cloud
+  state.counters["normals_ms"] = (normals_ms - tree_ms) / n;  // NormalEstimation
+  state.counters["curv_ms"] = (total_ms - normals_ms) / n;    // scatter + curvatures
   if (g_ours_ms > 0) state.counters["ratio"] = ms / g_ours_ms;
   state.counters["n_interior"] = static_cast<double>(err.size());
   state.counters["med_err"] = Quantile(err, 0.5);
