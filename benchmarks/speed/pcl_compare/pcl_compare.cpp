@@ -17,6 +17,8 @@
 // p90_err (relative error of |k| against 1 / R on the cap's interior pixels), n_interior, and on
 // BM_Pcl ratio (PCL wall time / ours) and pc1_med with pc1_expected = rho^2 / (4 R^2).
 //
+// BM_Pcl's ratio is against BM_Ours/22 (the default options).
+//
 // Run: pcl_compare --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 #include <pcl/features/normal_3d.h>
@@ -104,6 +106,7 @@ void BM_Ours(benchmark::State& state) {
   const Scene& s = GetScene();
   cb::perception::SurfaceOptions options;
   options.stop_after = cb::perception::SurfaceStage::kCurvatures;
+  options.bspline.patch_size = static_cast<int>(state.range(0));  // 22 = the default
   cb::perception::SurfaceMaps maps;
   double total_ms = 0;
   for (auto _ : state) {
@@ -120,13 +123,15 @@ void BM_Ours(benchmark::State& state) {
     const double k = std::abs(maps.k_max.at<float>(i / w, i % w));
     err.push_back(std::abs(k * kRadius - 1.0));
   }
-  g_ours_ms = total_ms / static_cast<double>(state.iterations());
-  state.counters["wall_ms"] = g_ours_ms;
+  const double ms = total_ms / static_cast<double>(state.iterations());
+  if (state.range(0) == cb::perception::BSplineFitOptions{}.patch_size) g_ours_ms = ms;
+  state.counters["wall_ms"] = ms;
   state.counters["n_interior"] = static_cast<double>(err.size());
   state.counters["med_err"] = Quantile(err, 0.5);
   state.counters["p90_err"] = Quantile(err, 0.9);
 }
-BENCHMARK(BM_Ours)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Arg: B-spline patch size [px]; the default 22 and 11 (less smoothing bias on this sphere).
+BENCHMARK(BM_Ours)->Arg(22)->Arg(11)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Pcl(benchmark::State& state) {
   const Scene& s = GetScene();
