@@ -65,11 +65,11 @@ void Report(benchmark::State& state, const Parse& p) {
   state.counters["global_%"] = p.flatness.global_percent;
 }
 
-// The whole geometry parse: surface stages, wrinkles, grasp candidates and flatness.
-void BM_GeometryParse(benchmark::State& state) {
+// One whole parse with `method`, repeated; its last result's figures become counters.
+void RunParse(benchmark::State& state, ParseMethod method) {
   const Frame& f = Cached(int(state.range(0)));
   ParseOptions o;
-  o.method = ParseMethod::kGeometry;
+  o.method = method;
   o.keep_maps = false;
   Parse p;
   for (auto _ : state) {
@@ -78,6 +78,9 @@ void BM_GeometryParse(benchmark::State& state) {
   }
   Report(state, p);
 }
+
+// The whole geometry parse: surface stages, wrinkles, grasp candidates and flatness.
+void BM_GeometryParse(benchmark::State& state) { RunParse(state, ParseMethod::kGeometry); }
 
 // The clustering baseline alone (thesis 3.4, Alg. 1).
 void BM_ClusteringBaseline(benchmark::State& state) {
@@ -91,18 +94,7 @@ void BM_ClusteringBaseline(benchmark::State& state) {
 }
 
 // The whole clustering parse (baseline + flatness).
-void BM_ClusteringParse(benchmark::State& state) {
-  const Frame& f = Cached(int(state.range(0)));
-  ParseOptions o;
-  o.method = ParseMethod::kClustering;
-  o.keep_maps = false;
-  Parse p;
-  for (auto _ : state) {
-    p = ParseFrame(f, o);
-    benchmark::DoNotOptimize(p.wrinkles.data());
-  }
-  Report(state, p);
-}
+void BM_ClusteringParse(benchmark::State& state) { RunParse(state, ParseMethod::kClustering); }
 
 // Global flatness, local flatness and coverage alone.
 void BM_Flatness(benchmark::State& state) {
