@@ -62,6 +62,7 @@ if(CB_BUILD_BENCHMARKS)
 endif()
 
 add_subdirectory(cell)
+cb_add_subdirs(robot)
 add_subdirectory(sim)
 add_subdirectory(perception)
 cb_add_subdirs(policies)

@@ -1,6 +1,6 @@
 # benchmarks/: the suites (flatten8, ...), the trial runner, statistics and report writers, and
 # the Google Benchmark speed programs under speed/ (speed targets are met there, never in tests).
-cb_add_subdirs(stats report runner flatten)
+cb_add_subdirs(stats report runner flatten grasp dual_arm)
 
 if(CB_BUILD_BENCHMARKS)
   function(cb_add_benchmark name)
@@ -9,6 +9,6 @@ if(CB_BUILD_BENCHMARKS)
     cb_warnings(${name})
   endfunction()
 
-  cb_add_subdirs(speed/sim speed/render speed/perception speed/perception_parse)
+  cb_add_subdirs(speed/sim speed/render speed/perception speed/perception_parse speed/robot)
   cb_add_subdirs(speed/pcl_compare)
 endif()

@@ -2,8 +2,10 @@
 // Actions a cell executes. Plain data: a policy builds them, a backend carries them out.
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <variant>
+#include <vector>
 
 namespace cb {
 
@@ -33,9 +35,44 @@ struct SettleAction {
   double max_time = 3.0;  ///< [s]
 };
 
-using Action = std::variant<PullAction, GraspLiftDropAction, SettleAction>;
+/// What a gripper does when its arm reaches a waypoint.
+enum class GripperCommand {
+  kNone,   ///< keep its state
+  kOpen,   ///< open fully (releases what it holds)
+  kClose,  ///< close: holds the cloth between the fingers (the touch signal says whether)
+};
 
-/// Short name of the action's kind: "pull", "grasp_lift_drop", "settle".
+/// Six joint angles of one arm [rad], in the URDF's joint order (S, L, U, R, B, T).
+using ArmJoints = std::array<double, 6>;
+
+/// One point of an arm's joint trajectory.
+struct JointWaypoint {
+  double time = 0.0;  ///< [s] from the start of the motion; strictly increasing along a path
+  ArmJoints q{};      ///< [rad]
+  GripperCommand gripper = GripperCommand::kNone;  ///< applied when the point is reached
+};
+
+/// One arm's part of a motion. The joints move linearly between waypoints in time; the first
+/// waypoint (time 0) must be the arm's current configuration.
+struct ArmTrajectory {
+  int arm = 0;  ///< 0 = left, 1 = right (the robot's view, docs/robot.md)
+  std::vector<JointWaypoint> points;
+};
+
+/// A motion of one or both arms (thesis 4.5: the poses of a grasp or of a flattening action,
+/// interpolated by the planner). Backends refuse, without moving, a motion that leaves the
+/// joint or velocity limits, collides (arm-arm, arm-table) or does not start where the arm is.
+/// Cloth held when the motion ends stays held (the next motion may continue it).
+struct RobotMotionAction {
+  std::vector<ArmTrajectory> arms;  ///< each arm at most once
+  double hold_time = 0.0;       ///< [s] keep still after the last waypoint (thesis: hold 1 s)
+  bool settle_after = false;    ///< let the cloth come to rest afterwards (after a release)
+  std::string label;            ///< what the motion is for ("grasp", "lift", ...), for records
+};
+
+using Action = std::variant<PullAction, GraspLiftDropAction, SettleAction, RobotMotionAction>;
+
+/// Short name of the action's kind: "pull", "grasp_lift_drop", "settle", "robot_motion".
 std::string ActionKind(const Action& action);
 
 }  // namespace cb

@@ -11,6 +11,7 @@ std::string ActionKind(const Action& action) {
     std::string operator()(const PullAction&) const { return "pull"; }
     std::string operator()(const GraspLiftDropAction&) const { return "grasp_lift_drop"; }
     std::string operator()(const SettleAction&) const { return "settle"; }
+    std::string operator()(const RobotMotionAction&) const { return "robot_motion"; }
   };
   return std::visit(Visitor{}, action);
 }
@@ -50,6 +51,28 @@ bool ValidateAction(const Action& action, std::string* why) {
       return Fail(why, "grasp_lift_drop: lift_height must be >= 0");
   } else if (const auto* s = std::get_if<SettleAction>(&action)) {
     if (!Positive(s->max_time)) return Fail(why, "settle: max_time must be positive");
+  } else if (const auto* r = std::get_if<RobotMotionAction>(&action)) {
+    if (r->arms.empty()) return Fail(why, "robot_motion: no arm moves");
+    if (!(std::isfinite(r->hold_time) && r->hold_time >= 0))
+      return Fail(why, "robot_motion: hold_time must be >= 0");
+    for (size_t a = 0; a < r->arms.size(); ++a) {
+      const ArmTrajectory& t = r->arms[a];
+      const std::string arm = "robot_motion: arm " + std::to_string(t.arm);
+      if (t.arm < 0) return Fail(why, arm + ": arm index must be >= 0");
+      for (size_t b = 0; b < a; ++b)
+        if (r->arms[b].arm == t.arm) return Fail(why, arm + ": appears twice");
+      if (t.points.empty()) return Fail(why, arm + ": no waypoints");
+      if (t.points.front().time != 0.0) return Fail(why, arm + ": first waypoint time must be 0");
+      for (size_t k = 0; k < t.points.size(); ++k) {
+        const JointWaypoint& p = t.points[k];
+        for (double q : p.q)
+          if (!std::isfinite(q))
+            return Fail(why, arm + ": waypoint " + std::to_string(k) + " has a non-finite joint");
+        if (!std::isfinite(p.time) || (k > 0 && !(p.time > t.points[k - 1].time)))
+          return Fail(why, arm + ": waypoint times must increase strictly (waypoint " +
+                               std::to_string(k) + ")");
+      }
+    }
   }
   return true;
 }

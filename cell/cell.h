@@ -3,6 +3,7 @@
 // Public non-virtual methods check preconditions, then call the protected virtual Do...().
 
 #include <string>
+#include <vector>
 
 #include "cell/action.h"
 #include "cell/frame.h"
@@ -24,6 +25,13 @@ class DepthSensor {
   virtual Frame DoCapture() = 0;
 };
 
+/// The arms of a cell as they are now (no arms: empty vectors).
+struct RobotState {
+  std::vector<ArmJoints> joints;  ///< per arm [rad]
+  std::vector<double> opening;    ///< per arm, gripper opening [m]
+  std::vector<bool> touch;        ///< per arm, tactile signal: cloth held between the fingers
+};
+
 /// A manipulation cell: a depth sensor and the means to act on the cloth.
 class Cell {
  public:
@@ -35,6 +43,9 @@ class Cell {
   virtual DepthSensor& Sensor() = 0;
   /// A short name ("sim", "hardware").
   virtual std::string Name() const = 0;
+  /// The arms' current joints, gripper openings and touch signals; empty for a cell without
+  /// arms (the pull-only cell of the flattening benchmark).
+  virtual RobotState Robot() const { return {}; }
 
  protected:
   virtual Outcome DoExecute(const Action& action) = 0;

@@ -3,6 +3,7 @@
 
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace cb {
 
@@ -26,6 +27,9 @@ struct Outcome {
   SettleStatus settle;
   double action_time = 0.0;  ///< [s] simulated (or real) time of the action, settling included
   double wall_time = 0.0;    ///< [s] wall-clock time to execute; for reports, never for decisions
+  /// Per arm after the action (empty for a cell without arms): the gripper's tactile signal,
+  /// true when cloth is held between the fingers (thesis 4.6.1's halting feedback).
+  std::vector<bool> touch;
 
   bool ok() const { return status == OutcomeStatus::kOk; }
   static Outcome Refused(std::string why) { return Make(OutcomeStatus::kRefused, std::move(why)); }

@@ -6,3 +6,6 @@ add_library(cb_policies
 target_include_directories(cb_policies PUBLIC ${CB_SOURCE_ROOT})
 target_link_libraries(cb_policies PUBLIC cb_cell opencv_imgproc)
 cb_warnings(cb_policies)
+
+# one folder per further policy family, each its own library (added when it has a CMakeLists.txt)
+cb_add_subdirs(grasping dual_arm)

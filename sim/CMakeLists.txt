@@ -12,9 +12,15 @@ target_include_directories(cb_sim PUBLIC ${CB_SOURCE_ROOT})
 target_link_libraries(cb_sim PUBLIC cb_cell Eigen3::Eigen PRIVATE PkgConfig::BULLET yaml-cpp)
 cb_warnings(cb_sim)
 
+# robot/: the URDF arms and grippers in the cloth world (cb_sim_robot).
+cb_add_subdirs(robot)
+
 # SimCell: cb::Cell over the cloth world and the OSMesa depth camera (cb_render).
 if(TARGET cb_render)
   add_library(cb_sim_cell sim_cell.cpp)
   target_link_libraries(cb_sim_cell PUBLIC cb_sim cb_render)
+  if(TARGET cb_sim_robot)
+    target_link_libraries(cb_sim_cell PUBLIC cb_sim_robot)
+  endif()
   cb_warnings(cb_sim_cell)
 endif()

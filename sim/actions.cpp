@@ -95,6 +95,8 @@ Outcome ExecuteAction(ClothWorld* w, const Action& action, const ActionOptions& 
   if (const auto* p = std::get_if<PullAction>(&action)) return ExecutePull(w, *p, o);
   if (const auto* g = std::get_if<GraspLiftDropAction>(&action))
     return ExecuteGraspLiftDrop(w, *g, o);
+  if (std::holds_alternative<RobotMotionAction>(action))
+    return Outcome::Refused("robot_motion: this cell has no arms (SimCellOptions::robot)");
   return ExecuteSettle(w, std::get<SettleAction>(action), o);
 }
 

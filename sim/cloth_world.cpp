@@ -104,7 +104,8 @@ struct ClothWorld::Impl {
   double time = 0.0;
   float node_im = 0.f;       // 1 / node mass
   int structural_links = 0;  // the first links are the structural ones
-  std::vector<int> held;
+  std::vector<int> held;  // union of the hands' nodes (what the solver treats as kinematic)
+  std::array<std::vector<int>, ClothWorld::kMaxHands> hands;
   ClothHealth health;
   double max_speed = 0.0;
   // self-collision scratch, reused between steps
@@ -616,14 +617,10 @@ int ClothWorld::Grasp(const Eigen::Vector2d& xy, double radius) {
   }
   if (top < 0) return 0;
   const btVector3 c = w.cloth->m_nodes[top].m_x;
+  std::vector<int> nodes;
   for (int k = 0; k < n; ++k)
-    if ((w.cloth->m_nodes[k].m_x - c).length2() <= r2) w.held.push_back(k);
-  for (int k : w.held) {
-    w.cloth->m_nodes[k].m_im = 0;  // kinematic: follows the gripper exactly
-    w.cloth->m_nodes[k].m_v.setZero();
-  }
-  w.cloth->updateLinkConstants();
-  return static_cast<int>(w.held.size());
+    if ((w.cloth->m_nodes[k].m_x - c).length2() <= r2) nodes.push_back(k);
+  return HoldNodes(0, nodes);
 }
 
 void ClothWorld::MoveGrasped(const Eigen::Vector3d& delta) {
@@ -634,14 +631,62 @@ void ClothWorld::MoveGrasped(const Eigen::Vector3d& delta) {
 }
 
 void ClothWorld::Release() {
+  for (int h = 0; h < kMaxHands; ++h) ReleaseHand(h);
+}
+
+int ClothWorld::HoldNodes(int hand, const std::vector<int>& nodes) {
   Impl& w = *impl_;
-  if (w.held.empty()) return;
-  for (int k : w.held) {
-    w.cloth->m_nodes[k].m_im = w.node_im;
+  if (hand < 0 || hand >= kMaxHands)
+    throw Error("cloth world: hand " + std::to_string(hand) + " out of range");
+  ReleaseHand(hand);
+  const int n = NodeCount();
+  std::vector<int>& mine = w.hands[hand];
+  for (int k : nodes) {
+    if (k < 0 || k >= n) throw Error("cloth world: node " + std::to_string(k) + " out of range");
+    // a node already held (by the other hand, or listed twice) stays where it is
+    if (std::find(w.held.begin(), w.held.end(), k) != w.held.end()) continue;
+    mine.push_back(k);
+    w.held.push_back(k);
+    w.cloth->m_nodes[k].m_im = 0;  // kinematic: follows the gripper exactly
     w.cloth->m_nodes[k].m_v.setZero();
   }
-  w.held.clear();
+  if (!mine.empty()) w.cloth->updateLinkConstants();
+  return static_cast<int>(mine.size());
+}
+
+void ClothWorld::MoveHeldNodesTo(int hand, const std::vector<Eigen::Vector3f>& targets) {
+  Impl& w = *impl_;
+  if (hand < 0 || hand >= kMaxHands)
+    throw Error("cloth world: hand " + std::to_string(hand) + " out of range");
+  const std::vector<int>& mine = w.hands[hand];
+  if (targets.size() != mine.size())
+    throw Error("cloth world: " + std::to_string(targets.size()) + " targets for " +
+                std::to_string(mine.size()) + " held nodes");
+  const btScalar inv_dt = static_cast<btScalar>(1.0 / w.opt.time_step);
+  for (size_t i = 0; i < mine.size(); ++i) {
+    btSoftBody::Node& nd = w.cloth->m_nodes[mine[i]];
+    nd.m_v = (btVector3(targets[i].x(), targets[i].y(), targets[i].z()) - nd.m_x) * inv_dt;
+  }
+}
+
+void ClothWorld::ReleaseHand(int hand) {
+  Impl& w = *impl_;
+  if (hand < 0 || hand >= kMaxHands) return;
+  std::vector<int>& mine = w.hands[hand];
+  if (mine.empty()) return;
+  for (int k : mine) {
+    w.cloth->m_nodes[k].m_im = w.node_im;
+    w.cloth->m_nodes[k].m_v.setZero();
+    w.held.erase(std::find(w.held.begin(), w.held.end(), k));
+  }
+  mine.clear();
   w.cloth->updateLinkConstants();
+}
+
+const std::vector<int>& ClothWorld::HeldNodes(int hand) const {
+  static const std::vector<int> kNone;
+  if (hand < 0 || hand >= kMaxHands) return kNone;
+  return impl_->hands[hand];
 }
 
 bool ClothWorld::Holding() const { return !impl_->held.empty(); }

@@ -106,9 +106,25 @@ class ClothWorld {
   /// Moves the held nodes rigidly by `delta` [m] over the next step (exactly: held nodes are
   /// kinematic, no anchor lag). Call once before each Step() while holding.
   void MoveGrasped(const Eigen::Vector3d& delta);
-  /// Releases the held nodes at rest (the gripper stops, then opens).
+  /// Releases every held node at rest (the grippers stop, then open): all hands.
   void Release();
+  /// True while any hand holds nodes.
   bool Holding() const;
+
+  /// Independent holds for the robot's grippers (Grasp/MoveGrasped use hand 0).
+  static constexpr int kMaxHands = 2;
+  /// Pins `nodes` to `hand` (after releasing what that hand held): they become kinematic and
+  /// follow MoveHeldNodesTo exactly. Nodes already held by the other hand are skipped. Returns
+  /// the number now held by `hand`. Throws cb::Error for a hand or node index out of range.
+  int HoldNodes(int hand, const std::vector<int>& nodes);
+  /// Drives each node of `hand` to its target [m] over the next step (targets in the order of
+  /// HeldNodes(hand)); call before each Step() while the hand moves. Throws cb::Error when the
+  /// counts differ.
+  void MoveHeldNodesTo(int hand, const std::vector<Eigen::Vector3f>& targets);
+  /// Releases the nodes of one hand at rest; no-op when it holds nothing.
+  void ReleaseHand(int hand);
+  /// Node indices held by `hand` (empty for an unknown hand).
+  const std::vector<int>& HeldNodes(int hand) const;
 
   /// The full mutable state; SetState continues from it bit for bit (no grasp may be held).
   ClothState State() const;

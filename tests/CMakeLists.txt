@@ -8,6 +8,7 @@ function(cb_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-cb_add_subdirs(cell sim sim/render perception perception/surface perception/wrinkles
-               perception/baseline perception/flatness policies benchmarks benchmarks/runner
-               benchmarks/flatten apps)
+cb_add_subdirs(cell robot sim sim/render sim/robot perception perception/surface
+               perception/wrinkles perception/baseline perception/flatness policies
+               policies/grasping policies/dual_arm benchmarks benchmarks/runner benchmarks/flatten
+               benchmarks/grasp benchmarks/dual_arm apps)

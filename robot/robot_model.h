@@ -1,0 +1,79 @@
+#pragma once
+// The dual-arm cell's kinematic model (thesis 2.1.2: two Yaskawa Motoman MA1400 arms beside the
+// table, a stereo head above it, a two-finger gripper per arm), loaded from urdf/clopema.urdf
+// with urdfdom. No Bullet here: the planner (policies/) and the simulator (sim/) share it.
+//
+// Frames: the world frame of cell/camera_model.h (z up, table top z = 0, origin at the table
+// centre). Arm 0 is the robot's left arm, arm 1 its right (docs/robot.md shows the layout).
+// tool0 of each arm sits between the fingertips: its z axis points out of the gripper (the
+// approach direction), its x axis is the fingers' closing direction.
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cell/action.h"
+
+namespace cb::robot {
+
+/// Limits of one joint (from the URDF's <limit>): position [rad], velocity [rad/s], effort [N m].
+struct JointLimit {
+  double lower = 0, upper = 0, velocity = 0, effort = 0;
+};
+
+/// A collision primitive attached to a link: a capsule (segment a-b with a radius) in the
+/// link frame. Boxes and cylinders of the URDF are bounded by capsules for the checks.
+struct Capsule {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();  ///< [m] link frame
+  double radius = 0;  ///< [m]
+};
+
+/// The two-finger gripper (thesis 2.1.2; opening at most 5 cm, thesis 6.5.2).
+struct GripperGeometry {
+  double max_opening = 0.05;      ///< [m] between the fingers' inner faces
+  double finger_length = 0.05;    ///< [m] along tool0 z, ending at the tip (tool0 origin)
+  double finger_width = 0.02;     ///< [m] along tool0 y
+  double finger_thickness = 0.008;  ///< [m] along tool0 x
+};
+
+/// One arm: a serial chain of six revolute joints from its base link to tool0.
+struct ArmModel {
+  std::string name;                     ///< "left" or "right"
+  std::vector<std::string> joint_names;  ///< six, base to tip
+  std::vector<JointLimit> limits;        ///< six
+  ArmJoints home{};                      ///< [rad] out of the camera's view, collision free
+};
+
+/// The cell. Const after loading (model/data split: joint values are passed in).
+class RobotModel {
+ public:
+  /// Parses the URDF with urdfdom and extracts the two arms. Throws cb::Error naming the file
+  /// and the element ("urdf/clopema.urdf: joint 'left_joint_b': missing <limit>") for a
+  /// malformed file, a missing mesh or a chain that is not six revolute joints.
+  static RobotModel LoadUrdf(const std::string& path);
+  /// The committed cell description, CB_SOURCE_DIR-independent: urdf/clopema.urdf found next to
+  /// the executable's source tree (the path is compiled in).
+  static RobotModel LoadDefault();
+
+  int ArmCount() const;
+  const ArmModel& arm(int i) const;
+  const GripperGeometry& gripper() const;
+  /// world_T_head: the camera head frame of the URDF (the virtual camera sits there).
+  Eigen::Isometry3d HeadPose() const;
+
+  /// world_T_tool0 of an arm at joints q.
+  Eigen::Isometry3d ForwardKinematics(int arm, const ArmJoints& q) const;
+  /// world_T_link for every link of the arm's chain (base, six moving links, gripper, tool0).
+  std::vector<Eigen::Isometry3d> LinkPoses(int arm, const ArmJoints& q) const;
+  /// Collision capsules of the arm (incl. gripper) at q, in the world frame.
+  std::vector<Capsule> CollisionCapsules(int arm, const ArmJoints& q) const;
+  /// Whether every joint is within its limits; `why` names the first that is not.
+  bool WithinLimits(int arm, const ArmJoints& q, std::string* why = nullptr) const;
+
+ private:
+  struct Data;
+  std::shared_ptr<const Data> data_;
+};
+
+}  // namespace cb::robot
