@@ -37,6 +37,14 @@ struct GripperGeometry {
   double finger_thickness = 0.008;  ///< [m] along tool0 x
 };
 
+/// A visual primitive of the URDF (what the virtual camera renders), posed in the world.
+struct VisualShape {
+  enum class Type { kBox, kCylinder, kSphere } type = Type::kBox;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: full extents; cylinder: (r, r, len);
+                                                   ///< sphere: (r, r, r) [m]
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< world_T_shape (cylinder along z)
+};
+
 /// One arm: a serial chain of six revolute joints from its base link to tool0.
 struct ArmModel {
   std::string name;                     ///< "left" or "right"
@@ -68,6 +76,10 @@ class RobotModel {
   std::vector<Eigen::Isometry3d> LinkPoses(int arm, const ArmJoints& q) const;
   /// Collision capsules of the arm (incl. gripper) at q, in the world frame.
   std::vector<Capsule> CollisionCapsules(int arm, const ArmJoints& q) const;
+  /// Visual primitives of the arm (links and gripper, fingers at `opening` [m]) at q, world frame.
+  std::vector<VisualShape> VisualShapes(int arm, const ArmJoints& q, double opening) const;
+  /// Visual primitives of the fixed parts (pedestals, head), world frame.
+  std::vector<VisualShape> FixedVisualShapes() const;
   /// Whether every joint is within its limits; `why` names the first that is not.
   bool WithinLimits(int arm, const ArmJoints& q, std::string* why = nullptr) const;
 
