@@ -1,0 +1,2 @@
+cb_add_test(policy_grasping_test grasp_poses_test.cpp)
+target_link_libraries(policy_grasping_test PRIVATE cb_policy_grasping)
