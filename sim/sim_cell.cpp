@@ -5,14 +5,20 @@
 namespace cb::sim {
 
 bool SimCellOptions::IsValid(std::string* why) const {
-  return world.IsValid(why) && action.IsValid(why) && camera.IsValid(why) && render.IsValid(why);
+  if (!(world.IsValid(why) && action.IsValid(why) && camera.IsValid(why) && render.IsValid(why)))
+    return false;
+#ifdef CB_WITH_SIM_ROBOT
+  if (!urdf.empty() && !robot.IsValid(why)) return false;
+#endif
+  return true;
 }
 
-// Renders the world's cloth and table; the renderer (OSMesa context) is created lazily.
+// Renders the world's cloth and table, and the arms when there are any; the renderer (OSMesa
+// context) is created lazily.
 class SimCell::Sensor_ : public DepthSensor {
  public:
-  Sensor_(const ClothWorld* world, const SimCellOptions* options)
-      : world_(world), options_(options) {}
+  Sensor_(const ClothWorld* world, const SimArms* arms, const SimCellOptions* options)
+      : world_(world), arms_(arms), options_(options) {}
   CameraModel Camera() const override { return options_->camera; }
 
  protected:
@@ -20,11 +26,22 @@ class SimCell::Sensor_ : public DepthSensor {
     if (!renderer_) renderer_ = std::make_unique<DepthRenderer>(options_->camera, options_->render);
     const TriangleMesh cloth = world_->ClothMesh();
     const TriangleMesh table = world_->TableMesh();
-    return renderer_->Render({&table, &cloth}, world_->Time());
+    std::vector<const TriangleMesh*> meshes = {&table, &cloth};
+#ifdef CB_WITH_SIM_ROBOT
+    TriangleMesh robot;
+    if (arms_ && options_->robot.render) {
+      // shapes within the near clip of the camera centre are its own housing (the URDF head)
+      robot = arms_->Mesh(options_->camera.world_T_camera.translation(),
+                          options_->render.near_clip);
+      meshes.push_back(&robot);
+    }
+#endif
+    return renderer_->Render(meshes, world_->Time());
   }
 
  private:
   const ClothWorld* world_;
+  const SimArms* arms_;
   const SimCellOptions* options_;
   std::unique_ptr<DepthRenderer> renderer_;
 };
@@ -35,17 +52,28 @@ SimCellOptions Checked(const SimCellOptions& o) {
   if (!o.IsValid(&why)) throw Error("sim cell: " + why);
   return o;
 }
+
+std::unique_ptr<SimArms> MakeArms(const SimCellOptions& o) {
+  if (o.urdf.empty()) return nullptr;
+#ifdef CB_WITH_SIM_ROBOT
+  return std::make_unique<SimArms>(robot::RobotModel::LoadUrdf(o.urdf), o.robot, o.world);
+#else
+  throw Error("sim cell: " + o.urdf + ": this build has no robot support (cb_sim_robot)");
+#endif
+}
 }  // namespace
 
 SimCell::SimCell(const ClothMaterial& material, const SimCellOptions& options)
     : options_(Checked(options)),
       world_(std::make_unique<ClothWorld>(material, options_.world, 0.0)),
-      sensor_(std::make_unique<Sensor_>(world_.get(), &options_)) {}
+      arms_(MakeArms(options_)),
+      sensor_(std::make_unique<Sensor_>(world_.get(), arms_.get(), &options_)) {}
 
 SimCell::SimCell(const Snapshot& snapshot, const SimCellOptions& options)
     : options_(Checked(options)),
       world_(WorldFromSnapshot(snapshot, options_.world)),
-      sensor_(std::make_unique<Sensor_>(world_.get(), &options_)) {}
+      arms_(MakeArms(options_)),
+      sensor_(std::make_unique<Sensor_>(world_.get(), arms_.get(), &options_)) {}
 
 SimCell::~SimCell() = default;
 
@@ -53,7 +81,39 @@ DepthSensor& SimCell::Sensor() { return *sensor_; }
 
 void SimCell::SaveSnapshot(const std::string& path) const { sim::SaveSnapshot(path, *world_); }
 
+const robot::RobotModel* SimCell::robot_model() const {
+  return arms_ ? &arms_->model() : nullptr;
+}
+
+RobotState SimCell::Robot() const {
+#ifdef CB_WITH_SIM_ROBOT
+  if (arms_) {
+    arms_->Sync(*world_);
+    return arms_->State();
+  }
+#endif
+  return {};
+}
+
 Outcome SimCell::DoExecute(const Action& action) {
+#ifdef CB_WITH_SIM_ROBOT
+  if (arms_) {
+    arms_->Sync(*world_);  // world().SetState / Release drop every hold
+    if (const auto* m = std::get_if<RobotMotionAction>(&action))
+      return arms_->Execute(world_.get(), *m, options_.action.settle);
+    Outcome out;
+    if (arms_->Holding() &&
+        (std::holds_alternative<PullAction>(action) ||
+         std::holds_alternative<GraspLiftDropAction>(action)))
+      out = Outcome::Refused(ActionKind(action) + ": a gripper holds the cloth (open it first)");
+    else
+      out = ExecuteAction(world_.get(), action, options_.action);
+    out.touch = arms_->Touch();
+    return out;
+  }
+#endif
+  if (std::holds_alternative<RobotMotionAction>(action))
+    return Outcome::Refused("robot_motion: this cell has no arms (SimCellOptions::urdf is empty)");
   return ExecuteAction(world_.get(), action, options_.action);
 }
 

@@ -9,6 +9,7 @@
 #include "sim/actions.h"
 #include "sim/cloth_world.h"
 #include "sim/render/depth_renderer.h"
+#include "sim/robot/sim_arms.h"
 #include "sim/snapshot.h"
 
 namespace cb::sim {
@@ -19,15 +20,24 @@ struct SimCellOptions {
   ActionOptions action;
   CameraModel camera = CameraModel::DefaultOverhead();  ///< thesis 3.3: perpendicular to table
   DepthRendererOptions render;
+  /// URDF of the cell's arms (e.g. urdf/clopema.urdf, docs/robot.md). Empty: no arms, the
+  /// pull-only cell of the flattening benchmark (bit for bit as before the arms existed).
+  std::string urdf;
+  /// Gripper model, motion checks and rendering of the arms (used when `urdf` is set).
+  SimRobotOptions robot;
   bool IsValid(std::string* why) const;
 };
 
-/// The simulated cell. Its sensor renders the cloth and table through `options.camera`; the
-/// OSMesa context is made on the first capture (so a cell that only simulates costs none).
-/// One cell per trial and thread; cells share nothing.
+/// The simulated cell. Its sensor renders the cloth and table (and the arms, when there are
+/// any) through `options.camera`; the OSMesa context is made on the first capture (so a cell
+/// that only simulates costs none). With `options.urdf` set the cell has the URDF's arms at
+/// their home configurations, grippers open, and executes RobotMotionAction (SimArms); pulls
+/// and grasp-lift-drops are refused while a gripper holds the cloth. One cell per trial and
+/// thread; cells share nothing.
 class SimCell : public Cell {
  public:
-  /// A flat cloth resting on the table centre. Throws cb::Error for invalid inputs.
+  /// A flat cloth resting on the table centre. Throws cb::Error for invalid inputs (including
+  /// a URDF that does not load, or a build without cb_sim_robot when `urdf` is set).
   explicit SimCell(const ClothMaterial& material, const SimCellOptions& options = {});
   /// Continues a snapshot's state bit for bit.
   explicit SimCell(const Snapshot& snapshot, const SimCellOptions& options = {});
@@ -35,6 +45,13 @@ class SimCell : public Cell {
 
   DepthSensor& Sensor() override;
   std::string Name() const override { return "sim"; }
+  /// The arms' joints, gripper openings and touch signals; empty without arms.
+  RobotState Robot() const override;
+
+  /// The kinematic model of the arms; null when the cell has none.
+  const robot::RobotModel* robot_model() const;
+  /// The simulated arms (state, held offsets, validation); null when the cell has none.
+  const SimArms* arms() const { return arms_.get(); }
 
   ClothWorld& world() { return *world_; }
   const ClothWorld& world() const { return *world_; }
@@ -48,6 +65,7 @@ class SimCell : public Cell {
   class Sensor_;
   SimCellOptions options_;
   std::unique_ptr<ClothWorld> world_;
+  std::unique_ptr<SimArms> arms_;
   std::unique_ptr<Sensor_> sensor_;
 };
 
