@@ -22,11 +22,12 @@ struct JointLimit {
   double lower = 0, upper = 0, velocity = 0, effort = 0;
 };
 
-/// A collision primitive attached to a link: a capsule (segment a-b with a radius) in the
-/// link frame. Boxes and cylinders of the URDF are bounded by capsules for the checks.
+/// A collision primitive attached to a link: a capsule (segment a-b with a radius).
+/// Boxes and cylinders of the URDF are bounded by capsules for the checks.
 struct Capsule {
-  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();  ///< [m] link frame
+  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();  ///< [m] world
   double radius = 0;  ///< [m]
+  std::string link;   ///< the URDF link it bounds ("left_link_u"), for collision reports
 };
 
 /// The two-finger gripper (thesis 2.1.2; opening at most 5 cm, thesis 6.5.2).
@@ -43,6 +44,7 @@ struct VisualShape {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: full extents; cylinder: (r, r, len);
                                                    ///< sphere: (r, r, r) [m]
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< world_T_shape (cylinder along z)
+  std::string link;  ///< the URDF link it belongs to ("left_gripper", "head")
 };
 
 /// One arm: a serial chain of six revolute joints from its base link to tool0.
@@ -51,6 +53,8 @@ struct ArmModel {
   std::vector<std::string> joint_names;  ///< six, base to tip
   std::vector<JointLimit> limits;        ///< six
   ArmJoints home{};                      ///< [rad] out of the camera's view, collision free
+                                         ///< (docs/robot.md: S = +-90 deg outwards, B = 90 deg)
+  std::vector<std::string> link_names;   ///< LinkPoses' order: base, six links, gripper, tool0
 };
 
 /// The cell. Const after loading (model/data split: joint values are passed in).
@@ -70,12 +74,22 @@ class RobotModel {
   /// world_T_head: the camera head frame of the URDF (the virtual camera sits there).
   Eigen::Isometry3d HeadPose() const;
 
+  /// world_T_base: the arm's base link (its mounting on the pedestal).
+  Eigen::Isometry3d BasePose(int arm) const;
   /// world_T_tool0 of an arm at joints q.
   Eigen::Isometry3d ForwardKinematics(int arm, const ArmJoints& q) const;
+  /// Geometric Jacobian of tool0 at q in the world frame (rows: linear velocity, then angular
+  /// velocity; columns: the six joints); `tool` receives world_T_tool0 when given.
+  Eigen::Matrix<double, 6, 6> Jacobian(int arm, const ArmJoints& q,
+                                       Eigen::Isometry3d* tool = nullptr) const;
   /// world_T_link for every link of the arm's chain (base, six moving links, gripper, tool0).
   std::vector<Eigen::Isometry3d> LinkPoses(int arm, const ArmJoints& q) const;
-  /// Collision capsules of the arm (incl. gripper) at q, in the world frame.
+  /// Collision capsules of the arm (base link, six links, gripper, fingers at full opening) at
+  /// q, in the world frame; each bounds one URDF collision primitive.
   std::vector<Capsule> CollisionCapsules(int arm, const ArmJoints& q) const;
+  /// The URDF collision primitives themselves (same links and order as CollisionCapsules),
+  /// posed in the world frame; the table check uses these exact boxes and cylinders.
+  std::vector<VisualShape> CollisionShapes(int arm, const ArmJoints& q) const;
   /// Visual primitives of the arm (links and gripper, fingers at `opening` [m]) at q, world frame.
   std::vector<VisualShape> VisualShapes(int arm, const ArmJoints& q, double opening) const;
   /// Visual primitives of the fixed parts (pedestals, head), world frame.

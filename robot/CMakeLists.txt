@@ -1,0 +1,15 @@
+# cb_robot: the dual-arm cell's kinematic model (urdf/clopema.urdf through urdfdom), IK,
+# collision checks and trajectories. No Bullet: policies/ and sim/ share it.
+find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)
+add_library(cb_robot
+  robot_model.cpp
+  ik.cpp
+  collision.cpp
+  trajectory.cpp
+)
+target_include_directories(cb_robot PUBLIC ${CB_SOURCE_ROOT})
+target_link_libraries(cb_robot PUBLIC cb_cell Eigen3::Eigen PRIVATE urdfdom::urdfdom_model assimp::assimp)
+# RobotModel::LoadDefault() reads urdf/clopema.urdf from the source tree.
+target_compile_definitions(cb_robot PRIVATE CB_ROBOT_SOURCE_ROOT="${CB_SOURCE_ROOT}")
+cb_warnings(cb_robot)

@@ -1,0 +1,2 @@
+cb_add_test(robot_test robot_model_test.cpp)
+target_link_libraries(robot_test PRIVATE cb_robot)
