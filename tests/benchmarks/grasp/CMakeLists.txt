@@ -1,0 +1,2 @@
+cb_add_test(grasp_bench_test grasp_items_test.cpp grasp_report_test.cpp)
+target_link_libraries(grasp_bench_test PRIVATE cb_grasp_report cb_runner cb_sim)
