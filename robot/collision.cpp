@@ -1,0 +1,226 @@
+#include "robot/collision.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace cb::robot {
+namespace {
+
+/// Height below which nothing of the table slab is modelled [m]: everything of the arm under
+/// the table top and over its area counts as inside the table (legs, frame, the floor).
+constexpr double kSlabDepth = 1.0;
+/// Slack of the fingertip height test [m]: tool poses come from IK (1e-4 m tolerance) and a
+/// finger's corners sit a few tenths of a millimetre lower when the gripper tilts by the IK's
+/// rotation tolerance.
+constexpr double kFingertipSlack = 5e-4;
+
+/// "left_link_u" -> "left link_u" (arm, then the link without the arm prefix).
+std::string Pretty(const std::string& link) {
+  std::string s = link;
+  const size_t p = s.find('_');
+  if (p != std::string::npos) s[p] = ' ';
+  return s;
+}
+
+/// The link name without its arm prefix ("left_link_u" -> "link_u").
+std::string Suffix(const std::string& link) {
+  const size_t p = link.find('_');
+  return p == std::string::npos ? link : link.substr(p + 1);
+}
+
+bool IsFinger(const std::string& link) { return Suffix(link).rfind("finger", 0) == 0; }
+
+/// Squared distance between segments p1-q1 and p2-q2 (closest points by clamped parameters).
+double SegmentDistance2(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
+                        const Eigen::Vector3d& p2, const Eigen::Vector3d& q2) {
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  const double eps = 1e-18;
+  double s = 0, t = 0;
+  if (a <= eps && e <= eps) return r.squaredNorm();
+  if (a <= eps) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= eps) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      // parallel segments (denom 0): any s works, take 0 and clamp t below
+      s = denom > eps ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return (p1 + s * d1 - (p2 + t * d2)).squaredNorm();
+}
+
+/// A shape as an oriented box: centre, axes (columns), half extents. Cylinders and spheres are
+/// taken by their bounding boxes (conservative by at most (sqrt 2 - 1) r at the edges).
+struct Obb {
+  Eigen::Vector3d c;
+  Eigen::Matrix3d r;
+  Eigen::Vector3d h;
+};
+
+Obb ToObb(const VisualShape& s) {
+  Obb o;
+  o.c = s.pose.translation();
+  o.r = s.pose.linear();
+  switch (s.type) {
+    case VisualShape::Type::kBox: o.h = 0.5 * s.size; break;
+    case VisualShape::Type::kCylinder: o.h = Eigen::Vector3d(s.size.x(), s.size.x(), 0.5 * s.size.z()); break;
+    case VisualShape::Type::kSphere: o.h = Eigen::Vector3d::Constant(s.size.x()); break;
+  }
+  return o;
+}
+
+/// Separating-axis test of an oriented box against an axis-aligned box (centre, half extents).
+bool Overlaps(const Obb& b, const Eigen::Vector3d& ac, const Eigen::Vector3d& ah) {
+  const Eigen::Matrix3d& r = b.r;  // columns: b's axes in the world (= a's) frame
+  const Eigen::Matrix3d abs_r = r.cwiseAbs().array() + 1e-12;
+  const Eigen::Vector3d t = b.c - ac;
+  for (int i = 0; i < 3; ++i)  // a's axes
+    if (std::abs(t[i]) > ah[i] + abs_r.row(i).dot(b.h)) return false;
+  for (int j = 0; j < 3; ++j)  // b's axes
+    if (std::abs(t.dot(r.col(j))) > abs_r.col(j).dot(ah) + b.h[j]) return false;
+  for (int i = 0; i < 3; ++i) {  // cross products of a's axis i and b's axis j
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = ah[i1] * abs_r(i2, j) + ah[i2] * abs_r(i1, j);
+      const double rb = b.h[j1] * abs_r(i, j2) + b.h[j2] * abs_r(i, j1);
+      const double d = std::abs(t[i2] * r(i1, j) - t[i1] * r(i2, j));
+      if (d > ra + rb) return false;
+    }
+  }
+  return true;
+}
+
+/// Self-collision pairs within one arm (by link suffix): the wrist and gripper against the
+/// base, the S housing and the upper arm; the forearm against the base. Neighbours within
+/// three joints are left out: their capsules overlap by construction at the joints.
+bool SelfPair(const std::string& x, const std::string& y) {
+  auto in = [](const std::string& s, std::initializer_list<const char*> set) {
+    for (const char* e : set)
+      if (s == e) return true;
+    return false;
+  };
+  const std::string a = Suffix(x), b = Suffix(y);
+  auto one_way = [&](const std::string& p, const std::string& q) {
+    if (in(p, {"gripper", "finger_1", "finger_2", "link_t"}) &&
+        in(q, {"base_link", "link_s", "link_l"}))
+      return true;
+    if (in(p, {"link_b"}) && in(q, {"base_link", "link_s"})) return true;
+    if (in(p, {"link_r"}) && in(q, {"base_link"})) return true;
+    return false;
+  };
+  return one_way(a, b) || one_way(b, a);
+}
+
+}  // namespace
+
+double CapsuleDistance(const Capsule& x, const Capsule& y) {
+  return std::sqrt(SegmentDistance2(x.a, x.b, y.a, y.b)) - x.radius - y.radius;
+}
+
+bool CollisionOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(clearance >= 0) || !std::isfinite(clearance)) return fail("clearance must be >= 0");
+  if (!std::isfinite(fingertip_min_height)) return fail("fingertip_min_height must be finite");
+  if (!(table_size_x > 0 && table_size_y > 0)) return fail("table size must be positive");
+  return true;
+}
+
+bool InCollision(const RobotModel& model, const std::vector<ArmJoints>& q,
+                 const CollisionOptions& options, std::string* why) {
+  auto report = [&](const std::string& m) {
+    if (why) *why = m;
+    return true;
+  };
+  std::string bad;
+  if (!options.IsValid(&bad)) return report("invalid collision options: " + bad);
+  if (static_cast<int>(q.size()) != model.ArmCount()) {
+    return report("expected " + std::to_string(model.ArmCount()) + " arm configurations, got " +
+                  std::to_string(q.size()));
+  }
+  std::vector<std::vector<Capsule>> caps(q.size());
+  for (size_t arm = 0; arm < q.size(); ++arm) {
+    for (double v : q[arm])
+      if (!std::isfinite(v)) return report(model.arm(arm).name + " joints are not finite");
+    caps[arm] = model.CollisionCapsules(static_cast<int>(arm), q[arm]);
+  }
+  // arm against arm: every capsule pair (links, gripper, fingers, base and pedestal)
+  for (size_t i = 0; i < q.size(); ++i) {
+    for (size_t j = i + 1; j < q.size(); ++j) {
+      for (const Capsule& x : caps[i]) {
+        for (const Capsule& y : caps[j]) {
+          if (CapsuleDistance(x, y) < options.clearance)
+            return report(Pretty(x.link) + " vs " + Pretty(y.link));
+        }
+      }
+    }
+  }
+  // an arm against itself: links far apart along the chain
+  for (size_t i = 0; i < q.size(); ++i) {
+    for (size_t a = 0; a < caps[i].size(); ++a) {
+      for (size_t b = a + 1; b < caps[i].size(); ++b) {
+        if (!SelfPair(caps[i][a].link, caps[i][b].link)) continue;
+        if (CapsuleDistance(caps[i][a], caps[i][b]) < options.clearance)
+          return report(Pretty(caps[i][a].link) + " vs " + Pretty(caps[i][b].link));
+      }
+    }
+  }
+  // the table: the exact boxes (cylinders by their boxes) against the slab under the top;
+  // fingertips and tool0 may come down to fingertip_min_height instead
+  const double hx = 0.5 * options.table_size_x, hy = 0.5 * options.table_size_y;
+  const Eigen::Vector3d slab_c(0, 0, 0.5 * (options.clearance - kSlabDepth));
+  const Eigen::Vector3d slab_h(hx, hy, 0.5 * (options.clearance + kSlabDepth));
+  auto over_table = [&](const Eigen::Vector3d& p) {
+    return std::abs(p.x()) <= hx && std::abs(p.y()) <= hy;
+  };
+  for (size_t i = 0; i < q.size(); ++i) {
+    const int arm = static_cast<int>(i);
+    for (const VisualShape& s : model.CollisionShapes(arm, q[i])) {
+      const std::string base = model.arm(arm).name + "_base_link";
+      if (s.link == base) continue;  // the pedestal stands beside the table by design
+      if (IsFinger(s.link)) {
+        const Obb o = ToObb(s);
+        for (int c = 0; c < 8; ++c) {
+          const Eigen::Vector3d corner =
+              o.c + o.r * Eigen::Vector3d((c & 1) ? o.h.x() : -o.h.x(),
+                                          (c & 2) ? o.h.y() : -o.h.y(),
+                                          (c & 4) ? o.h.z() : -o.h.z());
+          if (corner.z() < options.fingertip_min_height - kFingertipSlack && over_table(corner)) {
+            std::ostringstream m;
+            m << Pretty(s.link) << " below the fingertip height " << options.fingertip_min_height
+              << " m over the table";
+            return report(m.str());
+          }
+        }
+        continue;
+      }
+      if (Overlaps(ToObb(s), slab_c, slab_h)) return report(Pretty(s.link) + " vs table");
+    }
+    const Eigen::Vector3d tool = model.ForwardKinematics(arm, q[i]).translation();
+    if (tool.z() < options.fingertip_min_height - kFingertipSlack && over_table(tool)) {
+      std::ostringstream m;
+      m << model.arm(arm).name << " tool0 below the fingertip height "
+        << options.fingertip_min_height << " m over the table";
+      return report(m.str());
+    }
+  }
+  return false;
+}
+
+}  // namespace cb::robot

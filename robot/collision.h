@@ -17,6 +17,9 @@ struct CollisionOptions {
   bool IsValid(std::string* why) const;
 };
 
+/// Distance between the surfaces of two capsules [m] (negative when they overlap).
+double CapsuleDistance(const Capsule& x, const Capsule& y);
+
 /// Whether the arms at `q` (one ArmJoints per arm) collide with each other or with the table;
 /// `why` says which links ("left link_u vs right gripper", "right link_b vs table").
 bool InCollision(const RobotModel& model, const std::vector<ArmJoints>& q,

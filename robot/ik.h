@@ -14,7 +14,9 @@ struct IkOptions {
   double position_tolerance = 1e-4;  ///< [m] (issue: FK agrees within 0.1 mm)
   double rotation_tolerance = 1e-3;  ///< [rad]
   int max_iterations = 200;
-  int restarts = 4;  ///< extra deterministic seeds tried when the given seed fails
+  /// Extra deterministic starts tried when the given seed fails: 8 fixed shapes aimed at the
+  /// target, then seeded random ones (32: 99 % of random reachable targets, docs/robot.md).
+  int restarts = 32;
   bool IsValid(std::string* why) const;
 };
 
