@@ -87,7 +87,8 @@ Parse ParseFrame(const Frame& frame, const ParseOptions& options) {
     SurfaceMaps maps = ComputeSurfaceMaps(frame, options.surface);
     p.timings.surface_ms = MsSince(t);
     t = std::chrono::steady_clock::now();
-    p.wrinkles = ExtractWrinkles(frame, maps, options.wrinkles, &p.wrinkle_timings);
+    p.wrinkles = ExtractWrinkles(frame, maps, options.wrinkles, &p.wrinkle_timings,
+                                 options.keep_maps ? &p.splits : nullptr);
     p.timings.wrinkles_ms = MsSince(t);
     if (options.compute_grasps) {
       t = std::chrono::steady_clock::now();

@@ -73,6 +73,7 @@ struct Parse {
   ParseTimings timings;
   SurfaceMaps surface;                 ///< geometry (when keep_maps): maps for pictures
   WrinkleTimings wrinkle_timings;      ///< geometry
+  std::vector<HoughSplit> splits;      ///< geometry (when keep_maps): Alg. 6 splits, Fig. 4.6
   ClusteringDebug clustering;          ///< clustering (when keep_maps): maps for pictures
   /// A few lines: method, wrinkle count and the largest one, grasps, flatness, timings.
   std::string Summary() const;

@@ -236,6 +236,64 @@ cv::Mat DrawClusterWrinkles(const Frame& frame, const ClusteringDebug& debug,
   return out;
 }
 
+cv::Mat DrawHoughSplit(const HoughSplit& split) {
+  constexpr int kPanel = 360;  // [px] height of both panels
+  // (a) accumulator: jet over the votes, scaled so that theta (rows) spans the panel height
+  cv::Mat left;
+  if (!split.accumulator.empty()) {
+    const cv::Mat all(split.accumulator.size(), CV_8U, cv::Scalar(255));
+    double hi = 0;
+    cv::minMaxLoc(split.accumulator, nullptr, &hi);
+    const cv::Mat map = DrawScalarMap(split.accumulator, all, 0, std::max(hi, 1e-9));
+    const double sx = static_cast<double>(kPanel) / map.cols, sy = static_cast<double>(kPanel) /
+                                                                  map.rows;
+    cv::resize(map, left, cv::Size(kPanel, kPanel), 0, 0, cv::INTER_NEAREST);
+    for (const cv::Point& pk : {split.peak1, split.peak2})
+      cv::circle(left, cv::Point(static_cast<int>((pk.x + 0.5) * sx),
+                                 static_cast<int>((pk.y + 0.5) * sy)),
+                 10, kWhite, 2, cv::LINE_AA);
+    Caption(&left, "(a) Hough votes: theta down, rho right");
+  } else {
+    left = cv::Mat(kPanel, kPanel, CV_8UC3, cv::Scalar(40, 40, 40));
+  }
+  // (b) points by side and the two lines, in a square crop around the points
+  cv::Mat right(kPanel, kPanel, CV_8UC3, cv::Scalar(30, 30, 30));
+  if (!split.points.empty()) {
+    Eigen::Vector2d lo = split.points.front(), hi = split.points.front();
+    for (const Eigen::Vector2d& p : split.points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Eigen::Vector2d centre = (lo + hi) / 2;
+    const double half = std::max((hi - lo).maxCoeff() / 2, 5.0) + 8;  // [px] crop half-size
+    const double scale = kPanel / (2 * half);
+    auto to_panel = [&](const Eigen::Vector2d& p) {
+      const Eigen::Vector2d q = (p - centre) * scale + Eigen::Vector2d(kPanel / 2.0, kPanel / 2.0);
+      return cv::Point(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
+    };
+    for (const Eigen::Vector2d& line : {split.line1, split.line2}) {
+      // x cos(t) + y sin(t) = rho: the foot of the perpendicular, then +- along the line
+      const Eigen::Vector2d n(std::cos(line.x()), std::sin(line.x()));
+      const Eigen::Vector2d foot = centre + (line.y() - centre.dot(n)) * n;
+      const Eigen::Vector2d dir(-n.y(), n.x());
+      cv::line(right, to_panel(foot - 3 * half * dir), to_panel(foot + 3 * half * dir),
+               cv::Scalar(255, 120, 0), 2, cv::LINE_AA);
+    }
+    const int r = std::max(2, static_cast<int>(scale / 2));
+    for (size_t i = 0; i < split.points.size(); ++i) {
+      const bool second = i < split.side.size() && split.side[i] == 1;
+      cv::circle(right, to_panel(split.points[i]), r, second ? kGreen : kRed, cv::FILLED);
+    }
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "(b) %zu points, fit RMSE %.1f px", split.points.size(),
+                  split.rmse_px);
+    Caption(&right, buf);
+  }
+  cv::Mat out;
+  cv::hconcat(left, right, out);
+  return out;
+}
+
 std::vector<std::string> WriteParsePictures(const std::string& dir, const Frame& frame,
                                             const Parse& parse, const FlatnessOptions& flatness) {
   std::error_code ec;
@@ -279,6 +337,13 @@ std::vector<std::string> WriteParsePictures(const std::string& dir, const Frame&
     Save(dir, "wrinkles.png", DrawWrinkles(frame, parse.wrinkles, false), &written);
     Save(dir, "triplets.png", DrawWrinkles(frame, parse.wrinkles, true), &written);
     Save(dir, "grasps.png", DrawGrasps(frame, parse.grasps), &written);
+    // Fig. 4.6: the split with the most points (the clearest example), when the parse split any
+    if (!parse.splits.empty()) {
+      const auto largest = std::max_element(
+          parse.splits.begin(), parse.splits.end(),
+          [](const HoughSplit& a, const HoughSplit& b) { return a.points.size() < b.points.size(); });
+      Save(dir, "hough_split.png", DrawHoughSplit(*largest), &written);
+    }
   }
   cv::Mat entropy;
   if (cv::countNonZero(sup) > 0) {

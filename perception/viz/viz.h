@@ -3,7 +3,7 @@
 //   Fig. 3.4  clustering: deviation maps, merged feature, segmentation, centres, wrinkles
 //   Fig. 3.6  k_max feature map and ridges;  Fig. 3.7 / 4.3-I shape-index types
 //   Fig. 3.8  wrinkles (largest in red) with triplets;  Fig. 3.9 top grasp candidates
-// Fig. 4.6 (the Hough split) needs the splitter's internals, which Parse does not keep.
+//   Fig. 4.6  a Hough split of joined wrinkles: accumulator with its two peaks, points by line
 
 #include <string>
 #include <vector>
@@ -31,6 +31,10 @@ cv::Mat DrawWrinkles(const Frame& frame, const std::vector<Wrinkle>& wrinkles, b
 /// The `top` best grasp candidates under each ranking: height priority (orange squares) and
 /// flatness priority (cyan circles), with the gripper's closing direction as a short line.
 cv::Mat DrawGrasps(const Frame& frame, const std::vector<GraspCandidate>& grasps, int top = 5);
+/// One Alg. 6 split (Fig. 4.6): left, the Hough accumulator (theta down, rho across) with the two
+/// peaks circled; right, the joined wrinkle's points coloured by their line (red line 1, green
+/// line 2) with the two Hough lines in blue, cropped around the points and enlarged.
+cv::Mat DrawHoughSplit(const HoughSplit& split);
 /// Clustering segmentation (Fig. 3.4 f-g): wrinkle pixels white, k-means centres as dots
 /// coloured by their merged wrinkle (grey = dropped).
 cv::Mat DrawClusterCentres(const ClusteringDebug& debug);

@@ -15,13 +15,14 @@ bool SetWhy(std::string* why, const std::string& text) {
 }
 
 void FitAndSplitRec(const std::vector<Eigen::Vector2d>& points, const CurveOptions& options,
-                    int depth, std::vector<CurvePiece>* out) {
+                    int depth, std::vector<CurvePiece>* out, std::vector<HoughSplit>* splits) {
   if (static_cast<int>(points.size()) < options.min_pixels) return;
   CurvePiece piece;
   if (!FitPolyCurve(points, options.degree, &piece.curve)) return;
   Eigen::Vector2d l1, l2;
+  HoughSplit split;
   if (piece.curve.rmse_px <= options.split_rmse_px || depth >= options.max_split_depth ||
-      !HoughTwoLines(points, options, options.min_pixels, &l1, &l2)) {
+      !HoughTwoLines(points, options, options.min_pixels, &l1, &l2, splits ? &split : nullptr)) {
     piece.points = points;
     out->push_back(std::move(piece));
     return;
@@ -33,14 +34,22 @@ void FitAndSplitRec(const std::vector<Eigen::Vector2d>& points, const CurveOptio
   for (const Eigen::Vector2d& p : points) {
     const double d1 = std::abs(p.dot(n1) - l1.y()), d2 = std::abs(p.dot(n2) - l2.y());
     (d1 <= d2 ? a : b).push_back(p);
+    if (splits) split.side.push_back(d1 <= d2 ? 0 : 1);
   }
   if (a.empty() || b.empty()) {
     piece.points = points;
     out->push_back(std::move(piece));
     return;
   }
-  FitAndSplitRec(a, options, depth + 1, out);
-  FitAndSplitRec(b, options, depth + 1, out);
+  if (splits) {
+    split.points = points;
+    split.rmse_px = piece.curve.rmse_px;
+    split.line1 = l1;
+    split.line2 = l2;
+    splits->push_back(std::move(split));
+  }
+  FitAndSplitRec(a, options, depth + 1, out, splits);
+  FitAndSplitRec(b, options, depth + 1, out, splits);
 }
 
 }  // namespace
@@ -146,7 +155,8 @@ bool FitPolyCurve(const std::vector<Eigen::Vector2d>& points, int degree, PolyCu
 }
 
 bool HoughTwoLines(const std::vector<Eigen::Vector2d>& points, const CurveOptions& options,
-                   int min_votes, Eigen::Vector2d* line1, Eigen::Vector2d* line2) {
+                   int min_votes, Eigen::Vector2d* line1, Eigen::Vector2d* line2,
+                   HoughSplit* split) {
   if (points.size() < 2) return false;
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   for (const auto& p : points) c += p;
@@ -204,13 +214,21 @@ bool HoughTwoLines(const std::vector<Eigen::Vector2d>& points, const CurveOption
   };
   *line1 = to_line(k1, i1);
   *line2 = to_line(k2, i2);
+  if (split) {
+    split->accumulator = cv::Mat(n_theta, n_rho, CV_32F, acc.data()).clone();
+    split->rho_min_px = -r_max;
+    split->rho_step_px = options.hough_rho_step_px;
+    split->peak1 = cv::Point(i1, k1);
+    split->peak2 = cv::Point(i2, k2);
+  }
   return true;
 }
 
 std::vector<CurvePiece> FitAndSplit(const std::vector<Eigen::Vector2d>& points,
-                                    const CurveOptions& options) {
+                                    const CurveOptions& options,
+                                    std::vector<HoughSplit>* splits) {
   std::vector<CurvePiece> out;
-  FitAndSplitRec(points, options, 0, &out);
+  FitAndSplitRec(points, options, 0, &out, splits);
   return out;
 }
 

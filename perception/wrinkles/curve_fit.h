@@ -76,17 +76,35 @@ struct CurvePiece {
   PolyCurve curve;  ///< the Eq. 4.1 fit of `points`
 };
 
+/// One split of Alg. 6, kept for pictures like thesis Fig. 4.6: the Hough accumulator of the
+/// joined wrinkle's points (a), and the two lines with the points assigned to each (b).
+struct HoughSplit {
+  std::vector<Eigen::Vector2d> points;  ///< [px] the joined wrinkle's ridge points
+  double rmse_px = 0;        ///< [px] RMSE of the single fit that triggered the split
+  Eigen::Vector2d line1 = Eigen::Vector2d::Zero();  ///< (theta [rad], rho [px]) about the image
+  Eigen::Vector2d line2 = Eigen::Vector2d::Zero();  ///< origin: x cos(theta) + y sin(theta) = rho
+  /// CV_32F votes, rows = theta bins over [0, pi), columns = rho bins of `rho_step_px` from
+  /// `rho_min_px` (rho about the points' mean).
+  cv::Mat accumulator;
+  double rho_min_px = 0, rho_step_px = 1;
+  cv::Point peak1, peak2;  ///< (rho bin, theta bin) of the two peaks in `accumulator`
+  std::vector<int> side;   ///< per point: 0 = nearer line1, 1 = nearer line2
+};
+
 /// Alg. 6, applied recursively: fits the curve; when its RMSE exceeds `split_rmse_px`, finds the
 /// two largest Hough peaks at least `split_angle` apart, assigns each point to the nearer of the
 /// two lines and recurses on both subsets. Pieces with fewer than `min_pixels` points are
-/// dropped. Deterministic.
+/// dropped. Deterministic. `splits` (optional) receives every split made, in recursion order.
 std::vector<CurvePiece> FitAndSplit(const std::vector<Eigen::Vector2d>& points,
-                                    const CurveOptions& options);
+                                    const CurveOptions& options,
+                                    std::vector<HoughSplit>* splits = nullptr);
 
 /// The two straight lines of Alg. 6 lines 5-8, as (theta, rho) about the origin of `points`:
 /// x cos(theta) + y sin(theta) = rho. Returns false when no second peak with at least
-/// `min_votes` votes exists `split_angle` away from the first.
+/// `min_votes` votes exists `split_angle` away from the first. `split` (optional) receives the
+/// accumulator and the peaks (its points and sides are left to the caller).
 bool HoughTwoLines(const std::vector<Eigen::Vector2d>& points, const CurveOptions& options,
-                   int min_votes, Eigen::Vector2d* line1, Eigen::Vector2d* line2);
+                   int min_votes, Eigen::Vector2d* line1, Eigen::Vector2d* line2,
+                   HoughSplit* split = nullptr);
 
 }  // namespace cb::perception

@@ -365,7 +365,8 @@ void MeasureWrinkle(const MeasureOptions& options, Wrinkle* w) {
 }
 
 std::vector<Wrinkle> ExtractWrinkles(const Frame& frame, const SurfaceMaps& maps,
-                                     const WrinkleOptions& options, WrinkleTimings* timings) {
+                                     const WrinkleOptions& options, WrinkleTimings* timings,
+                                     std::vector<HoughSplit>* splits) {
   const auto t_start = std::chrono::steady_clock::now();
   std::string why;
   if (!options.IsValid(&why)) throw Error("ExtractWrinkles: invalid options: " + why);
@@ -417,7 +418,8 @@ std::vector<Wrinkle> ExtractWrinkles(const Frame& frame, const SurfaceMaps& maps
     std::vector<Eigen::Vector2d> pts;
     pts.reserve(g.size());
     for (const cv::Point& p : g) pts.emplace_back(p.x, p.y);
-    for (CurvePiece& piece : FitAndSplit(pts, options.curve)) pieces.push_back(std::move(piece));
+    for (CurvePiece& piece : FitAndSplit(pts, options.curve, splits))
+      pieces.push_back(std::move(piece));
   }
   // Each ridge pixel labelled with its piece: the support of curve samples (length, triplets).
   cv::Mat labels(size, CV_32S, cv::Scalar(-1));

@@ -133,9 +133,11 @@ void MeasureWrinkle(const MeasureOptions& options, Wrinkle* w);
 
 /// The whole chain of this header on one frame and its surface maps. Returns no wrinkle (never
 /// throws) for empty maps or frames without valid pixels; throws cb::Error for invalid options
-/// or maps whose size disagrees with the frame. `timings` (optional) receives stage times.
+/// or maps whose size disagrees with the frame. `timings` (optional) receives stage times,
+/// `splits` (optional) every Hough split of Alg. 6 (for pictures like Fig. 4.6).
 std::vector<Wrinkle> ExtractWrinkles(const Frame& frame, const SurfaceMaps& maps,
                                      const WrinkleOptions& options,
-                                     WrinkleTimings* timings = nullptr);
+                                     WrinkleTimings* timings = nullptr,
+                                     std::vector<HoughSplit>* splits = nullptr);
 
 }  // namespace cb::perception

@@ -187,6 +187,35 @@ TEST(ParseTest, PicturesAreWrittenForBothMethods) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(ParseTest, HoughSplitPictureIsWrittenWhenTheParseSplit) {
+  // a crossing of two pixel lines, split by Alg. 6 (curve_fit_test has the geometry)
+  std::vector<Eigen::Vector2d> pts;
+  for (int i = 0; i <= 100; ++i) pts.emplace_back(200 + i, 240);
+  for (int i = -45; i <= 45; ++i)
+    pts.emplace_back(std::round(250 + i * 0.5), std::round(240 + i * std::sqrt(3.0) / 2));
+  Parse p = ParseFrame(PlaneFrame(), With(ParseMethod::kGeometry));
+  ASSERT_TRUE(p.splits.empty());  // a plane has nothing to split
+  FitAndSplit(pts, CurveOptions{}, &p.splits);
+  ASSERT_EQ(p.splits.size(), 1u);
+  const cv::Mat img = viz::DrawHoughSplit(p.splits[0]);
+  EXPECT_EQ(img.size(), cv::Size(720, 360));
+  // both point colours are drawn (red line-1 points, green line-2 points)
+  int red = 0, green = 0;
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 360; u < img.cols; ++u) {
+      const cv::Vec3b c = img.at<cv::Vec3b>(v, u);
+      red += c == cv::Vec3b(0, 0, 255);
+      green += c == cv::Vec3b(0, 200, 0);
+    }
+  EXPECT_GT(red, 100);
+  EXPECT_GT(green, 100);
+  const std::string dir = (std::filesystem::temp_directory_path() / "cb_parse_test_hough").string();
+  std::filesystem::remove_all(dir);
+  const auto files = viz::WriteParsePictures(dir, PlaneFrame(), p, {});
+  EXPECT_NE(std::find(files.begin(), files.end(), "hough_split.png"), files.end());
+  std::filesystem::remove_all(dir);
+}
+
 // The three real CTU maps (garments spread flat on a table, Kinect, 640 x 480 mm PNG16). The
 // README's assumed intrinsics (fx = fy = 570.3, cx 319.5, cy 239.5), identity pose; mask rule:
 // the whole valid map (table and garment both lie on the table plane).

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "perception/surface/surface.h"
@@ -95,6 +96,52 @@ INSTANTIATE_TEST_SUITE_P(
                       SphereCase{0.05, DerivativeMethod::kGaussian, 0, 3.0, 0.5},
                       SphereCase{0.10, DerivativeMethod::kGaussian, 0, 3.0, 0.5},
                       SphereCase{0.10, DerivativeMethod::kBSpline, 30, 1.0, 0.35}));
+
+// The benchmark camera (640 x 480, 60 deg, 1 m: ~1.8 mm per pixel) over a 10 cm hemisphere,
+// checked across the interior (r < R / 2, out to 30 degrees of slope), not only near the axis.
+// The cubic patch's bias on second derivatives grows with the patch side over R, and the
+// blending reaches about two patches, so patches that span the steep rim (slope 90 degrees at
+// r = R) carry its error inwards. With patches of 0.2 R (11 px here) every interior pixel is
+// within 2 %; the default 22 px (0.4 R, the thesis author's 23 x 23 pixels) holds 2 % only in
+// the median near the axis (docs/perception.md, "Curvature accuracy", has the figures).
+TEST(SphereCurvatureTest, BenchmarkCameraOffAxisAccuracyFollowsPatchSize) {
+  const double r = 0.10, base = 0.005, top = base + r;
+  const CameraModel cam = CameraModel::DefaultOverhead(640, 480);
+  testing::SyntheticOptions so;
+  so.z_max = top + 1e-3;
+  so.march_step = 2e-4;
+  const Frame f =
+      testing::RenderHeightField(cam, testing::SphereCap(r, top, 0, 0, base), Everywhere, so);
+  for (const int patch : {11, 22}) {
+    SurfaceOptions o = UpTo(SurfaceStage::kCurvatures);
+    o.bspline.patch_size = patch;
+    const SurfaceMaps m = ComputeSurfaceMaps(f, o);
+    std::vector<double> axis, interior;  // r < 0.2 R, r < 0.5 R
+    for (int v = 0; v < f.depth.rows; ++v)
+      for (int u = 0; u < f.depth.cols; ++u) {
+        const Eigen::Vector3d p = WorldPoint(f, u, v);
+        const double d = std::hypot(p.x(), p.y());
+        if (d > 0.5 * r || !m.valid.at<uint8_t>(v, u)) continue;
+        const double e = std::abs(m.k_max.at<float>(v, u) * r - 1.0);
+        interior.push_back(e);
+        if (d < 0.2 * r) axis.push_back(e);
+      }
+    ASSERT_GT(axis.size(), 300u);
+    ASSERT_GT(interior.size(), 2000u);
+    std::sort(axis.begin(), axis.end());
+    std::sort(interior.begin(), interior.end());
+    std::printf("patch %d px: |k_max| error r < 0.2 R: median %.3f %%, worst %.3f %%; r < 0.5 R: "
+                "median %.3f %%, p90 %.3f %%, worst %.3f %%\n",
+                patch, 100 * axis[axis.size() / 2], 100 * axis.back(),
+                100 * interior[interior.size() / 2], 100 * interior[interior.size() * 9 / 10],
+                100 * interior.back());
+    if (patch == 11) {
+      EXPECT_LT(interior.back(), 0.02);
+    } else {
+      EXPECT_LT(axis[axis.size() / 2], 0.02);  // near the axis the default holds in the median
+    }
+  }
+}
 
 // A plane seen by a tilted camera: h = -Z is a plane in camera coordinates whose slopes are
 // known from the camera pose; curvature is zero.

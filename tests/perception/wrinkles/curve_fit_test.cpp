@@ -117,6 +117,45 @@ TEST(FitAndSplit, CrossingIsSplitIntoTwoStraightPieces) {
   EXPECT_EQ(oblique, 1);
 }
 
+TEST(FitAndSplit, RecordsTheSplitForFig46) {
+  std::set<std::pair<int, int>> seen;
+  auto pts = PixelLine({0, 50}, 0, 0, 100, &seen);
+  const auto b = PixelLine({50, 50}, 60 * kDeg, -45, 45, &seen);
+  pts.insert(pts.end(), b.begin(), b.end());
+  std::vector<HoughSplit> splits;
+  const auto pieces = FitAndSplit(pts, CurveOptions{}, &splits);
+  ASSERT_EQ(pieces.size(), 2u);
+  ASSERT_EQ(splits.size(), 1u);  // one split, both pieces straight
+  const HoughSplit& s = splits[0];
+  EXPECT_EQ(s.points.size(), pts.size());
+  ASSERT_EQ(s.side.size(), pts.size());
+  EXPECT_GT(s.rmse_px, 2.0);
+  EXPECT_NEAR(s.line1.x(), 90 * kDeg, 1.01 * kDeg);
+  EXPECT_NEAR(s.line2.x(), 150 * kDeg, 1.01 * kDeg);
+  // the accumulator's peaks are where the lines came from: row = theta bin (1 degree)
+  ASSERT_EQ(s.accumulator.rows, 180);
+  EXPECT_EQ(s.peak1.y, 90);
+  EXPECT_NEAR(s.peak2.y, 150, 1);
+  EXPECT_FLOAT_EQ(s.accumulator.at<float>(s.peak1), [&] {
+    double hi = 0;
+    cv::minMaxLoc(s.accumulator, nullptr, &hi);
+    return static_cast<float>(hi);
+  }());
+  // sides: the horizontal line's points (away from the crossing) are on side 0
+  int side0_on_a = 0, a_far = 0;
+  for (size_t i = 0; i < pts.size(); ++i)
+    if (std::abs(pts[i].y() - 50) < 0.5 && std::abs(pts[i].x() - 50) > 10) {
+      ++a_far;
+      side0_on_a += s.side[i] == 0;
+    }
+  EXPECT_EQ(side0_on_a, a_far);
+  // without a split, nothing is recorded
+  std::vector<HoughSplit> none;
+  std::set<std::pair<int, int>> fresh;
+  FitAndSplit(PixelLine({0, 0}, 0, 0, 60, &fresh), CurveOptions{}, &none);
+  EXPECT_TRUE(none.empty());
+}
+
 TEST(FitAndSplit, VeeIsSplitAtItsApexOnlyWhenTheFitIsWorseThanTheTolerance) {
   std::set<std::pair<int, int>> seen;
   auto pts = PixelLine({20, 20}, 45 * kDeg, 0, 50, &seen);

@@ -100,6 +100,56 @@ TEST(WrinklesE2E, FlatteningDistanceMatchesTheArcLengthExcess) {
   EXPECT_NEAR(w[0].flattening_distance, truth, 0.10 * truth);
 }
 
+// A ridge bent through a right angle (an L of two 0.16 m arms, no junction between them): one
+// quintic cannot follow the corner within 2 px, so Alg. 6 splits it at the Hough peaks of the
+// two arms (thesis Fig. 4.6) and two straight wrinkles result.
+//
+//        arm 2 (+y)
+//          |
+//          |
+//          +-------- arm 1 (+x)
+TEST(WrinklesE2E, BentRidgeIsSplitByTheHoughLines) {
+  const double amp = 0.025, sigma = 0.012, arm = 0.16;
+  const Eigen::Vector2d corner(-0.08, -0.08);
+  auto dist = [&](double x, double y) {  // distance to the L (two segments from the corner)
+    const double dx = x - corner.x(), dy = y - corner.y();
+    const double d1 = std::hypot(dy, std::max(0.0, std::max(-dx, dx - arm)));
+    const double d2 = std::hypot(dx, std::max(0.0, std::max(-dy, dy - arm)));
+    return std::min(d1, d2);
+  };
+  const Frame f = cb::testing::RenderHeightField(
+      CameraModel::DefaultOverhead(640, 480),
+      [&](double x, double y) {
+        const double d = dist(x, y);
+        return 0.005 + amp * std::exp(-d * d / (2 * sigma * sigma));
+      },
+      cb::testing::Rectangle(0.5, 0.4));
+  std::vector<HoughSplit> splits;
+  const auto w = ExtractWrinkles(f, ComputeSurfaceMaps(f), WrinkleOptions{}, nullptr, &splits);
+  ASSERT_GE(splits.size(), 1u);
+  // the first split separates the two arms: image x (world +x) and image -y (world +y)
+  const HoughSplit& s = splits[0];
+  auto normal_angle = [](double theta) { return std::fmod(theta + kPi, kPi); };
+  const double t1 = normal_angle(s.line1.x()), t2 = normal_angle(s.line2.x());
+  // a line along image x has its normal at 90 deg; along image y at 0 deg
+  const double e_x = std::min(std::abs(t1 - kPi / 2), std::abs(t2 - kPi / 2));
+  const double e_y = std::min(std::min(t1, kPi - t1), std::min(t2, kPi - t2));
+  EXPECT_LT(e_x, 3 * kDeg);
+  EXPECT_LT(e_y, 3 * kDeg);
+  for (const auto& k : w)
+    std::printf("  dir (%.2f, %.2f) len %.1f mm rmse %.2f px; %zu split(s)\n", k.direction_px.x(),
+                k.direction_px.y(), k.length * 1e3, k.fit_rmse_px, splits.size());
+  ASSERT_EQ(w.size(), 2u);
+  for (const auto& k : w) {
+    const double along_x = AxisAngle(k.direction_px, {1, 0}), along_y = AxisAngle(k.direction_px, {0, 1});
+    EXPECT_LT(std::min(along_x, along_y), 3 * kDeg);
+    // each arm's crest, plus at most the rounded end caps and the corner (a few sigma)
+    EXPECT_GT(k.length, 0.9 * arm);
+    EXPECT_LT(k.length, arm + 4 * sigma);
+  }
+  EXPECT_GT(AxisAngle(w[0].direction_px, w[1].direction_px), 80 * kDeg);
+}
+
 TEST(WrinklesE2E, TwoCrossingRidgesGiveTwoWrinkles) {
   const double a1 = 10 * kDeg, a2 = 75 * kDeg, amp = 0.03, sigma = 0.015;
   const auto r1 = cb::testing::GaussianRidge(amp, sigma, a1, 0, 0, 0.0);
