@@ -9,7 +9,8 @@ add_library(cb_robot
   trajectory.cpp
 )
 target_include_directories(cb_robot PUBLIC ${CB_SOURCE_ROOT})
-target_link_libraries(cb_robot PUBLIC cb_cell Eigen3::Eigen PRIVATE urdfdom::urdfdom_model assimp::assimp)
+target_link_libraries(cb_robot PUBLIC cb_cell Eigen3::Eigen
+                               PRIVATE urdfdom::urdfdom_model assimp::assimp)
 # RobotModel::LoadDefault() reads urdf/clopema.urdf from the source tree.
 target_compile_definitions(cb_robot PRIVATE CB_ROBOT_SOURCE_ROOT="${CB_SOURCE_ROOT}")
 cb_warnings(cb_robot)

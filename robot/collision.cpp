@@ -75,9 +75,15 @@ Obb ToObb(const VisualShape& s) {
   o.c = s.pose.translation();
   o.r = s.pose.linear();
   switch (s.type) {
-    case VisualShape::Type::kBox: o.h = 0.5 * s.size; break;
-    case VisualShape::Type::kCylinder: o.h = Eigen::Vector3d(s.size.x(), s.size.x(), 0.5 * s.size.z()); break;
-    case VisualShape::Type::kSphere: o.h = Eigen::Vector3d::Constant(s.size.x()); break;
+    case VisualShape::Type::kBox:
+      o.h = 0.5 * s.size;
+      break;
+    case VisualShape::Type::kCylinder:
+      o.h = Eigen::Vector3d(s.size.x(), s.size.x(), 0.5 * s.size.z());
+      break;
+    case VisualShape::Type::kSphere:
+      o.h = Eigen::Vector3d::Constant(s.size.x());
+      break;
   }
   return o;
 }
@@ -197,10 +203,9 @@ bool InCollision(const RobotModel& model, const std::vector<ArmJoints>& q,
       if (IsFinger(s.link)) {
         const Obb o = ToObb(s);
         for (int c = 0; c < 8; ++c) {
-          const Eigen::Vector3d corner =
-              o.c + o.r * Eigen::Vector3d((c & 1) ? o.h.x() : -o.h.x(),
-                                          (c & 2) ? o.h.y() : -o.h.y(),
-                                          (c & 4) ? o.h.z() : -o.h.z());
+          const Eigen::Vector3d corner = o.c + o.r * Eigen::Vector3d((c & 1) ? o.h.x() : -o.h.x(),
+                                                                     (c & 2) ? o.h.y() : -o.h.y(),
+                                                                     (c & 4) ? o.h.z() : -o.h.z());
           if (corner.z() < options.fingertip_min_height - kFingertipSlack && over_table(corner)) {
             std::ostringstream m;
             m << Pretty(s.link) << " below the fingertip height " << options.fingertip_min_height

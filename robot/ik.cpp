@@ -54,8 +54,8 @@ Attempt Descend(const RobotModel& m, int arm, const Eigen::Isometry3d& target, A
   Vector6d e = PoseError(target, t);
   double cost = Cost(e);
   double lambda = 1e-3;
-  const Vector6d w = (Vector6d() << 1, 1, 1, kRotationWeight, kRotationWeight, kRotationWeight)
-                         .finished();
+  const Vector6d w =
+      (Vector6d() << 1, 1, 1, kRotationWeight, kRotationWeight, kRotationWeight).finished();
   int it = 0;
   double window_cost = cost;
   for (; it < o.max_iterations; ++it) {

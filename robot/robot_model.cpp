@@ -54,8 +54,8 @@ struct Attached {
 struct ArmData {
   ArmModel model;
   Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
-  std::vector<Segment> chain;     // chain[k]: link k -> link k + 1; link 0 is the base
-  std::vector<LinkGeom> links;    // chain.size() + 1 entries
+  std::vector<Segment> chain;      // chain[k]: link k -> link k + 1; link 0 is the base
+  std::vector<LinkGeom> links;     // chain.size() + 1 entries
   std::vector<Attached> attached;  // in parent-before-child order
 };
 
@@ -244,9 +244,8 @@ Capsule Bound(const VisualShape& s) {
   Eigen::Vector3d half = 0.5 * s.size;
   const Eigen::Vector3d axis = s.pose.linear().col(k);
   double along = s.type == VisualShape::Type::kBox ? half[k] : half.z();
-  c.radius = s.type == VisualShape::Type::kBox
-                 ? std::hypot(half[(k + 1) % 3], half[(k + 2) % 3])
-                 : s.size.x();
+  c.radius = s.type == VisualShape::Type::kBox ? std::hypot(half[(k + 1) % 3], half[(k + 2) % 3])
+                                               : s.size.x();
   c.a = centre - along * axis;
   c.b = centre + along * axis;
   return c;
@@ -559,8 +558,8 @@ bool RobotModel::WithinLimits(int arm, const ArmJoints& q, std::string* why) con
     if (!(q[i] >= l.lower - 1e-9 && q[i] <= l.upper + 1e-9)) {
       if (why) {
         std::ostringstream s;
-        s << "joint '" << m.joint_names[i] << "' at " << q[i] << " rad is outside ["
-          << l.lower << ", " << l.upper << "]";
+        s << "joint '" << m.joint_names[i] << "' at " << q[i] << " rad is outside [" << l.lower
+          << ", " << l.upper << "]";
         *why = s.str();
       }
       return false;

@@ -26,15 +26,15 @@ struct JointLimit {
 /// Boxes and cylinders of the URDF are bounded by capsules for the checks.
 struct Capsule {
   Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();  ///< [m] world
-  double radius = 0;  ///< [m]
-  std::string link;   ///< the URDF link it bounds ("left_link_u"), for collision reports
+  double radius = 0;                                                         ///< [m]
+  std::string link;  ///< the URDF link it bounds ("left_link_u"), for collision reports
 };
 
 /// The two-finger gripper (thesis 2.1.2; opening at most 5 cm, thesis 6.5.2).
 struct GripperGeometry {
-  double max_opening = 0.05;      ///< [m] between the fingers' inner faces
-  double finger_length = 0.05;    ///< [m] along tool0 z, ending at the tip (tool0 origin)
-  double finger_width = 0.02;     ///< [m] along tool0 y
+  double max_opening = 0.05;        ///< [m] between the fingers' inner faces
+  double finger_length = 0.05;      ///< [m] along tool0 z, ending at the tip (tool0 origin)
+  double finger_width = 0.02;       ///< [m] along tool0 y
   double finger_thickness = 0.008;  ///< [m] along tool0 x
 };
 
@@ -49,7 +49,7 @@ struct VisualShape {
 
 /// One arm: a serial chain of six revolute joints from its base link to tool0.
 struct ArmModel {
-  std::string name;                     ///< "left" or "right"
+  std::string name;                      ///< "left" or "right"
   std::vector<std::string> joint_names;  ///< six, base to tip
   std::vector<JointLimit> limits;        ///< six
   ArmJoints home{};                      ///< [rad] out of the camera's view, collision free

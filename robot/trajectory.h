@@ -13,11 +13,11 @@
 namespace cb::robot {
 
 struct TrajectoryOptions {
-  double cartesian_step = 0.01;      ///< [m] between interpolated tool positions
-  double angular_step = 0.05;        ///< [rad] between interpolated tool orientations
-  double max_tool_speed = 0.2;       ///< [m/s] Cartesian speed cap of the tool
-  double velocity_scale = 0.5;       ///< fraction of the URDF joint velocity limits used
-  double max_joint_jump = 0.3;       ///< [rad] between consecutive IK solutions (a flip fails)
+  double cartesian_step = 0.01;  ///< [m] between interpolated tool positions
+  double angular_step = 0.05;    ///< [rad] between interpolated tool orientations
+  double max_tool_speed = 0.2;   ///< [m/s] Cartesian speed cap of the tool
+  double velocity_scale = 0.5;   ///< fraction of the URDF joint velocity limits used
+  double max_joint_jump = 0.3;   ///< [rad] between consecutive IK solutions (a flip fails)
   IkOptions ik;
   CollisionOptions collision;
   bool IsValid(std::string* why) const;
@@ -32,8 +32,8 @@ struct ToolWaypoint {
 /// A planned motion of one arm, or why there is none.
 struct PlannedPath {
   bool ok = false;
-  std::string why;            ///< "waypoint 2: unreachable: ...", "collision: ...", ...
-  ArmTrajectory trajectory;   ///< joint waypoints, times within the velocity limits
+  std::string why;           ///< "waypoint 2: unreachable: ...", "collision: ...", ...
+  ArmTrajectory trajectory;  ///< joint waypoints, times within the velocity limits
 };
 
 /// Joint path from `start` through the tool waypoints, linearly interpolated in Cartesian space

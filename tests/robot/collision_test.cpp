@@ -77,17 +77,20 @@ TEST(CapsuleDistance, AnalyticCases) {
   EXPECT_NEAR(CapsuleDistance(cap(V(-1, 0, 0), V(1, 0, 0), 0.1), cap(V(0, -1, 1), V(0, 1, 1), 0.2)),
               0.7, 1e-12);
   // parallel, overlapping in extent, 0.5 apart
-  EXPECT_NEAR(CapsuleDistance(cap(V(0, 0, 0), V(2, 0, 0), 0.1), cap(V(1, 0.5, 0), V(3, 0.5, 0), 0.1)),
-              0.3, 1e-12);
+  EXPECT_NEAR(
+      CapsuleDistance(cap(V(0, 0, 0), V(2, 0, 0), 0.1), cap(V(1, 0.5, 0), V(3, 0.5, 0), 0.1)), 0.3,
+      1e-12);
   // collinear, end to end with a 0.4 gap:   a----b  <0.4>  a----b
-  EXPECT_NEAR(CapsuleDistance(cap(V(0, 0, 0), V(1, 0, 0), 0.05), cap(V(1.4, 0, 0), V(2, 0, 0), 0.05)),
-              0.3, 1e-12);
+  EXPECT_NEAR(
+      CapsuleDistance(cap(V(0, 0, 0), V(1, 0, 0), 0.05), cap(V(1.4, 0, 0), V(2, 0, 0), 0.05)), 0.3,
+      1e-12);
   // closest point at an end of one and the middle of the other (a T)
   EXPECT_NEAR(CapsuleDistance(cap(V(0, 0, 0), V(0, 0, 1), 0), cap(V(-1, 0.3, 2), V(1, 0.3, 2), 0)),
               std::hypot(0.3, 1.0), 1e-12);
   // points (spheres) overlapping: negative
-  EXPECT_NEAR(CapsuleDistance(cap(V(0, 0, 0), V(0, 0, 0), 0.3), cap(V(0.5, 0, 0), V(0.5, 0, 0), 0.3)),
-              -0.1, 1e-12);
+  EXPECT_NEAR(
+      CapsuleDistance(cap(V(0, 0, 0), V(0, 0, 0), 0.3), cap(V(0.5, 0, 0), V(0.5, 0, 0), 0.3)), -0.1,
+      1e-12);
 }
 
 TEST_F(Collision, ClearanceCountsAsContact) {
@@ -96,7 +99,8 @@ TEST_F(Collision, ClearanceCountsAsContact) {
   const std::vector<ArmJoints> q = {Solve(0, Down(-0.2, 0.1, 0.2)), Solve(1, Down(0.2, 0.1, 0.2))};
   double nearest = INFINITY;
   for (const Capsule& a : m_.CollisionCapsules(0, q[0]))
-    for (const Capsule& b : m_.CollisionCapsules(1, q[1])) nearest = std::min(nearest, CapsuleDistance(a, b));
+    for (const Capsule& b : m_.CollisionCapsules(1, q[1]))
+      nearest = std::min(nearest, CapsuleDistance(a, b));
   ASSERT_GT(nearest, 0.01);
   CollisionOptions o;
   o.clearance = nearest - 0.005;

@@ -118,9 +118,9 @@ TEST(RobotModel, LoadsTwoArmsWithTheDataSheetLimits) {
   }
   EXPECT_DOUBLE_EQ(m.gripper().max_opening, 0.05);  // thesis 6.5.2
   EXPECT_DOUBLE_EQ(m.gripper().finger_length, 0.05);
-  const std::vector<std::string> links = {"left_base_link", "left_link_s", "left_link_l",
-                                          "left_link_u", "left_link_r", "left_link_b",
-                                          "left_link_t", "left_gripper", "left_tool0"};
+  const std::vector<std::string> links = {"left_base_link", "left_link_s",  "left_link_l",
+                                          "left_link_u",    "left_link_r",  "left_link_b",
+                                          "left_link_t",    "left_gripper", "left_tool0"};
   EXPECT_EQ(m.arm(0).link_names, links);
 }
 
@@ -134,7 +134,8 @@ TEST(RobotModel, ForwardKinematicsMatchesIndependentDh) {
       const ArmJoints q = RandomIn(m.arm(arm), &rng);
       const Eigen::Isometry3d fk = m.ForwardKinematics(arm, q), dh = DhTool(base_x, q);
       worst = std::max(worst, (fk.translation() - dh.translation()).norm());
-      worst_rot = std::max(worst_rot, Eigen::AngleAxisd(fk.linear() * dh.linear().transpose()).angle());
+      worst_rot =
+          std::max(worst_rot, Eigen::AngleAxisd(fk.linear() * dh.linear().transpose()).angle());
       // LinkPoses ends at tool0 too
       ASSERT_LT((m.LinkPoses(arm, q).back().translation() - fk.translation()).norm(), 1e-12);
     }
@@ -210,7 +211,8 @@ TEST(RobotModel, CapsulesBoundTheirShapes) {
     if (s.type != VisualShape::Type::kBox) continue;
     // every corner of a box lies inside its capsule
     for (int c = 0; c < 8; ++c) {
-      Eigen::Vector3d local(((c & 1) ? 0.5 : -0.5) * s.size.x(), ((c & 2) ? 0.5 : -0.5) * s.size.y(),
+      Eigen::Vector3d local(((c & 1) ? 0.5 : -0.5) * s.size.x(),
+                            ((c & 2) ? 0.5 : -0.5) * s.size.y(),
                             ((c & 4) ? 0.5 : -0.5) * s.size.z());
       const Eigen::Vector3d p = s.pose * local;
       const Eigen::Vector3d ab = caps[k].b - caps[k].a;
@@ -238,7 +240,8 @@ TEST(RobotModel, WithinLimitsNamesTheJoint) {
 }
 
 TEST(RobotModel, MissingFile) {
-  EXPECT_EQ(LoadError("/nonexistent/cell.urdf"), "/nonexistent/cell.urdf: cannot open the URDF file");
+  EXPECT_EQ(LoadError("/nonexistent/cell.urdf"),
+            "/nonexistent/cell.urdf: cannot open the URDF file");
 }
 
 TEST(RobotModel, MalformedXml) {
@@ -274,9 +277,11 @@ TEST(RobotModel, ChainNotSixRevolute) {
 }
 
 TEST(RobotModel, MissingMesh) {
-  const std::string text =
-      Replace(ReadText(kUrdf), "<collision><origin xyz=\"0 0 0.035\" rpy=\"0 0 0\"/><geometry><box size=\"0.09 0.06 0.07\"/>",
-              "<collision><origin xyz=\"0 0 0.035\" rpy=\"0 0 0\"/><geometry><mesh filename=\"meshes/nope.stl\"/>");
+  const std::string text = Replace(ReadText(kUrdf),
+                                   "<collision><origin xyz=\"0 0 0.035\" rpy=\"0 0 "
+                                   "0\"/><geometry><box size=\"0.09 0.06 0.07\"/>",
+                                   "<collision><origin xyz=\"0 0 0.035\" rpy=\"0 0 "
+                                   "0\"/><geometry><mesh filename=\"meshes/nope.stl\"/>");
   const std::string path = WriteTemp("mesh.urdf", text);
   const std::string mesh = (std::filesystem::path(path).parent_path() / "meshes/nope.stl").string();
   EXPECT_EQ(LoadError(path), path + ": link 'left_gripper': mesh file '" + mesh + "' not found");
@@ -295,7 +300,8 @@ TEST(RobotModel, ExistingMeshIsBoundedByItsBox) {
   }
   const std::string text = Replace(
       ReadText(kUrdf),
-      "<collision><origin xyz=\"0 0 0.035\" rpy=\"0 0 0\"/><geometry><box size=\"0.09 0.06 0.07\"/>",
+      "<collision><origin xyz=\"0 0 0.035\" rpy=\"0 0 0\"/><geometry><box size=\"0.09 0.06 "
+      "0.07\"/>",
       "<collision><origin xyz=\"0 0 0.035\" rpy=\"0 0 0\"/><geometry><mesh filename=\"block.obj\" "
       "scale=\"0.5 0.5 0.5\"/>");
   const RobotModel m = RobotModel::LoadUrdf(WriteTemp("mesh_ok.urdf", text));

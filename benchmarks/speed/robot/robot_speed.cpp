@@ -62,7 +62,8 @@ std::vector<Target> ClothAreaTargets() {
     for (double x = -0.35; x <= 0.351; x += 0.05)
       for (double y = -0.30; y <= 0.301; y += 0.05)
         for (double z : {0.0, 0.1, 0.25})
-          for (double yaw : {0.0, kPi / 4, kPi / 2, -3 * kPi / 4}) t.push_back({arm, Down(x, y, z, yaw)});
+          for (double yaw : {0.0, kPi / 4, kPi / 2, -3 * kPi / 4})
+            t.push_back({arm, Down(x, y, z, yaw)});
   return t;
 }
 
