@@ -85,6 +85,18 @@ const robot::RobotModel* SimCell::robot_model() const {
   return arms_ ? &arms_->model() : nullptr;
 }
 
+void SimCell::PlaceArm(int arm, const ArmJoints& q) {
+#ifdef CB_WITH_SIM_ROBOT
+  if (arms_) {
+    arms_->Place(world_.get(), arm, q);
+    return;
+  }
+#endif
+  (void)arm;
+  (void)q;
+  throw Error("sim cell: PlaceArm: this cell has no arms (SimCellOptions::urdf is empty)");
+}
+
 RobotState SimCell::Robot() const {
 #ifdef CB_WITH_SIM_ROBOT
   if (arms_) {

@@ -52,6 +52,9 @@ class SimCell : public Cell {
   const robot::RobotModel* robot_model() const;
   /// The simulated arms (state, held offsets, validation); null when the cell has none.
   const SimArms* arms() const { return arms_.get(); }
+  /// Places an arm at joints `q` without simulating (SimArms::Place). Throws cb::Error without
+  /// arms, for an arm out of range or joints outside the limits.
+  void PlaceArm(int arm, const ArmJoints& q);
 
   ClothWorld& world() { return *world_; }
   const ClothWorld& world() const { return *world_; }

@@ -186,6 +186,16 @@ bool SimArms::Validate(const RobotMotionAction& motion, double dt, std::string* 
   return true;
 }
 
+void SimArms::Place(ClothWorld* world, int a, const ArmJoints& q) {
+  if (a < 0 || a >= ArmCount())
+    throw Error("sim arms: arm " + std::to_string(a) + " out of range (the robot has " +
+                std::to_string(ArmCount()) + " arms)");
+  std::string w;
+  if (!model_.WithinLimits(a, q, &w)) throw Error("sim arms: arm " + std::to_string(a) + ": " + w);
+  Open(world, a);
+  arms_[a].q = q;
+}
+
 void SimArms::Open(ClothWorld* world, int a) {
   world->ReleaseHand(a);
   arms_[a].offsets.clear();

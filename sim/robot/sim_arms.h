@@ -76,6 +76,11 @@ class SimArms {
   Outcome Execute(ClothWorld* world, const RobotMotionAction& motion,
                   const SettleOptions& settle);
 
+  /// Places arm `arm` at `q` without simulating (scene and test setup: a simulator may do what
+  /// a real cell cannot), gripper open, releasing what it held. Throws cb::Error for an arm out
+  /// of range or joints outside the limits (collisions are not checked).
+  void Place(ClothWorld* world, int arm, const ArmJoints& q);
+
   /// Forgets holds that `world` no longer has (after ClothWorld::SetState or Release, which
   /// release every hand): touch false, opening unchanged.
   void Sync(const ClothWorld& world);

@@ -1,3 +1,10 @@
 cb_add_benchmark(sim_speed sim_speed.cpp)
 target_link_libraries(sim_speed PRIVATE cb_sim)
 target_compile_definitions(sim_speed PRIVATE CB_SOURCE_DIR="${CB_SOURCE_ROOT}")
+
+# the simulated arms: one grasp cycle (sim/robot, SimCell with the URDF)
+if(TARGET cb_sim_robot AND TARGET cb_sim_cell)
+  cb_add_benchmark(sim_robot_speed sim_robot_speed.cpp)
+  target_link_libraries(sim_robot_speed PRIVATE cb_sim_cell cb_sim_robot)
+  target_compile_definitions(sim_robot_speed PRIVATE CB_SOURCE_DIR="${CB_SOURCE_ROOT}")
+endif()
