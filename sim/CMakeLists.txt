@@ -1,15 +1,19 @@
 # The simulated cell. render/ (OSMesa depth camera) is its own library, cb_render; the Bullet
 # cloth world, actions, snapshots and SimCell form cb_sim.
 cb_add_subdirs(render)
+find_package(assimp REQUIRED)  # garment flat patterns (OBJ/STL), sim/garment_pattern.cpp
 add_library(cb_sim
   cloth_material.cpp
   cloth_world.cpp
   actions.cpp
   snapshot.cpp
   crumple.cpp
+  garment_pattern.cpp
+  cloth_topology.cpp
 )
 target_include_directories(cb_sim PUBLIC ${CB_SOURCE_ROOT})
-target_link_libraries(cb_sim PUBLIC cb_cell Eigen3::Eigen PRIVATE PkgConfig::BULLET yaml-cpp)
+target_link_libraries(cb_sim PUBLIC cb_cell Eigen3::Eigen PRIVATE PkgConfig::BULLET yaml-cpp
+  assimp::assimp)
 cb_warnings(cb_sim)
 
 # robot/: the URDF arms and grippers in the cloth world (cb_sim_robot).

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -34,6 +35,7 @@ struct Field {
   std::string ClothMaterial::*s = nullptr;
   int ClothMaterial::*i = nullptr;
   double ClothMaterial::*d = nullptr;
+  bool grid_only = false;  // meaningless with a pattern (the mesh sets size and nodes)
 };
 
 // The schema. Ranges are sanity limits (a cloth that fits a table in front of one camera, a
@@ -41,10 +43,10 @@ struct Field {
 const std::vector<Field>& Schema() {
   static const std::vector<Field> kFields = {
       {"name", Field::kString, 0, 0, false, &ClothMaterial::name},
-      {"size_x", Field::kDouble, 0.05, 2.0, false, nullptr, nullptr, &ClothMaterial::size_x},
-      {"size_y", Field::kDouble, 0.05, 2.0, false, nullptr, nullptr, &ClothMaterial::size_y},
-      {"nodes_x", Field::kInt, 3, 200, false, nullptr, &ClothMaterial::nodes_x},
-      {"nodes_y", Field::kInt, 3, 200, false, nullptr, &ClothMaterial::nodes_y},
+      {"size_x", Field::kDouble, 0.05, 2.0, false, nullptr, nullptr, &ClothMaterial::size_x, true},
+      {"size_y", Field::kDouble, 0.05, 2.0, false, nullptr, nullptr, &ClothMaterial::size_y, true},
+      {"nodes_x", Field::kInt, 3, 200, false, nullptr, &ClothMaterial::nodes_x, nullptr, true},
+      {"nodes_y", Field::kInt, 3, 200, false, nullptr, &ClothMaterial::nodes_y, nullptr, true},
       {"mass", Field::kDouble, 0.0, 10.0, true, nullptr, nullptr, &ClothMaterial::mass},
       {"stretch_stiffness", Field::kDouble, 0.0, 1.0, true, nullptr, nullptr,
        &ClothMaterial::stretch_stiffness},
@@ -63,6 +65,11 @@ const std::vector<Field>& Schema() {
   };
   return kFields;
 }
+
+// Fields outside the schema, written and hashed only when set (so that one-layer grid
+// materials keep their YAML text and fingerprint): layers in [1, 4] (a garment is 2: front and
+// back; 4 leaves room for a folded towel), and the pattern path.
+constexpr int kMaxLayers = 4;
 
 bool InRange(const Field& f, double v) {
   return std::isfinite(v) && (f.lo_open ? v > f.lo : v >= f.lo) && v <= f.hi;
@@ -85,7 +92,29 @@ bool ClothMaterial::IsValid(std::string* why) const {
   if (name.empty()) return Fail(why, "material: name must not be empty");
   if (friction_static < friction_kinetic)
     return Fail(why, "material: friction_static must be >= friction_kinetic");
+  if (layers < 1 || layers > kMaxLayers)
+    return Fail(why, "material: layers = " + std::to_string(layers) + " is outside [1, " +
+                         std::to_string(kMaxLayers) + "]");
+  if (!pattern.empty() && !pattern_mesh)
+    return Fail(why, "material: pattern '" + pattern + "' is not loaded");
+  if (pattern_mesh) {
+    const std::string problem = CheckPattern(*pattern_mesh);
+    if (!problem.empty()) return Fail(why, "material: pattern '" + pattern + "': " + problem);
+  }
   return true;
+}
+
+bool ClothMaterial::operator==(const ClothMaterial& o) const {
+  if (pattern_mesh.get() != o.pattern_mesh.get() &&
+      !(pattern_mesh && o.pattern_mesh && *pattern_mesh == *o.pattern_mesh))
+    return false;
+  for (const Field& f : Schema()) {
+    if (f.grid_only && pattern_mesh) continue;
+    if (f.kind == Field::kString && this->*(f.s) != o.*(f.s)) return false;
+    if (f.kind == Field::kInt && this->*(f.i) != o.*(f.i)) return false;
+    if (f.kind == Field::kDouble && this->*(f.d) != o.*(f.d)) return false;
+  }
+  return layers == o.layers;
 }
 
 uint64_t ClothMaterial::Fingerprint() const {
@@ -95,6 +124,7 @@ uint64_t ClothMaterial::Fingerprint() const {
     for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;  // FNV prime
   };
   for (const Field& f : Schema()) {
+    if (f.grid_only && pattern_mesh) continue;
     mix(f.key, std::strlen(f.key));
     if (f.kind == Field::kString) {
       const std::string& s = this->*(f.s);
@@ -107,6 +137,16 @@ uint64_t ClothMaterial::Fingerprint() const {
       mix(&v, sizeof(v));
     }
   }
+  if (layers != 1) {
+    const int64_t v = layers;
+    mix("layers", 6);
+    mix(&v, sizeof(v));
+  }
+  if (pattern_mesh) {
+    const uint64_t d = pattern_mesh->Digest();
+    mix("pattern", 7);
+    mix(&d, sizeof(d));
+  }
   return h;
 }
 
@@ -115,11 +155,14 @@ std::vector<std::string> CheckMaterialYaml(const std::string& path, ClothMateria
   if (!in) return {path + ": cannot open file"};
   std::stringstream text;
   text << in.rdbuf();
-  return CheckMaterialYamlText(text.str(), path, out);
+  MaterialYamlOptions o;
+  o.base_dir = std::filesystem::path(path).parent_path().string();
+  return CheckMaterialYamlText(text.str(), path, out, o);
 }
 
 std::vector<std::string> CheckMaterialYamlText(const std::string& text, const std::string& path,
-                                               ClothMaterial* out) {
+                                               ClothMaterial* out,
+                                               const MaterialYamlOptions& options) {
   std::vector<std::string> errors;
   auto at = [&path](int line0) { return path + ":" + std::to_string(line0 + 1) + ": "; };
   YAML::Node root;
@@ -133,9 +176,43 @@ std::vector<std::string> CheckMaterialYamlText(const std::string& text, const st
     return {at(line) + "expected a mapping of material fields at the top level"};
   }
   ClothMaterial m;
+  bool has_pattern = false;
+  for (const auto& kv : root) has_pattern |= kv.first.IsScalar() && kv.first.Scalar() == "pattern";
   for (const auto& kv : root) {
     const int line = kv.first.Mark().line;
     const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+    const YAML::Node& v = kv.second;
+    const int vline = v.Mark().line >= 0 ? v.Mark().line : line;
+    if (key == "layers" || key == "pattern") {
+      if (!v.IsScalar() || v.Scalar().empty()) {
+        errors.push_back(at(vline) + "'" + key + "' must be " +
+                         (key == "layers" ? "an integer" : "a file path"));
+        continue;
+      }
+      if (key == "layers") {
+        try {
+          m.layers = v.as<int>();
+        } catch (const std::exception&) {
+          errors.push_back(at(vline) + "'layers' must be an integer, got '" + v.Scalar() + "'");
+          continue;
+        }
+        if (m.layers < 1 || m.layers > kMaxLayers)
+          errors.push_back(at(vline) + "'layers' = " + v.Scalar() + " is outside [1, " +
+                           std::to_string(kMaxLayers) + "]");
+        continue;
+      }
+      std::filesystem::path file(v.Scalar());
+      if (file.is_relative() && !options.base_dir.empty())
+        file = std::filesystem::path(options.base_dir) / file;
+      m.pattern = file.lexically_normal().string();
+      if (!options.load_pattern) continue;
+      try {
+        m.pattern_mesh = std::make_shared<const GarmentPattern>(LoadGarmentPattern(m.pattern));
+      } catch (const Error& e) {
+        errors.push_back(at(vline) + e.what());
+      }
+      continue;
+    }
     const Field* field = nullptr;
     for (const Field& f : Schema())
       if (key == f.key) field = &f;
@@ -143,8 +220,11 @@ std::vector<std::string> CheckMaterialYamlText(const std::string& text, const st
       errors.push_back(at(line) + "unknown key '" + key + "'");
       continue;
     }
-    const YAML::Node& v = kv.second;
-    const int vline = v.Mark().line >= 0 ? v.Mark().line : line;
+    if (field->grid_only && has_pattern) {
+      errors.push_back(at(line) + "'" + key +
+                       "' has no meaning with a pattern (the mesh sets size and nodes)");
+      continue;
+    }
     if (!v.IsScalar()) {
       errors.push_back(at(vline) + "'" + key + "' must be a scalar");
       continue;
@@ -174,7 +254,8 @@ std::vector<std::string> CheckMaterialYamlText(const std::string& text, const st
       errors.push_back(at(vline) + "'" + key + "' must be " + kind + ", got '" + v.Scalar() + "'");
     }
   }
-  if (errors.empty()) {
+  // without loading, a pattern's mesh comes later (from a snapshot): validate the rest
+  if (errors.empty() && (options.load_pattern || m.pattern.empty())) {
     std::string why;
     if (!m.IsValid(&why)) errors.push_back(path + ": " + why);
   }
@@ -192,6 +273,7 @@ ClothMaterial LoadMaterialYaml(const std::string& path) {
 std::string MaterialToYaml(const ClothMaterial& m) {
   std::ostringstream os;
   for (const Field& f : Schema()) {
+    if (f.grid_only && m.pattern_mesh) continue;
     os << f.key << ": ";
     if (f.kind == Field::kString)
       os << m.*(f.s);
@@ -201,6 +283,8 @@ std::string MaterialToYaml(const ClothMaterial& m) {
       os << Num(m.*(f.d));
     os << "\n";
   }
+  if (m.layers != 1) os << "layers: " << m.layers << "\n";
+  if (m.pattern_mesh) os << "pattern: " << YAML::Node(m.pattern) << "\n";
   return os.str();
 }
 

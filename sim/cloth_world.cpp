@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "cell/error.h"
+#include "sim/cloth_topology.h"
 
 namespace cb::sim {
 namespace {
@@ -91,6 +92,7 @@ class ClothSolver : public btDefaultSoftBodySolver {
 
 struct ClothWorld::Impl {
   ClothMaterial mat;
+  ClothTopology topo;
   ClothWorldOptions opt;
   std::unique_ptr<btSoftBodyRigidBodyCollisionConfiguration> config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
@@ -102,9 +104,9 @@ struct ClothWorld::Impl {
   std::unique_ptr<btRigidBody> table;
   btSoftBody* cloth = nullptr;  // owned; removed from the world before deletion
   double time = 0.0;
-  float node_im = 0.f;       // 1 / node mass
-  int structural_links = 0;  // the first links are the structural ones
-  std::vector<int> held;  // union of the hands' nodes (what the solver treats as kinematic)
+  std::vector<btScalar> node_im;  // 1 / node mass, restored on release
+  int structural_links = 0;       // the first links are the structural ones
+  std::vector<int> held;          // union of the hands' nodes (what the solver treats as kinematic)
   std::array<std::vector<int>, ClothWorld::kMaxHands> hands;
   ClothHealth health;
   double max_speed = 0.0;
@@ -121,8 +123,6 @@ struct ClothWorld::Impl {
     delete cloth;
     if (world && table) world->removeRigidBody(table.get());
   }
-
-  int Idx(int i, int j) const { return j * mat.nodes_x + i; }
 
   void Build(double drop_height) {
     config = std::make_unique<btSoftBodyRigidBodyCollisionConfiguration>();
@@ -154,18 +154,21 @@ struct ClothWorld::Impl {
     table = std::make_unique<btRigidBody>(info);
     world->addRigidBody(table.get());
 
-    // cloth: nodes on a grid in the plane z = drop_height, centred on the origin
-    const int nx = mat.nodes_x, ny = mat.nodes_y, n = nx * ny;
-    const btScalar margin = static_cast<btScalar>(mat.thickness / 2);
+    // cloth: the flat nodes (grid or pattern) in the plane z = drop_height, centred on the
+    // origin
+    const int n = topo.NodeCount();
+    const btScalar margin = static_cast<btScalar>(mat.TotalThickness() / 2);
     std::vector<btVector3> x(n);
-    std::vector<btScalar> m(n, static_cast<btScalar>(mat.mass / n));
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        x[Idx(i, j)] = btVector3(static_cast<btScalar>(-mat.size_x / 2 + i * mat.SpacingX()),
-                                 static_cast<btScalar>(-mat.size_y / 2 + j * mat.SpacingY()),
-                                 static_cast<btScalar>(drop_height + margin));
+    std::vector<btScalar> m(n);
+    for (int k = 0; k < n; ++k) {
+      x[k] = btVector3(static_cast<btScalar>(topo.rest[k].x()),
+                       static_cast<btScalar>(topo.rest[k].y()),
+                       static_cast<btScalar>(drop_height + margin));
+      m[k] = static_cast<btScalar>(topo.mass[k]);
+    }
     cloth = new btSoftBody(&wi, n, x.data(), m.data());
-    node_im = cloth->m_nodes[0].m_im;
+    node_im.resize(n);
+    for (int k = 0; k < n; ++k) node_im[k] = cloth->m_nodes[k].m_im;
     // the default margin is 0.25 m (DESIGN.md 7): the cloth would float 25 cm up
     cloth->getCollisionShape()->setMargin(margin);
     btSoftBody::Material* structural = cloth->m_materials[0];
@@ -175,25 +178,14 @@ struct ClothWorld::Impl {
     btSoftBody::Material* bend = cloth->appendMaterial();
     bend->m_kLST = static_cast<btScalar>(mat.bending_stiffness);
     // structural links first (health checks read them), then shear, then bending (thesis 3.3:
-    // structural, shear and bending constraints [Lander 1999])
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        if (i + 1 < nx) cloth->appendLink(Idx(i, j), Idx(i + 1, j), structural, false);
-        if (j + 1 < ny) cloth->appendLink(Idx(i, j), Idx(i, j + 1), structural, false);
-      }
+    // structural, shear and bending constraints [Lander 1999]); ClothTopology keeps the
+    // grid's historical order
+    for (const auto& l : topo.structural) cloth->appendLink(l[0], l[1], structural, false);
     structural_links = cloth->m_links.size();
     if (mat.shear_stiffness > 0)
-      for (int j = 0; j + 1 < ny; ++j)
-        for (int i = 0; i + 1 < nx; ++i) {
-          cloth->appendLink(Idx(i, j), Idx(i + 1, j + 1), shear, false);
-          cloth->appendLink(Idx(i + 1, j), Idx(i, j + 1), shear, false);
-        }
+      for (const auto& l : topo.shear) cloth->appendLink(l[0], l[1], shear, false);
     if (mat.bending_stiffness > 0)
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-          if (i + 2 < nx) cloth->appendLink(Idx(i, j), Idx(i + 2, j), bend, false);
-          if (j + 2 < ny) cloth->appendLink(Idx(i, j), Idx(i, j + 2), bend, false);
-        }
+      for (const auto& l : topo.bending) cloth->appendLink(l[0], l[1], bend, false);
     for (int k = structural_links; k < cloth->m_links.size(); ++k) cloth->m_links[k].m_bbending = 1;
     // Rest lengths are the flat lengths. Compute them and the link constants now, while the
     // cloth is flat, and clear the "update runtime constants" flag: predictMotion would
@@ -257,12 +249,13 @@ struct ClothWorld::Impl {
     for (int64_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
     fill.assign(cell_start.begin(), cell_start.end() - 1);
     for (int k = 0; k < n; ++k) order[fill[cell_of[k]]++] = k;  // node order within a cell
-    const int nx = mat.nodes_x;
+    const bool grid = topo.grid;
+    const int nx = topo.nodes_x;
     for (int a = 0; a < n; ++a) {
       const btSoftBody::Node& na = cloth->m_nodes[a];
       int cx, cy, cz;
       cell_xyz(na.m_x, &cx, &cy, &cz);
-      const int ai = a % nx, aj = a / nx;
+      const int ai = grid ? a % nx : 0, aj = grid ? a / nx : 0;
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
@@ -272,7 +265,10 @@ struct ClothWorld::Impl {
             for (int s = cell_start[c]; s < cell_start[c + 1]; ++s) {
               const int b = order[s];
               if (b <= a) continue;  // each pair once, a < b
-              if (std::abs(ai - b % nx) <= 2 && std::abs(aj - b / nx) <= 2) continue;
+              // neighbours in the cloth (two rings) are kept apart by the links
+              if (grid ? std::abs(ai - b % nx) <= 2 && std::abs(aj - b / nx) <= 2
+                       : topo.Near(a, b, 2))
+                continue;
               if ((cloth->m_nodes[b].m_x - na.m_x).length2() < d2) pairs.emplace_back(a, b);
             }
           }
@@ -285,7 +281,7 @@ struct ClothWorld::Impl {
   void SeparateLayers() {
     const float d = static_cast<float>(mat.self_collision_distance);
     const float d2 = d * d;
-    const float floor = static_cast<float>(mat.thickness / 2) + 0.0005f;  // resting on table
+    const float floor = static_cast<float>(mat.TotalThickness() / 2) + 0.0005f;  // on table
     const float mu_s = static_cast<float>(mat.friction_static);
     const float mu_k = static_cast<float>(mat.friction_kinetic);
     for (const auto& [a, b] : pairs) {
@@ -326,7 +322,7 @@ struct ClothWorld::Impl {
   // contact against a box rests nodes at a margin-dependent, jittering height (0.17 mm up and
   // down every step at 240 Hz), which defeats a Coulomb friction bound; the plane is exact.
   void ProjectOntoTable() {
-    const float ground = static_cast<float>(mat.thickness / 2);
+    const float ground = static_cast<float>(mat.TotalThickness() / 2);
     const float hx = static_cast<float>(opt.table_size_x / 2);
     const float hy = static_cast<float>(opt.table_size_y / 2);
     for (int k = 0; k < cloth->m_nodes.size(); ++k) {
@@ -364,7 +360,7 @@ struct ClothWorld::Impl {
     // predicted heights, to measure the table's normal correction for friction (Coulomb: the
     // friction bound is proportional to the normal push, thesis 3.3 / Bridson et al. 2002)
     const int n = psb->m_nodes.size();
-    const float ground = static_cast<float>(mat.thickness / 2);
+    const float ground = static_cast<float>(mat.TotalThickness() / 2);
     const float hx = static_cast<float>(opt.table_size_x / 2);
     const float hy = static_cast<float>(opt.table_size_y / 2);
     depth.resize(n);
@@ -485,6 +481,7 @@ ClothWorld::ClothWorld(const ClothMaterial& material, const ClothWorldOptions& o
   if (!std::isfinite(drop_height) || drop_height < 0)
     throw Error("world: drop_height must be finite and >= 0");
   impl_->mat = material;
+  impl_->topo = MakeTopology(material);
   impl_->opt = options;
   impl_->Build(drop_height);
   impl_->health = impl_->CheckHealth();
@@ -573,18 +570,7 @@ std::vector<Eigen::Vector3f> ClothWorld::NodeVelocities() const {
 double ClothWorld::MaxNodeSpeed() const { return impl_->max_speed; }
 ClothHealth ClothWorld::Health() const { return impl_->health; }
 
-std::vector<std::array<uint32_t, 3>> ClothWorld::Triangles() const {
-  const int nx = impl_->mat.nodes_x, ny = impl_->mat.nodes_y;
-  std::vector<std::array<uint32_t, 3>> t;
-  t.reserve(2 * (nx - 1) * (ny - 1));
-  for (int j = 0; j + 1 < ny; ++j)
-    for (int i = 0; i + 1 < nx; ++i) {
-      const uint32_t a = j * nx + i, b = a + 1, c = a + nx, d = c + 1;
-      t.push_back({a, b, d});  // counter-clockwise seen from +z when flat
-      t.push_back({a, d, c});
-    }
-  return t;
-}
+std::vector<std::array<uint32_t, 3>> ClothWorld::Triangles() const { return impl_->topo.triangles; }
 
 TriangleMesh ClothWorld::ClothMesh() const {
   TriangleMesh m;
@@ -675,7 +661,7 @@ void ClothWorld::ReleaseHand(int hand) {
   std::vector<int>& mine = w.hands[hand];
   if (mine.empty()) return;
   for (int k : mine) {
-    w.cloth->m_nodes[k].m_im = w.node_im;
+    w.cloth->m_nodes[k].m_im = w.node_im[k];
     w.cloth->m_nodes[k].m_v.setZero();
     w.held.erase(std::find(w.held.begin(), w.held.end(), k));
   }
@@ -726,6 +712,7 @@ double LayerPenetration(const ClothMaterial& m, const std::vector<Eigen::Vector3
                         double distance) {
   const int n = static_cast<int>(p.size());
   if (n != m.NodeCount() || n == 0) return 0.0;
+  if (m.pattern_mesh) return LayerPenetration(MakeTopology(m), p, distance);
   // sort by x so that candidate pairs are a sliding window (n log n, fine for a metric)
   std::vector<int> idx(n);
   for (int k = 0; k < n; ++k) idx[k] = k;
@@ -750,6 +737,7 @@ double LayerPenetration(const ClothMaterial& m, const std::vector<Eigen::Vector3
 
 double MeanStretch(const ClothMaterial& m, const std::vector<Eigen::Vector3f>& p) {
   if (static_cast<int>(p.size()) != m.NodeCount()) return 0.0;
+  if (m.pattern_mesh) return MeanStretch(MakeTopology(m), p);
   double sum = 0;
   int links = 0;
   for (int j = 0; j < m.nodes_y; ++j)
@@ -765,6 +753,39 @@ double MeanStretch(const ClothMaterial& m, const std::vector<Eigen::Vector3f>& p
       }
     }
   return links ? sum / links : 0.0;
+}
+
+double LayerPenetration(const ClothTopology& t, const std::vector<Eigen::Vector3f>& p,
+                        double distance) {
+  const int n = static_cast<int>(p.size());
+  if (n != t.NodeCount() || n == 0) return 0.0;
+  std::vector<int> idx(n);
+  for (int k = 0; k < n; ++k) idx[k] = k;
+  std::sort(idx.begin(), idx.end(),
+            [&p](int a, int b) { return p[a].x() < p[b].x() || (p[a].x() == p[b].x() && a < b); });
+  std::vector<char> hit(n, 0);
+  const float d = static_cast<float>(distance), d2 = d * d;
+  for (int s = 0; s < n; ++s) {
+    const int a = idx[s];
+    for (int u = s + 1; u < n && p[idx[u]].x() - p[a].x() < d; ++u) {
+      const int b = idx[u];
+      if (t.Near(a, b, 3)) continue;
+      if ((p[a] - p[b]).squaredNorm() < d2) hit[a] = hit[b] = 1;
+    }
+  }
+  int count = 0;
+  for (char h : hit) count += h;
+  return static_cast<double>(count) / n;
+}
+
+double MeanStretch(const ClothTopology& t, const std::vector<Eigen::Vector3f>& p) {
+  if (static_cast<int>(p.size()) != t.NodeCount() || t.structural.empty()) return 0.0;
+  double sum = 0;
+  for (const auto& l : t.structural) {
+    const double rest = (t.rest[l[1]] - t.rest[l[0]]).norm();
+    sum += std::max(0.0, (p[l[1]] - p[l[0]]).cast<double>().norm() / rest - 1.0);
+  }
+  return sum / static_cast<double>(t.structural.size());
 }
 
 }  // namespace cb::sim

@@ -61,15 +61,17 @@ struct SettleOptions {
 /// The mutable state of a cloth: enough to continue a simulation bit for bit.
 struct ClothState {
   double time = 0.0;                        ///< [s] simulated
-  std::vector<Eigen::Vector3f> positions;   ///< [m] per node, row-major (x fastest)
+  std::vector<Eigen::Vector3f> positions;   ///< [m] per node (grid: row-major, x fastest)
   std::vector<Eigen::Vector3f> velocities;  ///< [m/s]
 };
 
-/// The cloth world. Node (i, j), i along x, j along y, has index j * nodes_x + i.
+/// The cloth world. Grid: node (i, j), i along x, j along y, has index j * nodes_x + i. Pattern
+/// material: node k is the pattern's vertex k (docs/simulation.md, "Garments").
 class ClothWorld {
  public:
-  /// A flat cloth centred over the table origin at height `drop_height` [m] (of its mid-plane
-  /// above the table top). Throws cb::Error when the material or options are invalid.
+  /// A flat cloth (grid or pattern, its bounding box centred) over the table origin at height
+  /// `drop_height` [m] (of its mid-plane above the table top). Throws cb::Error when the
+  /// material or options are invalid.
   explicit ClothWorld(const ClothMaterial& material, const ClothWorldOptions& options = {},
                       double drop_height = 0.0);
   ~ClothWorld();
@@ -92,11 +94,12 @@ class ClothWorld {
   double MaxNodeSpeed() const;
   /// Health of the current state, without stepping.
   ClothHealth Health() const;
-  /// The cloth as a triangle mesh in world coordinates, label kCloth (two triangles per cell).
+  /// The cloth as a triangle mesh in world coordinates, label kCloth (grid: two triangles per
+  /// cell; pattern: its triangles).
   TriangleMesh ClothMesh() const;
   /// The table top as a box mesh, label kTable (top face at z = 0).
   TriangleMesh TableMesh() const;
-  /// Triangles of the cloth grid (constant topology), as in ClothMesh().
+  /// Triangles of the cloth (constant topology), as in ClothMesh().
   std::vector<std::array<uint32_t, 3>> Triangles() const;
 
   /// Grasps the nodes under (x, y): the highest node within `radius` in the table plane, and
@@ -136,13 +139,21 @@ class ClothWorld {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Fraction of nodes that have a node of another layer (grid distance > 3 rings) closer than
-/// `distance` [m]: the interpenetration measure of issue item 4.
+struct ClothTopology;
+
+/// Fraction of nodes that have a node of another layer (more than 3 rings away in the cloth:
+/// grid distance, or link hops on a pattern mesh, ClothTopology::Near) closer than `distance`
+/// [m]: the interpenetration measure of issue item 4.
 double LayerPenetration(const ClothMaterial& material,
+                        const std::vector<Eigen::Vector3f>& positions, double distance);
+/// As above, for a topology made once (MakeTopology; cheaper when called often).
+double LayerPenetration(const ClothTopology& topology,
                         const std::vector<Eigen::Vector3f>& positions, double distance);
 
 /// Mean over all structural links of max(0, length / rest - 1): the average stretch (0 for an
-/// unstretched cloth; compressed links count as 0).
+/// unstretched cloth; compressed links count as 0). Rest lengths: the flat grid or pattern.
 double MeanStretch(const ClothMaterial& material, const std::vector<Eigen::Vector3f>& positions);
+/// As above, for a topology made once.
+double MeanStretch(const ClothTopology& topology, const std::vector<Eigen::Vector3f>& positions);
 
 }  // namespace cb::sim

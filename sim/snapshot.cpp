@@ -91,8 +91,19 @@ void SaveSnapshot(const std::string& path, const ClothMaterial& m, const ClothSt
   w.Put<uint64_t>(0);  // total length, patched below
   w.Put<uint64_t>(m.Fingerprint());
   w.PutBytes(MaterialToYaml(m));
-  w.Put<uint32_t>(m.nodes_x);
-  w.Put<uint32_t>(m.nodes_y);
+  if (m.pattern_mesh) {
+    // pattern topology: marker 0 (no grid has 0 nodes along x), then the mesh itself, so the
+    // snapshot continues without the pattern file and cannot load into another garment
+    const GarmentPattern& g = *m.pattern_mesh;
+    w.Put<uint32_t>(0);
+    w.Put<uint32_t>(static_cast<uint32_t>(g.vertices.size()));
+    w.Put<uint32_t>(static_cast<uint32_t>(g.triangles.size()));
+    for (const auto& v : g.vertices) w.Put(v.x()), w.Put(v.y());
+    for (const auto& t : g.triangles) w.Put(t[0]), w.Put(t[1]), w.Put(t[2]);
+  } else {
+    w.Put<uint32_t>(m.nodes_x);
+    w.Put<uint32_t>(m.nodes_y);
+  }
   w.Put<double>(s.time);
   w.Put<uint32_t>(static_cast<uint32_t>(n));
   for (const auto& p : s.positions) w.Put(p.x()), w.Put(p.y()), w.Put(p.z());
@@ -145,21 +156,44 @@ Snapshot LoadSnapshot(const std::string& path) {
   Snapshot snap;
   const uint64_t fingerprint = r.Get<uint64_t>("material fingerprint");
   const std::string yaml = r.GetBytes("material");
+  MaterialYamlOptions yo;
+  yo.load_pattern = false;  // the mesh follows in the topology record
   const std::vector<std::string> errors =
-      CheckMaterialYamlText(yaml, path + " (embedded material)", &snap.material);
+      CheckMaterialYamlText(yaml, path + " (embedded material)", &snap.material, yo);
   if (!errors.empty()) throw Error(pre + "corrupt material: " + errors.front());
-  if (snap.material.Fingerprint() != fingerprint)
-    throw Error(pre + "corrupt: material fingerprint does not match the embedded material");
   const uint32_t nx = r.Get<uint32_t>("grid size"), ny = r.Get<uint32_t>("grid size");
-  if (static_cast<int>(nx) != snap.material.nodes_x ||
-      static_cast<int>(ny) != snap.material.nodes_y)
+  uint32_t expected_nodes = nx * ny;
+  if (!snap.material.pattern.empty()) {
+    if (nx != 0)
+      throw Error(pre + "corrupt: a pattern material ('" + snap.material.pattern +
+                  "') needs a pattern topology record");
+    const uint32_t nv = ny, nt = r.Get<uint32_t>("triangle count");
+    r.Need(size_t{nv} * 2 * sizeof(double) + size_t{nt} * 3 * sizeof(uint32_t), "pattern");
+    auto g = std::make_shared<GarmentPattern>();
+    g->vertices.resize(nv);
+    for (auto& v : g->vertices) v.x() = r.Get<double>("pattern"), v.y() = r.Get<double>("pattern");
+    g->triangles.resize(nt);
+    for (auto& t : g->triangles)
+      for (auto& i : t) i = r.Get<uint32_t>("pattern");
+    const std::string problem = CheckPattern(*g);
+    if (!problem.empty()) throw Error(pre + "corrupt pattern: " + problem);
+    snap.material.pattern_mesh = std::move(g);
+    std::string why;
+    if (!snap.material.IsValid(&why)) throw Error(pre + "corrupt material: " + why);
+    expected_nodes = nv;
+  } else if (static_cast<int>(nx) != snap.material.nodes_x ||
+             static_cast<int>(ny) != snap.material.nodes_y) {
     throw Error(pre + "corrupt: topology " + std::to_string(nx) + " x " + std::to_string(ny) +
                 " does not match the material's grid");
+  }
+  if (snap.material.Fingerprint() != fingerprint)
+    throw Error(pre + "corrupt: material fingerprint does not match the embedded material");
   snap.state.time = r.Get<double>("time");
   const uint32_t n = r.Get<uint32_t>("node count");
-  if (n != nx * ny)
-    throw Error(pre + "corrupt: node count " + std::to_string(n) + " != " + std::to_string(nx) +
-                " x " + std::to_string(ny));
+  if (n != expected_nodes)
+    throw Error(pre + "corrupt: node count " + std::to_string(n) + " != " +
+                (snap.material.pattern_mesh ? std::to_string(expected_nodes) + " pattern vertices"
+                                            : std::to_string(nx) + " x " + std::to_string(ny)));
   r.Need(size_t{n} * 6 * sizeof(float), "node data");
   snap.state.positions.resize(n);
   snap.state.velocities.resize(n);
@@ -174,10 +208,14 @@ Snapshot LoadSnapshot(const std::string& path) {
 
 ClothState LoadSnapshotFor(const std::string& path, const ClothMaterial& expected) {
   Snapshot s = LoadSnapshot(path);
+  auto pattern = [](const ClothMaterial& m) {
+    return m.pattern_mesh ? ", pattern " + m.pattern : std::string();
+  };
   if (!(s.material == expected))
     throw Error("snapshot " + path + ": made with material '" + s.material.name +
-                "' (fingerprint " + Hex(s.material.Fingerprint()) + "), expected '" +
-                expected.name + "' (fingerprint " + Hex(expected.Fingerprint()) + ")");
+                "' (fingerprint " + Hex(s.material.Fingerprint()) + pattern(s.material) +
+                "), expected '" + expected.name + "' (fingerprint " + Hex(expected.Fingerprint()) +
+                pattern(expected) + ")");
   return std::move(s.state);
 }
 

@@ -1,7 +1,7 @@
 #pragma once
-// Cloth snapshots: the full cloth state (node positions and velocities, grid topology, the
-// material, simulated time) in a small versioned binary file with a checksum. Format:
-// docs/formats.md, "Cloth snapshot (.snap)".
+// Cloth snapshots: the full cloth state (node positions and velocities, grid topology or the
+// garment's pattern mesh, the material, simulated time) in a small versioned binary file with
+// a checksum. Format: docs/formats.md, "Cloth snapshot (.snap)".
 
 #include <cstdint>
 #include <memory>
@@ -32,7 +32,8 @@ void SaveSnapshot(const std::string& path, const ClothWorld& world);
 Snapshot LoadSnapshot(const std::string& path);
 
 /// Reads a snapshot made with `expected` material; a different material throws cb::Error
-/// "snapshot FILE: made with material 'A' (fingerprint ...), expected 'B' (...)".
+/// "snapshot FILE: made with material 'A' (fingerprint ...), expected 'B' (...)"; with
+/// patterns each parenthesis adds ", pattern PATTERN_FILE".
 ClothState LoadSnapshotFor(const std::string& path, const ClothMaterial& expected);
 
 /// A world continuing the snapshot: same material, the snapshot's state (bit for bit).
