@@ -2,14 +2,15 @@
 // targets (FK of random in-limit configurations, seed 1) solved from home, gripper-down targets
 // over the cloth area from home, IK tracking a Cartesian path (seeded with the previous answer),
 // FK and the collision check. Per-solve times are measured one by one so that the median is
-// reported (counters median_ms, p90_ms, max_ms) beside the success rate.
+// reported (counters median_ms, p90_ms, max_ms) beside the success rate; they are the thread's
+// CPU time (CLOCK_THREAD_CPUTIME_ID), which a machine shared with other jobs does not inflate.
 //
 //   ninja -C build-robot robot_speed && build-robot/benchmarks/speed/robot/robot_speed
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -67,6 +68,12 @@ std::vector<Target> ClothAreaTargets() {
   return t;
 }
 
+double ThreadCpuMs() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
 /// Solves every target from home, one timing per solve; counters: success rate and the
 /// median / 90th percentile / max / mean solve time.
 void SolveAll(benchmark::State& state, const std::vector<Target>& targets) {
@@ -75,11 +82,10 @@ void SolveAll(benchmark::State& state, const std::vector<Target>& targets) {
   int ok = 0, n = 0;
   for (auto _ : state) {
     for (const Target& t : targets) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const double t0 = ThreadCpuMs();
       IkResult r = SolveIk(m, t.arm, t.pose, m.arm(t.arm).home);
-      const auto t1 = std::chrono::steady_clock::now();
       benchmark::DoNotOptimize(r);
-      ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      ms.push_back(ThreadCpuMs() - t0);
       ok += r.ok;
       ++n;
     }
