@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes urdf/clopema.urdf: the clothbench dual-arm cell modelled on CloPeMa (thesis 2.1.2).
 
-Run from anywhere: `python3 urdf/make_clopema_urdf.py` rewrites the URDF next to this script.
+Run from anywhere: `python3 urdf/make_clopema_urdf.py` rewrites the URDF next to this script
+(`--output PATH` writes it elsewhere; tests/robot checks that the committed file is current).
 Only the Python standard library is used. docs/robot.md explains every number; in short:
 
 - Two Yaskawa Motoman MA1400 arms, standard DH (DESIGN.md section 6):
@@ -19,6 +20,7 @@ Only the Python standard library is used. docs/robot.md explains every number; i
 - A head frame at the overhead camera pose (1 m above the table centre, OpenCV camera axes:
   x = world +x, y = world -y, z = world -z), as cell/camera_model.h's DefaultOverhead.
 """
+import argparse
 import math
 import os
 
@@ -196,7 +198,10 @@ def main():
         (cyl(0.05, 1.2 - FLOOR_Z), (0, 0, (1.2 + FLOOR_Z) / 2), (0, 0, 0)),
         (box((0.06, 1.15, 0.06)), (0, 1.15 / 2, 1.15), (0, 0, 0))], "head_grey"))
     parts.append("</robot>")
-    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "clopema.urdf")
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--output", default=os.path.join(
+        os.path.dirname(os.path.abspath(__file__)), "clopema.urdf"))
+    path = parser.parse_args().output
     with open(path, "w") as f:
         f.write("\n".join(parts) + "\n")
 

@@ -97,6 +97,16 @@ TEST(RobotModel, CheckUrdfAcceptsTheCell) {
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
 }
 
+TEST(RobotModel, CommittedUrdfIsTheGeneratorsOutput) {
+  // urdf/clopema.urdf is written by urdf/make_clopema_urdf.py: the two must not drift apart
+  const std::string out =
+      (std::filesystem::temp_directory_path() / "cb_robot_model_test_generated.urdf").string();
+  const std::string cmd = "python3 '" + std::string(CB_SOURCE_DIR) +
+                          "/urdf/make_clopema_urdf.py' --output '" + out + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EXPECT_TRUE(ReadText(out) == ReadText(kUrdf)) << "rerun " << cmd << " without --output";
+}
+
 TEST(RobotModel, LoadsTwoArmsWithTheDataSheetLimits) {
   const RobotModel m = RobotModel::LoadDefault();
   ASSERT_EQ(m.ArmCount(), 2);

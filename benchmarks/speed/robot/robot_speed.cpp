@@ -10,13 +10,14 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <random>
 #include <vector>
 
 #include "robot/collision.h"
 #include "robot/ik.h"
+#include "robot/trajectory.h"
 
 namespace cb::robot {
 namespace {
@@ -132,6 +133,23 @@ void BM_IkTrackingLine(benchmark::State& state) {
   state.counters["steps"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_IkTrackingLine)->Unit(benchmark::kMillisecond);
+
+/// PlanCartesianPath over the same kind of line (0.5 m, 1 cm samples, collision checks against
+/// the other arm at home, timing): the whole plan.
+void BM_PlanCartesianLine(benchmark::State& state) {
+  const RobotModel& m = Model();
+  const IkResult first = SolveIk(m, 0, Down(-0.3, -0.2, 0.05, 0), m.arm(0).home);
+  const std::vector<ToolWaypoint> w = {{Down(0.2, 0.0, 0.05, 0.5), GripperCommand::kClose}};
+  int ok = 0, n = 0;
+  for (auto _ : state) {
+    PlannedPath p = PlanCartesianPath(m, 0, first.q, w, {m.arm(1).home});
+    ok += p.ok;
+    ++n;
+    benchmark::DoNotOptimize(p);
+  }
+  state.counters["success_rate"] = static_cast<double>(ok) / n;
+}
+BENCHMARK(BM_PlanCartesianLine)->Unit(benchmark::kMillisecond);
 
 void BM_ForwardKinematics(benchmark::State& state) {
   const RobotModel& m = Model();
