@@ -1,6 +1,8 @@
 #pragma once
-// Collision checks of the cell on the URDF's primitive shapes (as capsules): arm-arm and
-// arm-table (the table top slab of cell/camera_model.h's world: z <= 0 over the table area).
+// Collision checks of the cell on the URDF's primitive shapes: arm-arm and arm-self on their
+// bounding capsules, arm-table on the exact boxes (cylinders by their boxes) against the slab
+// under the table top of cell/camera_model.h's world (z <= 0 over the table area).
+// docs/robot.md describes the model.
 
 #include <string>
 
@@ -8,20 +10,26 @@
 
 namespace cb::robot {
 
+/// Options of InCollision (and of the planners' collision checks).
 struct CollisionOptions {
-  double clearance = 0.005;  ///< [m] shapes closer than this count as colliding
+  /// [m] shapes closer than this count as colliding (our margin for the capsule bounds' and
+  /// the IK's errors; not from the thesis)
+  double clearance = 0.005;
   /// Gripper fingertips may touch the table top (thesis Fig. 4.7 touch-table pose): they are
   /// allowed down to this height of tool0 above the table [m].
   double fingertip_min_height = 0.0;
   double table_size_x = 1.6, table_size_y = 1.2;  ///< [m] as sim's ClothWorldOptions
+  /// False, with the reason in `why`, for a negative clearance or a non-positive table size.
   bool IsValid(std::string* why) const;
 };
 
 /// Distance between the surfaces of two capsules [m] (negative when they overlap).
 double CapsuleDistance(const Capsule& x, const Capsule& y);
 
-/// Whether the arms at `q` (one ArmJoints per arm) collide with each other or with the table;
-/// `why` says which links ("left link_u vs right gripper", "right link_b vs table").
+/// Whether the arms at `q` (one ArmJoints per arm) collide with each other, themselves or the
+/// table; `why` says which links ("left link_u vs right gripper", "right link_b vs table",
+/// "left finger_1 below the fingertip height 0 m over the table"). Bad input (wrong number of
+/// configurations, NaN joints, invalid options) counts as a collision with the reason.
 bool InCollision(const RobotModel& model, const std::vector<ArmJoints>& q,
                  const CollisionOptions& options = {}, std::string* why = nullptr);
 

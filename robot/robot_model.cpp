@@ -425,16 +425,28 @@ RobotModel RobotModel::LoadDefault() {
   return LoadUrdf(std::string(CB_ROBOT_SOURCE_ROOT) + "/urdf/clopema.urdf");
 }
 
-int RobotModel::ArmCount() const { return static_cast<int>(data_->arms.size()); }
+namespace {
 
-const ArmModel& RobotModel::arm(int i) const {
-  if (i < 0 || i >= ArmCount()) throw Error("RobotModel: no arm " + std::to_string(i));
-  return data_->arms[i].model;
+/// A default-constructed model has no data: using it is a programming error, reported.
+template <typename D>
+const D& Loaded(const std::shared_ptr<const D>& d) {
+  if (!d) throw Error("RobotModel: not loaded (use LoadUrdf or LoadDefault)");
+  return *d;
 }
 
-const GripperGeometry& RobotModel::gripper() const { return data_->gripper; }
+}  // namespace
 
-Eigen::Isometry3d RobotModel::HeadPose() const { return data_->head; }
+int RobotModel::ArmCount() const { return data_ ? static_cast<int>(data_->arms.size()) : 0; }
+
+const ArmModel& RobotModel::arm(int i) const {
+  const Data& d = Loaded(data_);
+  if (i < 0 || i >= ArmCount()) throw Error("RobotModel: no arm " + std::to_string(i));
+  return d.arms[i].model;
+}
+
+const GripperGeometry& RobotModel::gripper() const { return Loaded(data_).gripper; }
+
+Eigen::Isometry3d RobotModel::HeadPose() const { return Loaded(data_).head; }
 
 Eigen::Isometry3d RobotModel::BasePose(int arm) const {
   this->arm(arm);
@@ -549,7 +561,9 @@ std::vector<VisualShape> RobotModel::VisualShapes(int arm, const ArmJoints& q,
   return out;
 }
 
-std::vector<VisualShape> RobotModel::FixedVisualShapes() const { return data_->fixed_visuals; }
+std::vector<VisualShape> RobotModel::FixedVisualShapes() const {
+  return Loaded(data_).fixed_visuals;
+}
 
 bool RobotModel::WithinLimits(int arm, const ArmJoints& q, std::string* why) const {
   const ArmModel& m = this->arm(arm);

@@ -57,7 +57,9 @@ struct ArmModel {
   std::vector<std::string> link_names;   ///< LinkPoses' order: base, six links, gripper, tool0
 };
 
-/// The cell. Const after loading (model/data split: joint values are passed in).
+/// The cell. Const after loading (model/data split: joint values are passed in); cheap to copy
+/// (shared immutable data) and safe to share between threads. A default-constructed model is
+/// empty (ArmCount() == 0; the other accessors throw cb::Error).
 class RobotModel {
  public:
   /// Parses the URDF with urdfdom and extracts the two arms. Throws cb::Error naming the file
@@ -68,8 +70,11 @@ class RobotModel {
   /// the executable's source tree (the path is compiled in).
   static RobotModel LoadDefault();
 
+  /// Number of arms (2 for the committed cell; 0 when default-constructed).
   int ArmCount() const;
+  /// Arm i (0 = left, 1 = right): names, limits, home. Throws cb::Error for a bad index.
   const ArmModel& arm(int i) const;
+  /// The gripper's dimensions (read from the left gripper's first finger in the URDF).
   const GripperGeometry& gripper() const;
   /// world_T_head: the camera head frame of the URDF (the virtual camera sits there).
   Eigen::Isometry3d HeadPose() const;

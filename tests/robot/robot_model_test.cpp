@@ -249,6 +249,13 @@ TEST(RobotModel, WithinLimitsNamesTheJoint) {
   EXPECT_NE(why.find("right_joint_b"), std::string::npos) << why;
 }
 
+TEST(RobotModel, DefaultConstructedIsEmpty) {
+  const RobotModel m;
+  EXPECT_EQ(m.ArmCount(), 0);
+  EXPECT_THROW(m.arm(0), Error);
+  EXPECT_THROW(m.HeadPose(), Error);
+}
+
 TEST(RobotModel, MissingFile) {
   EXPECT_EQ(LoadError("/nonexistent/cell.urdf"),
             "/nonexistent/cell.urdf: cannot open the URDF file");
