@@ -14,6 +14,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   librsvg2-bin                       # rsvg-convert: PNG copies of the report's SVG plots
+  python3                            # urdf/make_clopema_urdf.py (a test checks the URDF is its output)
 )
 
 sudo_cmd=()
