@@ -31,8 +31,8 @@ class SimCell::Sensor_ : public DepthSensor {
     TriangleMesh robot;
     if (arms_ && options_->robot.render) {
       // shapes within the near clip of the camera centre are its own housing (the URDF head)
-      robot = arms_->Mesh(options_->camera.world_T_camera.translation(),
-                          options_->render.near_clip);
+      robot =
+          arms_->Mesh(options_->camera.world_T_camera.translation(), options_->render.near_clip);
       meshes.push_back(&robot);
     }
 #endif
@@ -81,9 +81,7 @@ DepthSensor& SimCell::Sensor() { return *sensor_; }
 
 void SimCell::SaveSnapshot(const std::string& path) const { sim::SaveSnapshot(path, *world_); }
 
-const robot::RobotModel* SimCell::robot_model() const {
-  return arms_ ? &arms_->model() : nullptr;
-}
+const robot::RobotModel* SimCell::robot_model() const { return arms_ ? &arms_->model() : nullptr; }
 
 void SimCell::PlaceArm(int arm, const ArmJoints& q) {
 #ifdef CB_WITH_SIM_ROBOT
@@ -114,9 +112,8 @@ Outcome SimCell::DoExecute(const Action& action) {
     if (const auto* m = std::get_if<RobotMotionAction>(&action))
       return arms_->Execute(world_.get(), *m, options_.action.settle);
     Outcome out;
-    if (arms_->Holding() &&
-        (std::holds_alternative<PullAction>(action) ||
-         std::holds_alternative<GraspLiftDropAction>(action)))
+    if (arms_->Holding() && (std::holds_alternative<PullAction>(action) ||
+                             std::holds_alternative<GraspLiftDropAction>(action)))
       out = Outcome::Refused(ActionKind(action) + ": a gripper holds the cloth (open it first)");
     else
       out = ExecuteAction(world_.get(), action, options_.action);

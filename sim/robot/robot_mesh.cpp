@@ -107,7 +107,8 @@ bool ShapeContains(const robot::VisualShape& s, const Eigen::Vector3d& point, do
     case robot::VisualShape::Type::kBox:
       return (p.cwiseAbs() - 0.5 * s.size).maxCoeff() <= margin;
     case robot::VisualShape::Type::kCylinder:
-      return p.head<2>().norm() <= s.size.x() + margin && std::abs(p.z()) <= 0.5 * s.size.z() + margin;
+      return p.head<2>().norm() <= s.size.x() + margin &&
+             std::abs(p.z()) <= 0.5 * s.size.z() + margin;
     case robot::VisualShape::Type::kSphere:
       return p.norm() <= s.size.x() + margin;
   }

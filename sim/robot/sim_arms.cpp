@@ -144,18 +144,21 @@ bool SimArms::Validate(const RobotMotionAction& motion, double dt, std::string* 
   for (const ArmTrajectory& t : motion.arms) {
     const std::string arm = "robot_motion: arm " + std::to_string(t.arm);
     if (t.arm < 0 || t.arm >= ArmCount())
-      return Fail(why, arm + ": out of range (the robot has " + std::to_string(ArmCount()) +
-                           " arms)");
+      return Fail(why,
+                  arm + ": out of range (the robot has " + std::to_string(ArmCount()) + " arms)");
     const ArmJoints& now = arms_[t.arm].q;
     for (size_t j = 0; j < now.size(); ++j) {
       const double d = std::abs(t.points.front().q[j] - now[j]);
       if (!(d <= options_.start_tolerance))
-        return Fail(why, arm + ": the first waypoint is not the arm's current configuration "
-                               "(joint " + std::to_string(j) + " differs by " + Num(d) + " rad)");
+        return Fail(why, arm +
+                             ": the first waypoint is not the arm's current configuration "
+                             "(joint " +
+                             std::to_string(j) + " differs by " + Num(d) + " rad)");
     }
     for (size_t k = 0; k < t.points.size(); ++k)
       if (!model_.WithinLimits(t.arm, t.points[k].q, &w))
-        return Fail(why, arm + ": waypoint " + std::to_string(k) + " leaves the joint limits: " + w);
+        return Fail(why,
+                    arm + ": waypoint " + std::to_string(k) + " leaves the joint limits: " + w);
     if (!robot::WithinVelocityLimits(model_, t, &w))
       return Fail(why, arm + ": exceeds the velocity limits: " + w);
   }
@@ -261,7 +264,8 @@ Outcome SimArms::Execute(ClothWorld* world, const RobotMotionAction& motion,
       for (int a = 0; a < ArmCount(); ++a) {
         if (!traj[a]) continue;
         const std::vector<JointWaypoint>& p = traj[a]->points;
-        while (next[a] < p.size() && p[next[a]].time <= t + 1e-9) Apply(world, a, p[next[a]++].gripper);
+        while (next[a] < p.size() && p[next[a]].time <= t + 1e-9)
+          Apply(world, a, p[next[a]++].gripper);
       }
     };
     // held nodes go where tool0 will be after the step

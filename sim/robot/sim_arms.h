@@ -73,8 +73,7 @@ class SimArms {
   /// linearly in time between waypoints, held nodes follow tool0 rigidly, gripper commands act
   /// when their waypoint is reached; then `hold_time` still, then (settle_after) the cloth
   /// settles by `settle`. Refused: nothing changed. Health failure: kFailed with the reason.
-  Outcome Execute(ClothWorld* world, const RobotMotionAction& motion,
-                  const SettleOptions& settle);
+  Outcome Execute(ClothWorld* world, const RobotMotionAction& motion, const SettleOptions& settle);
 
   /// Places arm `arm` at `q` without simulating (scene and test setup: a simulator may do what
   /// a real cell cannot), gripper open, releasing what it held. Throws cb::Error for an arm out

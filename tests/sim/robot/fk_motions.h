@@ -24,8 +24,8 @@ inline Eigen::Matrix<double, 6, 1> PoseError(const Eigen::Isometry3d& a,
 }
 
 /// One damped-least-squares solve from `q` (see FkIk).
-inline ArmJoints FkIkFrom(const robot::RobotModel& model, int arm,
-                          const Eigen::Isometry3d& target, ArmJoints q, bool* ok) {
+inline ArmJoints FkIkFrom(const robot::RobotModel& model, int arm, const Eigen::Isometry3d& target,
+                          ArmJoints q, bool* ok) {
   const auto& lim = model.arm(arm).limits;
   double err = 1;
   for (int it = 0; it < 300; ++it) {
@@ -41,9 +41,8 @@ inline ArmJoints FkIkFrom(const robot::RobotModel& model, int arm,
     }
     const double lambda2 = err > 1e-3 ? 1e-4 : 1e-8;
     const Eigen::Matrix<double, 6, 1> dq =
-        j.transpose() * (j * j.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity())
-                            .ldlt()
-                            .solve(e);
+        j.transpose() *
+        (j * j.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(e);
     const double step = std::min(1.0, 0.3 / std::max(dq.cwiseAbs().maxCoeff(), 1e-12));
     for (int k = 0; k < 6; ++k) q[k] = std::clamp(q[k] + step * dq[k], lim[k].lower, lim[k].upper);
   }
@@ -99,8 +98,7 @@ inline ArmTrajectory JointMove(const robot::RobotModel& model, int arm, const Ar
 /// `tool_speed` [m/s], `command` on arrival. Empty points when IK fails.
 inline ArmTrajectory Line(const robot::RobotModel& model, int arm, const ArmJoints& start,
                           const Eigen::Isometry3d& target,
-                          GripperCommand command = GripperCommand::kNone,
-                          double tool_speed = 0.2) {
+                          GripperCommand command = GripperCommand::kNone, double tool_speed = 0.2) {
   const Eigen::Vector3d p0 = model.ForwardKinematics(arm, start).translation();
   const Eigen::Vector3d p1 = target.translation();
   const int n = std::max(1, static_cast<int>(std::ceil((p1 - p0).norm() / 0.005)));
@@ -114,8 +112,8 @@ inline ArmTrajectory Line(const robot::RobotModel& model, int arm, const ArmJoin
     bool ok = false;
     const ArmJoints next = FkIk(model, arm, x, q, &ok);
     if (!ok) return ArmTrajectory{arm, {}};
-    const double dt = std::max({MoveTime(model, arm, q, next), (p1 - p0).norm() / n / tool_speed,
-                                1e-3});
+    const double dt =
+        std::max({MoveTime(model, arm, q, next), (p1 - p0).norm() / n / tool_speed, 1e-3});
     t.points.push_back(JointWaypoint{t.points.back().time + dt, next});
     q = next;
   }

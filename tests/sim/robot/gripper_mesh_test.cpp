@@ -39,12 +39,10 @@ TEST(GripperVolumeTest, HoldsOnlyTheNodesBetweenTheFingers) {
   const std::vector<int> held = NodesBetweenFingers(nodes, Down(0, 0, 0.01), 0.05, g, o);
   EXPECT_EQ(held, (std::vector<int>{0, 4, 5, 7}));
   // a narrower opening leaves the rim node out
-  EXPECT_EQ(NodesBetweenFingers(nodes, Down(0, 0, 0.01), 0.04, g, o),
-            (std::vector<int>{0, 5, 7}));
+  EXPECT_EQ(NodesBetweenFingers(nodes, Down(0, 0, 0.01), 0.04, g, o), (std::vector<int>{0, 5, 7}));
   // without the margin the band is the finger width (|y| <= 0.01)
   o.width_margin = 0;
-  EXPECT_EQ(NodesBetweenFingers(nodes, Down(0, 0, 0.01), 0.05, g, o),
-            (std::vector<int>{0, 4, 7}));
+  EXPECT_EQ(NodesBetweenFingers(nodes, Down(0, 0, 0.01), 0.05, g, o), (std::vector<int>{0, 4, 7}));
 }
 
 // A 1 cm grid lying flat: tips 1 cm above it hold nothing; tips on the table hold the nodes

@@ -7,6 +7,8 @@
 #include <limits>
 
 #include "cell/error.h"
+#include "robot/ik.h"
+#include "robot/trajectory.h"
 #include "sim/sim_cell.h"
 #include "tests/sim/robot/fk_motions.h"
 
@@ -33,8 +35,7 @@ Eigen::Isometry3d Down(double x, double y, double z) {
 ArmJoints Ik(const SimCell& cell, int arm, const Eigen::Isometry3d& pose) {
   bool ok = false;
   const ArmJoints q = testing::FkIk(*cell.robot_model(), arm, pose, cell.Robot().joints[arm], &ok);
-  EXPECT_TRUE(ok) << "no IK solution for arm " << arm << " at "
-                  << pose.translation().transpose();
+  EXPECT_TRUE(ok) << "no IK solution for arm " << arm << " at " << pose.translation().transpose();
   return q;
 }
 
@@ -68,7 +69,7 @@ Eigen::Vector2d Flat(const ClothMaterial& m, int k) {
           -0.5 * m.size_y + (k / m.nodes_x) * m.SpacingY()};
 }
 
-constexpr double kFoldHalf = 0.03;          // [m] cloth length going up each side of the fold
+constexpr double kFoldHalf = 0.03;             // [m] cloth length going up each side of the fold
 constexpr double kFoldTilt = 20 * M_PI / 180;  // walls 20 deg from vertical
 
 // A fold standing up along y at x = 0 (arc length kept):
@@ -162,13 +163,15 @@ TEST(SimArmsTest, ClosingOverAFoldHoldsItAndTheLiftCarriesItRigidly) {
     EXPECT_LE(std::abs(Flat(mat, k).y()), 0.015 + 1e-9);
   }
   // rigid: every held node where tool0 now puts its offset from the closing
-  const Eigen::Isometry3d tool_now = cell.robot_model()->ForwardKinematics(0, cell.Robot().joints[0]);
+  const Eigen::Isometry3d tool_now =
+      cell.robot_model()->ForwardKinematics(0, cell.Robot().joints[0]);
   EXPECT_NEAR((tool_now.translation() - tool_close.translation()).z(), 0.1, 2e-4);
   const std::vector<Eigen::Vector3f> after = cell.world().NodePositions();
   const std::vector<Eigen::Vector3d>& offsets = cell.arms()->HeldOffsets(0);
   ASSERT_EQ(offsets.size(), held.size());
   for (size_t i = 0; i < held.size(); ++i) {
-    const Eigen::Vector3d expected = tool_now * (tool_close.inverse() * before[held[i]].cast<double>());
+    const Eigen::Vector3d expected =
+        tool_now * (tool_close.inverse() * before[held[i]].cast<double>());
     EXPECT_LT((after[held[i]].cast<double>() - expected).norm(), 1e-5);
     EXPECT_LT((after[held[i]].cast<double>() - tool_now * offsets[i]).norm(), 1e-5);
   }
@@ -201,7 +204,8 @@ TEST(SimArmsTest, TipsOnTheTableAtAnEdgeHoldTheEdgeAndOpeningReleases) {
   cell.world().Step(24);
   const double edge = 0.5 * mat.size_x;
   cell.PlaceArm(0, Ik(cell, 0, Down(edge, 0, 0.05)));
-  const Outcome down = cell.Execute(Motion({LineTo(cell, 0, Down(edge, 0, 0.0), GripperCommand::kClose)}));
+  const Outcome down =
+      cell.Execute(Motion({LineTo(cell, 0, Down(edge, 0, 0.0), GripperCommand::kClose)}));
   ASSERT_TRUE(down.ok()) << down.reason;
   EXPECT_TRUE(down.touch[0]);
   const std::vector<int> held = cell.world().HeldNodes(0);
@@ -216,6 +220,38 @@ TEST(SimArmsTest, TipsOnTheTableAtAnEdgeHoldTheEdgeAndOpeningReleases) {
   EXPECT_TRUE(cell.world().HeldNodes(0).empty());
   EXPECT_FALSE(cell.world().Holding());
   EXPECT_EQ(cell.Robot().opening[0], cell.robot_model()->gripper().max_opening);
+}
+
+// The planner's motions (robot/trajectory.h) are accepted as planned: a joint move to above
+// the cloth's edge (from 15 cm beside it: the planner's move from home takes ~12 s simulated),
+// then a Cartesian line down to the table closing the gripper.
+TEST(SimArmsTest, PlannedMotionsExecute) {
+  const ClothMaterial mat;
+  SimCell cell(mat, ArmOptions());
+  cell.world().Step(24);
+  const robot::RobotModel& model = *cell.robot_model();
+  const double edge = 0.5 * mat.size_x;
+  cell.PlaceArm(0, Ik(cell, 0, Down(edge, 0.15, 0.1)));
+  const RobotState home = cell.Robot();
+  const robot::IkResult above = robot::SolveIk(model, 0, Down(edge, 0, 0.1), home.joints[0]);
+  ASSERT_TRUE(above.ok) << above.why;
+  const robot::PlannedPath move =
+      robot::PlanJointMove(model, 0, home.joints[0], above.q, {home.joints[1]});
+  ASSERT_TRUE(move.ok) << move.why;
+  const Outcome a = cell.Execute(Motion({move.trajectory}));
+  ASSERT_TRUE(a.ok()) << a.reason;
+
+  robot::TrajectoryOptions to;
+  to.collision = cell.arms()->options().collision;  // fingertips may touch the table
+  const robot::PlannedPath down = robot::PlanCartesianPath(
+      model, 0, cell.Robot().joints[0],
+      {robot::ToolWaypoint{Down(edge, 0, 0.0), GripperCommand::kClose}}, {home.joints[1]}, to);
+  ASSERT_TRUE(down.ok) << down.why;
+  const Outcome b = cell.Execute(Motion({down.trajectory}));
+  ASSERT_TRUE(b.ok()) << b.reason;
+
+  EXPECT_TRUE(b.touch[0]);
+  EXPECT_EQ(cell.world().HeldNodes(0).size(), 9u);
 }
 
 // Every refusal leaves the cloth and the arms bit for bit as they were.
@@ -357,8 +393,8 @@ TEST(SimArmsRenderTest, AnArmOverTheClothIsInTheDepthNotInTheMask) {
   const Frame f = cell.Sensor().Capture();
   const CameraModel& cam = f.camera;
   const robot::RobotModel& model = *cell.robot_model();
-  std::vector<robot::VisualShape> shapes = model.VisualShapes(0, cell.Robot().joints[0],
-                                                              cell.Robot().opening[0]);
+  std::vector<robot::VisualShape> shapes =
+      model.VisualShapes(0, cell.Robot().joints[0], cell.Robot().opening[0]);
   const Eigen::Vector3d o = cam.world_T_camera.translation();
   // analytic depth of the arm at a pixel (+inf if none) and which shape it hits
   auto camera_z = [&](int u, int v, int* shape = nullptr) {
