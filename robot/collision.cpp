@@ -110,25 +110,31 @@ bool Overlaps(const Obb& b, const Eigen::Vector3d& ac, const Eigen::Vector3d& ah
   return true;
 }
 
-/// Self-collision pairs within one arm (by link suffix): the wrist and gripper against the
-/// base, the S housing and the upper arm; the forearm against the base. Neighbours within
-/// three joints are left out: their capsules overlap by construction at the joints.
-bool SelfPair(const std::string& x, const std::string& y) {
-  auto in = [](const std::string& s, std::initializer_list<const char*> set) {
-    for (const char* e : set)
-      if (s == e) return true;
+/// Roles of a link in the self-collision test (by its name without the arm prefix).
+enum Role { kOther, kTip, kWrist, kForearm, kBase, kShoulder, kUpperArm };
+
+Role RoleOf(const std::string& link) {
+  const std::string s = Suffix(link);
+  if (s == "gripper" || s == "finger_1" || s == "finger_2" || s == "link_t") return kTip;
+  if (s == "link_b") return kWrist;
+  if (s == "link_r") return kForearm;
+  if (s == "base_link") return kBase;
+  if (s == "link_s") return kShoulder;
+  if (s == "link_l") return kUpperArm;
+  return kOther;
+}
+
+/// Self-collision pairs within one arm: the wrist and gripper against the base, the S housing
+/// and the upper arm; the forearm against the base. Neighbours within three joints are left
+/// out: their capsules overlap by construction at the joints.
+bool SelfPair(Role x, Role y) {
+  auto one_way = [](Role p, Role q) {
+    if (p == kTip) return q == kBase || q == kShoulder || q == kUpperArm;
+    if (p == kWrist) return q == kBase || q == kShoulder;
+    if (p == kForearm) return q == kBase;
     return false;
   };
-  const std::string a = Suffix(x), b = Suffix(y);
-  auto one_way = [&](const std::string& p, const std::string& q) {
-    if (in(p, {"gripper", "finger_1", "finger_2", "link_t"}) &&
-        in(q, {"base_link", "link_s", "link_l"}))
-      return true;
-    if (in(p, {"link_b"}) && in(q, {"base_link", "link_s"})) return true;
-    if (in(p, {"link_r"}) && in(q, {"base_link"})) return true;
-    return false;
-  };
-  return one_way(a, b) || one_way(b, a);
+  return one_way(x, y) || one_way(y, x);
 }
 
 }  // namespace
@@ -179,9 +185,11 @@ bool InCollision(const RobotModel& model, const std::vector<ArmJoints>& q,
   }
   // an arm against itself: links far apart along the chain
   for (size_t i = 0; i < q.size(); ++i) {
+    std::vector<Role> roles;
+    for (const Capsule& c : caps[i]) roles.push_back(RoleOf(c.link));
     for (size_t a = 0; a < caps[i].size(); ++a) {
       for (size_t b = a + 1; b < caps[i].size(); ++b) {
-        if (!SelfPair(caps[i][a].link, caps[i][b].link)) continue;
+        if (!SelfPair(roles[a], roles[b])) continue;
         if (CapsuleDistance(caps[i][a], caps[i][b]) < options.clearance)
           return report(Pretty(caps[i][a].link) + " vs " + Pretty(caps[i][b].link));
       }

@@ -191,13 +191,13 @@ IkResult SolveIk(const RobotModel& model, int arm, const Eigen::Isometry3d& targ
     r.why = s.str();
     return r;
   }
+  // the seed first; the other starts are only made when it fails (most calls track a path)
   std::vector<ArmJoints> starts = {seed};
-  for (const ArmJoints& s : Starts(model, arm, target, options.restarts)) starts.push_back(s);
   Attempt best;
   double best_cost = INFINITY;
   int total = 0;
-  for (const ArmJoints& s : starts) {
-    Attempt a = Descend(model, arm, target, s, options);
+  for (size_t k = 0; k < starts.size(); ++k) {
+    Attempt a = Descend(model, arm, target, starts[k], options);
     total += a.iterations;
     if (a.ok) {
       best = a;
@@ -207,6 +207,8 @@ IkResult SolveIk(const RobotModel& model, int arm, const Eigen::Isometry3d& targ
       best_cost = Cost(a.e);
       best = a;
     }
+    if (k == 0)
+      for (const ArmJoints& s : Starts(model, arm, target, options.restarts)) starts.push_back(s);
   }
   r.q = best.q;
   r.iterations = total;
