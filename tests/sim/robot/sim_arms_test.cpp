@@ -214,8 +214,12 @@ TEST(SimArmsTest, TipsOnTheTableAtAnEdgeHoldTheEdgeAndOpeningReleases) {
     EXPECT_GE(k % mat.nodes_x, mat.nodes_x - 3);
     EXPECT_LE(std::abs(Flat(mat, k).y()), 0.015 + 1e-9);
   }
-  const Outcome open = cell.Execute(GripperNow(cell, 0, GripperCommand::kOpen));
+  RobotMotionAction release = GripperNow(cell, 0, GripperCommand::kOpen);
+  release.settle_after = true;
+  const Outcome open = cell.Execute(release);
   ASSERT_TRUE(open.ok()) << open.reason;
+  EXPECT_TRUE(open.settle.settled);
+  EXPECT_GT(open.action_time, 0.0);  // the settle window at least
   EXPECT_FALSE(open.touch[0]);
   EXPECT_TRUE(cell.world().HeldNodes(0).empty());
   EXPECT_FALSE(cell.world().Holding());
@@ -305,6 +309,19 @@ TEST(SimArmsTest, RefusalsChangeNothing) {
   still.arm = 0;
   still.points = {JointWaypoint{0.0, robot.joints[0]}, JointWaypoint{8.0, robot.joints[0]}};
   expect_refused(Motion({still, r}), "collision");
+}
+
+// A broken cloth fails the motion with the world's reason (and does not step).
+TEST(SimArmsTest, UnhealthyClothFails) {
+  const ClothMaterial mat;
+  SimCell cell(mat, ArmOptions());
+  ClothState s = cell.world().State();
+  s.positions[7].x() = std::numeric_limits<float>::quiet_NaN();
+  cell.world().SetState(s);
+  const Outcome out = cell.Execute(GripperNow(cell, 0, GripperCommand::kClose));
+  EXPECT_EQ(out.status, OutcomeStatus::kFailed);
+  EXPECT_NE(out.reason.find("nan"), std::string::npos) << out.reason;
+  EXPECT_EQ(out.touch, (std::vector<bool>{false, false}));
 }
 
 // The same motion from the same snapshot gives the same states, bit for bit.
