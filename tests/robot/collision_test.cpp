@@ -144,6 +144,23 @@ TEST_F(Collision, BelowTableHeightBesideTheTableIsFree) {
       << why;
 }
 
+TEST_F(Collision, GripperFoldedOntoItsOwnUpperArmCollides) {
+  // U near its lower limit folds the forearm down along the upper arm, B = 140 deg bends the
+  // gripper back onto it: tool0 ends inside the upper arm's 0.12 x 0.16 m box (nearer than
+  // 0.06 m to its axis, the segment from the L to the U axis)
+  const ArmJoints q = {0, 0, -1.40, 0, 2.45, 0};
+  ASSERT_TRUE(m_.WithinLimits(0, q));
+  const auto poses = m_.LinkPoses(0, q);
+  const Eigen::Vector3d l = poses[2].translation(), u = poses[3].translation();
+  const Eigen::Vector3d tool = poses.back().translation();
+  const double s = std::clamp((tool - l).dot(u - l) / (u - l).squaredNorm(), 0.0, 1.0);
+  ASSERT_LT((l + s * (u - l) - tool).norm(), 0.06);
+  std::string why;
+  EXPECT_TRUE(InCollision(m_, {q, m_.arm(1).home}, {}, &why));
+  EXPECT_EQ(why.rfind("left ", 0), 0u) << why;
+  EXPECT_NE(why.find(" vs left "), std::string::npos) << why;
+}
+
 TEST_F(Collision, BadInputIsReportedNotThrown) {
   std::string why;
   EXPECT_TRUE(InCollision(m_, {m_.arm(0).home}, {}, &why));
