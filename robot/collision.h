@@ -15,8 +15,9 @@ struct CollisionOptions {
   /// [m] shapes closer than this count as colliding (our margin for the capsule bounds' and
   /// the IK's errors; not from the thesis)
   double clearance = 0.005;
-  /// Gripper fingertips may touch the table top (thesis Fig. 4.7 touch-table pose): they are
-  /// allowed down to this height of tool0 above the table [m].
+  /// Gripper fingertips may touch the table top (thesis Fig. 4.7 touch-table pose): every
+  /// corner of the finger boxes and tool0 may come down to this height above the table [m]
+  /// (a tilted gripper's outer corners sit below tool0: lift it by their dip, docs/robot.md).
   double fingertip_min_height = 0.0;
   double table_size_x = 1.6, table_size_y = 1.2;  ///< [m] as sim's ClothWorldOptions
   /// False, with the reason in `why`, for a negative clearance or a non-positive table size.
