@@ -5,6 +5,7 @@ add_executable(clothbench
   clothbench/report_commands.cpp
   clothbench/run_commands.cpp
   clothbench/sim_commands.cpp
+  clothbench/garment_commands.cpp
 )
 target_link_libraries(clothbench PRIVATE cb_cell CLI11::CLI11 spdlog::spdlog)
 target_link_libraries(clothbench PRIVATE cb_perception)

@@ -19,4 +19,7 @@ void RegisterReportCommands(CLI::App& app);
 /// clothbench run flatten8, regress flatten (run_commands.cpp); argv is recorded in run.json.
 void RegisterRunCommands(CLI::App& app, int argc, char** argv);
 
+/// clothbench garments make (garment_commands.cpp).
+void RegisterGarmentCommands(CLI::App& app);
+
 }  // namespace cb::app
