@@ -6,6 +6,7 @@ add_executable(clothbench
   clothbench/run_commands.cpp
   clothbench/sim_commands.cpp
   clothbench/garment_commands.cpp
+  clothbench/grasp_commands.cpp
 )
 target_link_libraries(clothbench PRIVATE cb_cell CLI11::CLI11 spdlog::spdlog)
 target_link_libraries(clothbench PRIVATE cb_perception)
@@ -13,3 +14,8 @@ target_link_libraries(clothbench PRIVATE cb_report)
 cb_warnings(clothbench)
 target_link_libraries(clothbench PRIVATE cb_sim_cell)
 target_link_libraries(clothbench PRIVATE cb_flatten_suite)
+target_link_libraries(clothbench PRIVATE cb_grasp_report)
+if(TARGET cb_grasp_suite)
+  target_link_libraries(clothbench PRIVATE cb_grasp_suite)
+  target_compile_definitions(clothbench PRIVATE CB_WITH_GRASP_SUITE=1)
+endif()

@@ -19,6 +19,12 @@ void RegisterReportCommands(CLI::App& app);
 /// clothbench run flatten8, regress flatten (run_commands.cpp); argv is recorded in run.json.
 void RegisterRunCommands(CLI::App& app, int argc, char** argv);
 
+/// clothbench run grasp (grasp_commands.cpp); call after RegisterRunCommands.
+void RegisterGraspCommands(CLI::App& app, int argc, char** argv);
+/// Writes the grasp report when run_dir holds a grasp run (clothbench report dispatches on the
+/// run's suite); false, doing nothing, otherwise.
+bool GraspReportIfGraspRun(const std::string& run_dir, bool write_png);
+
 /// clothbench garments make (garment_commands.cpp).
 void RegisterGarmentCommands(CLI::App& app);
 

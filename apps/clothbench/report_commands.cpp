@@ -40,6 +40,8 @@ void RegisterReportCommands(CLI::App& app) {
   cmd->add_flag("--no-png", args->no_png, "do not write PNG copies of the plots");
   cmd->callback([args] {
     args->options.write_png = !args->no_png;
+    // A grasp run has its own report (grasp_commands.cpp); everything else is a flattening run.
+    if (GraspReportIfGraspRun(args->run_dir, !args->no_png)) return;
     std::string why;
     if (!args->options.IsValid(&why)) throw cb::Error("report: " + why);
     const cb::report::WrittenReport w =

@@ -13,7 +13,7 @@
 
 namespace cb::report {
 
-/// One executed or planned grasp attempt of a record (docs/trials_format.md, grasp records).
+/// One executed or planned grasp attempt of a record (docs/reports.md, "Grasp trial records").
 struct GraspAttemptRecord {
   int attempt = 0;                   ///< 1-based
   std::string strategy;              ///< "flatness" or "height"

@@ -5,7 +5,7 @@
 // approach (home -> before -> after, gripper open), close, read the touch signal; when held,
 // lift 10 cm and hold 1 s: success when the touch signal is still on and the held cloth is at
 // least 10 cm above the table. A failed attempt opens, retreats home, lets the cloth settle and
-// re-captures. The record is a JSON object (docs/trials_format.md, "Grasp trial records").
+// re-captures. The record is a JSON object (docs/reports.md, "Grasp trial records").
 
 #include <cstdint>
 #include <nlohmann/json.hpp>

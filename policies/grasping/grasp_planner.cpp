@@ -60,6 +60,7 @@ bool GraspPlannerOptions::IsValid(std::string* why) const {
   std::string w;
   if (!poses.IsValid(&w)) return Fail(why, w);
   if (!trajectory.IsValid(&w)) return Fail(why, "grasp planner: trajectory: " + w);
+  if (!transfer.IsValid(&w)) return Fail(why, "grasp planner: transfer: " + w);
   if (!(lift_height > 0 && lift_height < 1.0))
     return Fail(why, "grasp planner: lift_height must be in (0, 1) m");
   if (!(hold_time >= 0 && hold_time < 60))
@@ -141,16 +142,16 @@ GraspPlan PlanGrasp(const robot::RobotModel& model, const RobotState& state,
       ArmTrajectory traj;
       bool joint_move = false;
       robot::PlannedPath leg1 = robot::PlanCartesianPath(
-          model, arm, start, {{poses.before, GripperCommand::kOpen}}, others, options.trajectory);
+          model, arm, start, {{poses.before, GripperCommand::kOpen}}, others, options.transfer);
       if (!leg1.ok) {
         const robot::IkResult ik =
-            robot::SolveIk(model, arm, poses.before, start, options.trajectory.ik);
+            robot::SolveIk(model, arm, poses.before, start, options.transfer.ik);
         if (!ik.ok) {
           plan.skips.push_back({ci, arm, "before pose: " + ik.why});
           continue;
         }
         robot::PlannedPath jm =
-            robot::PlanJointMove(model, arm, start, ik.q, others, options.trajectory);
+            robot::PlanJointMove(model, arm, start, ik.q, others, options.transfer);
         if (!jm.ok) {
           plan.skips.push_back({ci, arm, "to before pose: " + leg1.why + "; joint move: " + jm.why});
           continue;
@@ -249,7 +250,7 @@ PlannedMotion PlanReleaseAndRetreat(const robot::RobotModel& model, const RobotS
   }
   // Without a straight rise (rare: the tool is already high), go home in joint space directly.
   const robot::PlannedPath home =
-      robot::PlanJointMove(model, arm, from, model.arm(arm).home, others, options.trajectory);
+      robot::PlanJointMove(model, arm, from, model.arm(arm).home, others, options.transfer);
   if (!home.ok) {
     out.why = "retreat: " + (rise.ok ? std::string() : "rise: " + rise.why + "; ") +
               "home: " + home.why;
