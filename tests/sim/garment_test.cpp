@@ -411,6 +411,24 @@ TEST(GarmentTest, MeshMetrics) {
   EXPECT_LT(folded_share, 1.0);
 }
 
+// Self-collision works on a mesh (neighbours = two link-hop rings): the towel folded in half,
+// the top layer 1 mm above the bottom one, is pushed apart within a few steps.
+TEST(GarmentTest, SelfCollisionSeparatesAFoldedGarment) {
+  const ClothMaterial m = Garment("towel");
+  ClothWorldOptions o;
+  o.self_collision = true;
+  ClothWorld w(m, o);
+  ClothState s = w.State();
+  const float contact = static_cast<float>(m.TotalThickness() / 2);
+  for (auto& p : s.positions)
+    if (p.x() > 0) p = Eigen::Vector3f(-p.x(), p.y(), contact + 0.001f);
+  w.SetState(s);
+  const double before = LayerPenetration(m, w.NodePositions(), 0.003);
+  EXPECT_GT(before, 0.5);
+  ASSERT_TRUE(w.Step(12).ok) << w.Health().reason;
+  EXPECT_LT(LayerPenetration(m, w.NodePositions(), 0.003), 0.02);
+}
+
 TEST(GarmentTest, MaterialYamlWithPattern) {
   const ClothMaterial m = Garment("shorts");
   // round trip through YAML text (the path is absolute-free only when loaded relatively)

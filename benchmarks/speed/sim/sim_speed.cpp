@@ -1,5 +1,6 @@
 // Speed of the simulated cell (issue item 11): step time of the default cloth, settle time,
-// one grasp-lift-drop cycle and one pull (+ settle) from a crumpled benchmark state.
+// one grasp-lift-drop cycle and one pull (+ settle) from a crumpled benchmark state; step time
+// of the garments (scenes/garments/) against the grid.
 // Targets: pull + settle <= 1.5 s wall median; grasp-lift-drop cycle <= 2 s wall median.
 // Run: build-*/benchmarks/speed/sim/sim_speed --benchmark_repetitions=5
 //        --benchmark_report_aggregates_only=true
@@ -121,6 +122,23 @@ BENCHMARK(BM_GraspLiftDrop)
     ->Args({4, 1})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+
+// Garments (scenes/garments/) against the grid cloth: one step (default 10 iterations) of a
+// cloth crumpled by one random grasp-lift-drop (seed 1), resting on the table. Arg: 0 = grid
+// cotton (2430 nodes), 1 = towel, 2 = t-shirt, 3 = shorts.
+void BM_GarmentStep(benchmark::State& state) {
+  static const char* kNames[] = {"", "towel", "tshirt", "shorts"};
+  const std::string name = kNames[state.range(0)];
+  const ClothMaterial m =
+      name.empty()
+          ? ClothMaterial{}
+          : LoadMaterialYaml(std::string(CB_SOURCE_DIR) + "/scenes/garments/" + name + ".yaml");
+  auto w = WorldFromSnapshot(MakeCrumpled(m, 1, 1));
+  for (auto _ : state) w->Step(1);
+  state.SetLabel(name.empty() ? "grid" : name);
+  state.counters["nodes"] = w->NodeCount();
+}
+BENCHMARK(BM_GarmentStep)->ArgName("garment")->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace cb::sim
