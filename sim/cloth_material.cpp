@@ -97,6 +97,8 @@ bool ClothMaterial::IsValid(std::string* why) const {
                          std::to_string(kMaxLayers) + "]");
   if (!pattern.empty() && !pattern_mesh)
     return Fail(why, "material: pattern '" + pattern + "' is not loaded");
+  if (pattern_mesh && pattern.empty())
+    return Fail(why, "material: a pattern mesh needs its pattern (file path or name)");
   if (pattern_mesh) {
     const std::string problem = CheckPattern(*pattern_mesh);
     if (!problem.empty()) return Fail(why, "material: pattern '" + pattern + "': " + problem);

@@ -358,6 +358,11 @@ TEST(GarmentTest, MeshTopologyOfASquare) {
   EXPECT_TRUE(t.Near(1, 3, 2));
   EXPECT_FALSE(t.Near(1, 3, 1));
   EXPECT_TRUE(t.Near(0, 2, 1));
+  ClothMaterial nameless = m;
+  nameless.pattern.clear();
+  std::string why;
+  EXPECT_FALSE(nameless.IsValid(&why));
+  EXPECT_EQ(why, "material: a pattern mesh needs its pattern (file path or name)");
   ClothWorld w(m);
   EXPECT_EQ(w.NodeCount(), 4);
   EXPECT_EQ(w.Triangles(), m.pattern_mesh->triangles);
