@@ -8,7 +8,9 @@ mass: 0.0487                  # kg per layer: 0.3043 m^2 x 160 g/m^2 (single jer
                               # lightweight, 160-200 g/m^2 standard t-shirts, dongyuetextile.com
                               # "single jersey fabric"; a standard tee 5.5 oz/yd^2 = 186 g/m^2,
                               # printwearmag.com "weight per ounce")
-stretch_stiffness: 0.9        # kLST of the triangle edges: knitted jersey stretches a little
+stretch_stiffness: 1.0        # kLST of the triangle edges. Jersey stretches more than woven
+                              # cotton, but softer links settle slower (0.9: a drop settled in
+                              # 2.4 s instead of 1.6 s, probe): kept at 1.0 as the others
 bending_stiffness: 0.04       # kLST of the across-edge links: thin jersey drapes (a guess)
 damping: 0.01                 # Bullet kDP per step (as cotton.yaml)
 thickness: 0.0015             # m per layer: single jersey ~0.5-1 mm, loose when laid flat
