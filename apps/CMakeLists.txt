@@ -5,6 +5,7 @@ add_executable(clothbench
   clothbench/report_commands.cpp
   clothbench/run_commands.cpp
   clothbench/sim_commands.cpp
+  clothbench/dual_arm_commands.cpp
   clothbench/garment_commands.cpp
   clothbench/grasp_commands.cpp
 )
@@ -19,3 +20,7 @@ if(TARGET cb_grasp_suite)
   target_link_libraries(clothbench PRIVATE cb_grasp_suite)
   target_compile_definitions(clothbench PRIVATE CB_WITH_GRASP_SUITE=1)
 endif()
+# dual-arm flattening suites (clothbench run dual-arm / garments, scenes dual-arm)
+target_link_libraries(clothbench PRIVATE cb_dual_arm)
+set_source_files_properties(clothbench/dual_arm_commands.cpp PROPERTIES
+                            COMPILE_DEFINITIONS CB_SOURCE_DIR="${CB_SOURCE_ROOT}")

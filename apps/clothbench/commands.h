@@ -28,4 +28,11 @@ bool GraspReportIfGraspRun(const std::string& run_dir, bool write_png);
 /// clothbench garments make (garment_commands.cpp).
 void RegisterGarmentCommands(CLI::App& app);
 
+/// clothbench run dual-arm, run garments, scenes dual-arm (dual_arm_commands.cpp); call after
+/// RegisterRunCommands and RegisterSimCommands.
+void RegisterDualArmCommands(CLI::App& app, int argc, char** argv);
+/// Writes the dual-arm report when run_dir holds a dual-arm run (clothbench report dispatches
+/// on the run's kind); false, doing nothing, otherwise.
+bool DualArmReportIfDualArmRun(const std::string& run_dir);
+
 }  // namespace cb::app

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   cb::app::RegisterPerceptionCommands(app);
   cb::app::RegisterReportCommands(app);
   cb::app::RegisterRunCommands(app, argc, argv);
+  cb::app::RegisterDualArmCommands(app, argc, argv);
   cb::app::RegisterGraspCommands(app, argc, argv);
   cb::app::RegisterGarmentCommands(app);
   // Logs and progress go to stderr; stdout is kept for what the user asked to print.

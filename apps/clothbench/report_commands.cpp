@@ -42,6 +42,7 @@ void RegisterReportCommands(CLI::App& app) {
     args->options.write_png = !args->no_png;
     // A grasp run has its own report (grasp_commands.cpp); everything else is a flattening run.
     if (GraspReportIfGraspRun(args->run_dir, !args->no_png)) return;
+    if (DualArmReportIfDualArmRun(args->run_dir)) return;  // dual_arm_commands.cpp
     std::string why;
     if (!args->options.IsValid(&why)) throw cb::Error("report: " + why);
     const cb::report::WrittenReport w =
