@@ -79,7 +79,11 @@ bool ValidateAction(const Action& action, std::string* why) {
 
 Outcome Cell::Execute(const Action& action) {
   std::string why;
-  if (!ValidateAction(action, &why)) return Outcome::Refused(why);
+  if (!ValidateAction(action, &why)) {
+    Outcome refused = Outcome::Refused(why);
+    refused.touch = Robot().touch;  // nothing moved: the grippers feel what they felt
+    return refused;
+  }
   return DoExecute(action);
 }
 
