@@ -1,6 +1,7 @@
 #include "policies/grasping/grasp_planner.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "cell/error.h"
@@ -107,6 +108,11 @@ GraspPlan PlanGrasp(const robot::RobotModel& model, const RobotState& state,
     plan.why = "no grasp candidates";
     return plan;
   }
+  // The fingers' geometry is the robot model's.
+  GraspPoseOptions pose_options = options.poses;
+  pose_options.opening = model.gripper().max_opening;
+  pose_options.finger_thickness = model.gripper().finger_thickness;
+  pose_options.finger_width = model.gripper().finger_width;
   const std::vector<int> order = CandidatesInRankOrder(candidates, strategy);
   int tried = 0;
   for (size_t k = 0; k < order.size(); ++k) {
@@ -115,9 +121,18 @@ GraspPlan PlanGrasp(const robot::RobotModel& model, const RobotState& state,
     const perception::GraspCandidate& c = candidates[ci];
     GraspPoses poses;
     try {
-      poses = ComputeGraspPoses(c, camera, options.poses);
+      poses = ComputeGraspPoses(c, camera, pose_options);
     } catch (const Error& e) {
       plan.skips.push_back({ci, -1, std::string("poses: ") + e.what()});
+      continue;
+    }
+    if (!poses.fits) {
+      char text[128];
+      std::snprintf(text, sizeof(text),
+                    "poses: the tilted gripper's tips would go below the table (ridge %.1f cm "
+                    "high, normal %.0f deg from vertical)",
+                    100.0 * poses.point.z(), std::acos(poses.normal.z()) * 180.0 / 3.14159265358979);
+      plan.skips.push_back({ci, -1, text});
       continue;
     }
     bool excluded = false;

@@ -21,6 +21,8 @@ bool GraspPoseOptions::IsValid(std::string* why) const {
   if (!(approach_distance > 0 && approach_distance < 1.0))
     return Fail(why, "grasp poses: approach_distance must be in (0, 1) m");
   if (!(opening > 0 && opening < 0.5)) return Fail(why, "grasp poses: opening must be in (0, 0.5) m");
+  if (!(finger_thickness >= 0 && finger_thickness < 0.1 && finger_width >= 0 && finger_width < 0.2))
+    return Fail(why, "grasp poses: finger_thickness must be in [0, 0.1) m, finger_width in [0, 0.2) m");
   if (!(min_tool_height >= 0 && min_tool_height < 0.5))
     return Fail(why, "grasp poses: min_tool_height must be in [0, 0.5) m");
   if (!(min_depth >= 0 && min_depth < 0.2))
@@ -49,6 +51,14 @@ Eigen::Vector3d ClosingDirectionCamera(const perception::GraspCandidate& candida
   const Eigen::Vector3d e2 = n.cross(e1);
   const double a = candidate.gripper_rotation;
   return std::cos(a) * e1 + std::sin(a) * e2;
+}
+
+std::vector<Eigen::Vector3d> FingertipCornersTool(const GraspPoseOptions& o) {
+  std::vector<Eigen::Vector3d> c;
+  for (double x : {0.5 * o.opening, 0.5 * o.opening + o.finger_thickness})
+    for (double sx : {-1.0, 1.0})
+      for (double sy : {-1.0, 1.0}) c.emplace_back(sx * x, sy * 0.5 * o.finger_width, 0.0);
+  return c;
 }
 
 GraspPoses ComputeGraspPoses(const perception::GraspCandidate& candidate,
@@ -82,15 +92,22 @@ GraspPoses ComputeGraspPoses(const perception::GraspCandidate& candidate,
   const double w = candidate.width;
   double depth = (w > options.opening) ? h * options.opening / w : h;
   depth = std::max(depth, options.min_depth);
+  // The lowest tip corner lies `drop` below tool0 (rotation only, so the same for any depth).
+  double drop = 0;
+  for (const auto& c : FingertipCornersTool(options)) drop = std::max(drop, -(rot * c).z());
   Eigen::Vector3d after = g.point - depth * g.normal;
-  if (after.z() < options.min_tool_height) {
-    // Shorten the descent along the normal so that the tips stop at min_tool_height (a normal
-    // with z >= min_normal_z > 0 always reaches that plane).
-    const double excess = options.min_tool_height - after.z();
-    depth = std::max(0.0, depth - excess / g.normal.z());
+  const double lowest = after.z() - drop;
+  if (lowest < options.min_tool_height) {
+    // Shorten the descent along the normal until the lowest corner is at min_tool_height (a
+    // normal with z >= min_normal_z > 0 always rises towards that plane).
+    depth -= (options.min_tool_height - lowest) / g.normal.z();
+    if (depth < 0) {
+      g.fits = false;
+      depth = 0;
+    }
     after = g.point - depth * g.normal;
-    if (after.z() < options.min_tool_height) after.z() = options.min_tool_height;
   }
+  g.lowest_tip = after.z() - drop;
   g.depth = depth;
   g.before.linear() = rot;
   g.before.translation() = g.point + options.approach_distance * g.normal;

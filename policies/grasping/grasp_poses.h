@@ -14,11 +14,14 @@
 // `opening` straddle the ridge at +-opening/2; on the triangle's flanks the surface there lies
 // h * min(1, opening / w) below the ridge. tool0 (the fingertips) goes that far below the ridge
 // point along -normal: to the wrinkle's base when the fold fits between the fingers, to where
-// the fingertips meet the flanks when it is wider. It never goes below `min_tool_height` above
-// the table (the fingertips may touch the table top, robot/collision.h).
+// the fingertips meet the flanks when it is wider. No corner of the fingertips goes below
+// `min_tool_height` above the table (a tilted gripper's outer tip corners are lower than tool0;
+// the descent is shortened along the normal until they clear it). A candidate whose ridge is
+// too low for that (descent < 0) does not fit: `fits` is false.
 
 #include <Eigen/Geometry>
 #include <string>
+#include <vector>
 
 #include "cell/camera_model.h"
 #include "perception/types.h"
@@ -33,7 +36,12 @@ struct GraspPoseOptions {
   /// [m] finger opening when descending: the two-finger gripper's 5 cm (thesis 6.5.2,
   /// robot/robot_model.h GripperGeometry::max_opening).
   double opening = 0.05;
-  /// [m] lowest height of tool0 (the fingertips) above the table top: 2 mm keeps the tips off
+  /// [m] finger thickness along tool0 x and width along y (GripperGeometry of
+  /// robot/robot_model.h; PlanGrasp copies the robot model's values): the tip corners lie at
+  /// x = +-(opening / 2 + finger_thickness), y = +-finger_width / 2 in the tip plane.
+  double finger_thickness = 0.008;
+  double finger_width = 0.02;
+  /// [m] lowest height of any fingertip corner above the table top: 2 mm keeps the tips off
   /// the table's contact margin while reaching a fold's base.
   double min_tool_height = 0.002;
   /// [m] smallest descent below the ridge point: a candidate with a vanishing triplet height
@@ -54,6 +62,11 @@ struct GraspPoses {
   Eigen::Vector3d closing = Eigen::Vector3d::UnitX(); ///< unit closing direction (tool0 x)
   bool normal_replaced = false;  ///< the measured normal was too tilted: +z was used
   double depth = 0;              ///< [m] descent of tool0 below the ridge point along -normal
+  /// False when even with no descent a fingertip corner would be below min_tool_height (the
+  /// gripper is tilted over a ridge too close to the table); the poses are then not usable.
+  bool fits = true;
+  /// [m] lowest fingertip corner of the after pose above the table (world z).
+  double lowest_tip = 0;
   Eigen::Isometry3d before = Eigen::Isometry3d::Identity();  ///< world_T_tool0 before grasping
   Eigen::Isometry3d after = Eigen::Isometry3d::Identity();   ///< world_T_tool0 after grasping
 };
@@ -67,6 +80,9 @@ Eigen::Matrix3d ToolRotation(const Eigen::Vector3d& normal, const Eigen::Vector3
 /// angle about the normal from the camera x axis projected on the tangent plane (the convention
 /// of perception::ComputeGraspCandidates): cos(a) e1 + sin(a) (n x e1).
 Eigen::Vector3d ClosingDirectionCamera(const perception::GraspCandidate& candidate);
+
+/// The eight tip corners of the open fingers (tool0 frame, z = 0) for `options`.
+std::vector<Eigen::Vector3d> FingertipCornersTool(const GraspPoseOptions& options);
 
 /// The before- and after-grasp poses of a candidate seen by `camera` (see the file comment).
 /// Throws cb::Error for invalid options or a candidate with non-finite numbers.

@@ -122,6 +122,32 @@ TEST(GraspPoses, ClampsAtTableAndMinimumDepth) {
   EXPECT_NEAR(flat.after.translation().z(), 0.04 - GraspPoseOptions{}.min_depth, 1e-12);
 }
 
+// A gripper tilted 30 deg about world y: its outer tip corner at x = opening / 2 + thickness =
+// 3.3 cm lies 3.3 sin 30 = 1.65 cm below tool0, so tool0 stops 1.65 cm + min_tool_height above
+// the table, on the line along the normal; a ridge only 1 cm high cannot be reached at all.
+TEST(GraspPoses, TiltedGripperKeepsItsTipsAboveTheTable) {
+  const CameraModel cam = CameraModel::DefaultOverhead();
+  const double t = kPi / 6;
+  const Eigen::Vector3d n(std::sin(t), 0, std::cos(t));
+  const GraspPoseOptions o;
+  const double drop = (0.5 * o.opening + o.finger_thickness) * std::sin(t);
+  const GraspPoses g =
+      ComputeGraspPoses(CandidateAtWorld(cam, {0.1, 0, 0.02}, n, 0.0, 0.02, 0.02), cam);
+  EXPECT_TRUE(g.fits);
+  EXPECT_NEAR(g.after.translation().z(), o.min_tool_height + drop, 1e-12);
+  EXPECT_NEAR(g.lowest_tip, o.min_tool_height, 1e-12);
+  EXPECT_NEAR(g.depth, (0.02 - o.min_tool_height - drop) / std::cos(t), 1e-12);
+  EXPECT_NEAR((g.after.translation() - (Eigen::Vector3d(0.1, 0, 0.02) - g.depth * n)).norm(), 0,
+              1e-12);
+  const GraspPoses low =
+      ComputeGraspPoses(CandidateAtWorld(cam, {0.1, 0, 0.01}, n, 0.0, 0.02, 0.02), cam);
+  EXPECT_FALSE(low.fits);
+  // upright, the same low ridge fits (corners in the tip plane)
+  EXPECT_TRUE(ComputeGraspPoses(CandidateAtWorld(cam, {0.1, 0, 0.01}, {0, 0, 1}, 0, 0.02, 0.02),
+                                cam)
+                  .fits);
+}
+
 // A normal tilted beyond 60 deg (a depth-edge artefact) is replaced by +z.
 TEST(GraspPoses, SteepNormalReplaced) {
   const CameraModel cam = CameraModel::DefaultOverhead();
