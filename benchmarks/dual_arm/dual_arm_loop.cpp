@@ -80,6 +80,7 @@ nlohmann::json DecisionJson(const policies::DualArmDecision& d,
   j["single_params"] = d.single_params ? params(*d.single_params) : nlohmann::json();
   j["single_arm"] = d.single_arm;
   j["dual_planned"] = d.dual_planned;
+  j["dual_assignment"] = d.dual_assignment;
   j["exploration"] = ExplorationJson(d.exploration);
   j["single_exploration"] = ExplorationJson(d.single_exploration);
   j["arms"] = d.arms;

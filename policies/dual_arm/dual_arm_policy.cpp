@@ -158,8 +158,10 @@ DualArmDecision DecideDualArm(const Frame& frame, const std::vector<perception::
   if (!a || !b || !d.single_params)
     return halt("no_geometry", "a grasp point does not meet the table plane");
   const bool a_left = a->grasp_point.x() <= b->grasp_point.x();
-  d.dual_params[0] = a_left ? a : b;
-  d.dual_params[1] = a_left ? b : a;
+  // assignment 0: the half with the smaller x to the left arm; 1: swapped
+  const std::array<std::array<std::optional<FlatteningParameters>, 2>, 2> assignments = {
+      {{a_left ? a : b, a_left ? b : a}, {a_left ? b : a, a_left ? a : b}}};
+  d.dual_params = assignments[0];
   d.single_arm = ArmForPullDirection(d.single_params->pull_dir);
 
   const std::vector<double> offsets = ExplorationOffsets(options.exploration);
@@ -172,7 +174,8 @@ DualArmDecision DecideDualArm(const Frame& frame, const std::vector<perception::
   };
   auto plan_arm = [&](int arm, const FlatteningParameters& p, double off,
                       bool dual) -> const ArmFlatteningPlan& {
-    const int key_arm = dual ? arm : arm + 2;  // single-arm grasps differ from the halves'
+    // single-arm grasps (key 4, 5) differ from the halves' (key arm + 2 x assignment)
+    const int key_arm = dual ? arm + 2 * d.dual_assignment : arm + 4;
     const auto key = std::make_pair(key_arm, offset_index(off));
     auto it = cache.find(key);
     if (it != cache.end()) return it->second;
@@ -228,14 +231,25 @@ DualArmDecision DecideDualArm(const Frame& frame, const std::vector<perception::
   };
 
   if (options.mode == DualArmMode::kDual) {
-    d.exploration = ExplorePoses(options.exploration, [&](double dl, double dr) {
-      std::string why_not;
-      const bool ok = dual_motions(dl, dr, nullptr, &why_not);
-      // arm-level refusals are recorded by plan_arm; here only the pair's own (collisions)
-      if (!ok && why_not != "an arm is not planable")
-        d.refusals.push_back({{0, 1}, {dl, dr}, why_not});
-      return ok;
-    });
+    // Alg. 7 with the halves assigned by x; when no pair is planable so, with the halves
+    // swapped (a wrinkle along the robot's viewing direction puts both grasps on one side,
+    // where the x order makes the arms cross)
+    for (int asg = 0; asg < 2 && !d.exploration.ok; ++asg) {
+      d.dual_assignment = asg;
+      d.dual_params = assignments[asg];
+      d.exploration = ExplorePoses(options.exploration, [&](double dl, double dr) {
+        std::string why_not;
+        const bool ok = dual_motions(dl, dr, nullptr, &why_not);
+        // arm-level refusals are recorded by plan_arm; here only the pair's own (collisions)
+        if (!ok && why_not != "an arm is not planable")
+          d.refusals.push_back({{0, 1}, {dl, dr}, why_not});
+        return ok;
+      });
+    }
+    if (!d.exploration.ok) {
+      d.dual_assignment = 0;
+      d.dual_params = assignments[0];
+    }
     if (d.exploration.ok) {
       std::string unused;
       dual_motions(d.exploration.left, d.exploration.right, &d.motions, &unused);

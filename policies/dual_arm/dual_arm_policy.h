@@ -92,6 +92,9 @@ struct DualArmDecision {
   /// the smaller world x goes to the left arm); single_params for the bisector grasp.
   std::array<std::optional<FlatteningParameters>, 2> dual_params;
   std::optional<FlatteningParameters> single_params;
+  /// 0: the halves assigned by x as above; 1: swapped, tried when no pair was planable with 0
+  /// (a wrinkle along the robot's viewing direction puts both grasps on one side).
+  int dual_assignment = 0;
   int single_arm = -1;            ///< the arm the pulling direction selects (footnote 9)
   PoseExplorationResult exploration;         ///< Alg. 7 (dual mode)
   PoseExplorationResult single_exploration;  ///< single arm (fallback or single mode)
