@@ -91,8 +91,7 @@ void RegisterGraspCommands(CLI::App& app, int argc, char** argv) {
     bench::InstallStopHandler();
     const bench::RunnerSummary s = bench::RunGraspSuite(o, dir);
     std::cout << "run folder: " << dir << "\n"
-              << s.run << " trials run, " << s.failed << " failed, " << s.skipped
-              << " skipped\n";
+              << s.run << " trials run, " << s.failed << " failed, " << s.skipped << " skipped\n";
     if (fs::exists(fs::path(dir) / "tables.md")) std::cout << "tables: " << dir << "/tables.md\n";
   });
 #else

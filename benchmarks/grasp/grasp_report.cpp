@@ -53,9 +53,12 @@ std::string CsvQuote(const std::string& s) {
 std::string MdEscape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '|') o += "\\|";
-    else if (c == '\n') o += ' ';
-    else o += c;
+    if (c == '|')
+      o += "\\|";
+    else if (c == '\n')
+      o += ' ';
+    else
+      o += c;
   }
   return o;
 }
@@ -180,8 +183,8 @@ GraspTrials ReadGraspTrials(const std::filesystem::path& file) {
     t.line = static_cast<int>(i + 1);
     if (by_id.count(t.trial_id))
       out.warnings.push_back("trial '" + t.trial_id + "' appears on lines " +
-                             std::to_string(line_of[t.trial_id]) + " and " +
-                             std::to_string(i + 1) + ": the later is used");
+                             std::to_string(line_of[t.trial_id]) + " and " + std::to_string(i + 1) +
+                             ": the later is used");
     line_of[t.trial_id] = t.line;
     by_id[t.trial_id] = std::move(t);
   }
@@ -307,9 +310,8 @@ std::string GraspTablesMarkdown(const GraspReport& r, const std::string& png_not
      << "| report generated | " << UtcNow() << " by `clothbench report` from `"
      << r.data.path.filename().string() << "` alone |\n\n";
   md << "Records: " << r.data.trials.size() << " trials (" << r.overall.n << " ok, "
-     << r.overall.n_failed << " failed and left out of every figure), "
-     << r.per_item.size() << " items, at most " << r.max_attempts
-     << " grasp attempts per trial. " << png_note << "\n\n";
+     << r.overall.n_failed << " failed and left out of every figure), " << r.per_item.size()
+     << " items, at most " << r.max_attempts << " grasp attempts per trial. " << png_note << "\n\n";
   for (const auto& w : r.data.warnings) md << "- reader warning: " << MdEscape(w) << "\n";
   if (!r.data.warnings.empty()) md << "\n";
 
@@ -324,7 +326,8 @@ std::string GraspTablesMarkdown(const GraspReport& r, const std::string& png_not
   md << " average |\n|---|";
   for (size_t i = 0; i <= r.categories.size(); ++i) md << "---|";
   md << "\n| categories (ours) |";
-  for (const auto& c : r.categories) md << " " << Pct(r.per_category.at(c).first_attempt.rate) << " |";
+  for (const auto& c : r.categories)
+    md << " " << Pct(r.per_category.at(c).first_attempt.rate) << " |";
   md << " " << Pct(r.category_mean_first_attempt) << " |\n| 95 % interval (ours) |";
   for (const auto& c : r.categories) {
     const auto& p = r.per_category.at(c).first_attempt;
@@ -367,7 +370,8 @@ std::string GraspTablesMarkdown(const GraspReport& r, const std::string& png_not
   // Table 4.2
   md << "## Table 4.2: grasp attempts per successful grasp\n\n"
      << "Mean number of attempts to the first success over the trials that succeeded within "
-     << r.max_attempts << " attempts (attempts alternate flatness- and height-priority, "
+     << r.max_attempts
+     << " attempts (attempts alternate flatness- and height-priority, "
         "flatness first). The average is the mean of the category means, as the thesis's "
         "1.17. Thesis: 10 experiments per item, all of which succeeded eventually.\n\n";
   md << "| Number of trials |";
@@ -375,7 +379,8 @@ std::string GraspTablesMarkdown(const GraspReport& r, const std::string& png_not
   md << " average |\n|---|";
   for (size_t i = 0; i <= r.categories.size(); ++i) md << "---|";
   md << "\n| categories (ours) |";
-  for (const auto& c : r.categories) md << " " << Fmt(r.per_category.at(c).mean_attempts, 2) << " |";
+  for (const auto& c : r.categories)
+    md << " " << Fmt(r.per_category.at(c).mean_attempts, 2) << " |";
   md << " " << Fmt(r.category_mean_attempts, 2) << " |\n| categories (thesis) |";
   for (const auto& c : r.categories) {
     const auto* th = ThesisFor(c);
@@ -384,7 +389,8 @@ std::string GraspTablesMarkdown(const GraspReport& r, const std::string& png_not
   md << " " << Fmt(bench::kThesisAverageTrials, 2) << " |\n| items (ours) |";
   for (const auto& c : r.categories) {
     md << " ";
-    for (const auto& it : r.items_by_category.at(c)) md << Fmt(r.per_item.at(it).mean_attempts, 1) << " ";
+    for (const auto& it : r.items_by_category.at(c))
+      md << Fmt(r.per_item.at(it).mean_attempts, 1) << " ";
     md << "|";
   }
   md << " |\n| items (thesis) |";
@@ -410,8 +416,11 @@ std::string GraspTablesMarkdown(const GraspReport& r, const std::string& png_not
   for (int k = 0; k <= nh; ++k) md << "---|";
   md << "\n| ours (trials) |";
   for (int k = 1; k <= nh; ++k)
-    md << " " << (k <= static_cast<int>(r.overall.attempts_histogram.size())
-                      ? r.overall.attempts_histogram[k - 1] : 0) << " |";
+    md << " "
+       << (k <= static_cast<int>(r.overall.attempts_histogram.size())
+               ? r.overall.attempts_histogram[k - 1]
+               : 0)
+       << " |";
   md << " " << r.overall.no_success << " |\n| thesis (of 150 successes) |";
   for (int k = 1; k <= nh; ++k) {
     const auto& h = bench::ThesisAttemptHistogram();
@@ -421,7 +430,8 @@ std::string GraspTablesMarkdown(const GraspReport& r, const std::string& png_not
 
   // per item
   md << "## Per item\n\n| item | category | trials | failed | first attempt | 95 % interval | "
-        "success within cap | mean attempts (SD) | halts |\n|---|---|---|---|---|---|---|---|---|\n";
+        "success within cap | mean attempts (SD) | halts "
+        "|\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : r.categories)
     for (const auto& it : r.items_by_category.at(c)) {
       const auto& g = r.per_item.at(it);
@@ -504,7 +514,8 @@ json GraspSummaryJson(const GraspReport& r) {
                            {"item_mean_trials", th->item_mean_trials}};
   }
   json strat = json::object();
-  for (const auto& [k, v] : r.per_strategy) strat[k] = {{"executed", v.first}, {"succeeded", v.second}};
+  for (const auto& [k, v] : r.per_strategy)
+    strat[k] = {{"executed", v.first}, {"succeeded", v.second}};
   auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   return {{"suite", "grasp"},
           {"run", r.run},
@@ -551,9 +562,9 @@ std::string GraspAttemptsCsv(const GraspReport& r) {
   for (const auto& t : r.data.trials)
     for (const auto& a : t.attempts)
       s << CsvQuote(t.trial_id) << "," << t.item << "," << t.category << "," << a.attempt << ","
-        << a.strategy << "," << a.executed << "," << a.n_candidates << ","
-        << a.skip_reasons.size() << "," << a.touch_after_close << "," << a.success << ","
-        << ms(a, "capture_ms") << "," << ms(a, "parse_ms") << "," << ms(a, "plan_ms") << "\n";
+        << a.strategy << "," << a.executed << "," << a.n_candidates << "," << a.skip_reasons.size()
+        << "," << a.touch_after_close << "," << a.success << "," << ms(a, "capture_ms") << ","
+        << ms(a, "parse_ms") << "," << ms(a, "plan_ms") << "\n";
   return s.str();
 }
 
@@ -567,8 +578,8 @@ std::string GraspItemsCsv(const GraspReport& r) {
     s << level << "," << name << "," << cat << "," << g.n << "," << g.n_failed << ","
       << g.first_attempt.k << "," << Fmt(g.first_attempt.rate, 4) << ","
       << Fmt(g.first_attempt.low, 4) << "," << Fmt(g.first_attempt.high, 4) << ","
-      << g.success_within_cap.k << "," << Fmt(g.mean_attempts, 4) << ","
-      << Fmt(g.sd_attempts, 4) << "," << Fmt(th_rate, 1) << "," << Fmt(th_trials, 2) << "\n";
+      << g.success_within_cap.k << "," << Fmt(g.mean_attempts, 4) << "," << Fmt(g.sd_attempts, 4)
+      << "," << Fmt(th_rate, 1) << "," << Fmt(th_trials, 2) << "\n";
   };
   for (const auto& c : r.categories) {
     const auto* th = ThesisFor(c);
@@ -594,14 +605,14 @@ std::string SuccessPerCategorySvg(const GraspReport& r) {
   SvgDocument doc(w, h);
   const int n = static_cast<int>(r.categories.size()) + 1;
   PlotFrame f(&doc, 60, 40, w - 90, h - 100, 0, n, 0, 100);
-  f.DrawAxes("", "first-attempt success [%]", "Grasping success per category (thesis Table 4.1)",
-             n, 5);
+  f.DrawAxes("", "first-attempt success [%]", "Grasping success per category (thesis Table 4.1)", n,
+             5);
   const double bw = (f.X(1) - f.X(0)) * 0.35;
   for (int i = 0; i < n; ++i) {
     const bool avg = i == n - 1;
     const std::string cat = avg ? "" : r.categories[i];
-    const double ours = 100.0 * (avg ? r.category_mean_first_attempt
-                                     : r.per_category.at(cat).first_attempt.rate);
+    const double ours =
+        100.0 * (avg ? r.category_mean_first_attempt : r.per_category.at(cat).first_attempt.rate);
     const auto* th = avg ? nullptr : ThesisFor(cat);
     const double thesis = avg ? bench::kThesisAverageSuccess : (th ? th->success_percent : kNan);
     const double xc = f.X(i + 0.5);
@@ -609,7 +620,8 @@ std::string SuccessPerCategorySvg(const GraspReport& r) {
       doc.Rect(xc - bw, f.Y(ours), bw, f.Y(0) - f.Y(ours), "#1f77b4");
       if (!avg) {  // Wilson interval
         const auto& p = r.per_category.at(cat).first_attempt;
-        doc.Line(xc - bw / 2, f.Y(100 * p.low), xc - bw / 2, f.Y(100 * p.high), Stroke{"#000000", 1.2, ""});
+        doc.Line(xc - bw / 2, f.Y(100 * p.low), xc - bw / 2, f.Y(100 * p.high),
+                 Stroke{"#000000", 1.2, ""});
       }
     }
     if (std::isfinite(thesis)) doc.Rect(xc, f.Y(thesis), bw, f.Y(0) - f.Y(thesis), "#ff7f0e");
@@ -630,16 +642,18 @@ std::string AttemptsHistogramSvg(const GraspReport& r) {
   const int ours_total = r.overall.n;
   const auto& th = bench::ThesisAttemptHistogram();
   PlotFrame f(&doc, 60, 40, w - 90, h - 100, 0, nb, 0, 100);
-  f.DrawAxes("", "trials [%]", "Attempts to the first success (ours: % of trials; thesis: % of 150)",
-             nb, 5);
+  f.DrawAxes("", "trials [%]",
+             "Attempts to the first success (ours: % of trials; thesis: % of 150)", nb, 5);
   const double bw = (f.X(1) - f.X(0)) * 0.35;
   for (int k = 0; k < nb; ++k) {
     const bool none = k == nh;
     const int count = none ? r.overall.no_success
                            : (k < static_cast<int>(r.overall.attempts_histogram.size())
-                                  ? r.overall.attempts_histogram[k] : 0);
+                                  ? r.overall.attempts_histogram[k]
+                                  : 0);
     const double ours = ours_total ? 100.0 * count / ours_total : kNan;
-    const double thesis = none ? 0.0 : 100.0 * (k < static_cast<int>(th.size()) ? th[k] : 0) / 150.0;
+    const double thesis =
+        none ? 0.0 : 100.0 * (k < static_cast<int>(th.size()) ? th[k] : 0) / 150.0;
     const double xc = f.X(k + 0.5);
     if (std::isfinite(ours)) doc.Rect(xc - bw, f.Y(ours), bw, f.Y(0) - f.Y(ours), "#1f77b4");
     doc.Rect(xc, f.Y(thesis), bw, f.Y(0) - f.Y(thesis), "#ff7f0e");
@@ -690,8 +704,9 @@ WrittenGraspReport WriteGraspReport(const std::filesystem::path& run_dir, bool w
   if (write_png) {
     const std::filesystem::path rsvg = FindOnPath("rsvg-convert");
     if (rsvg.empty()) {
-      png_note = "PNG copies of the plots: not written (rsvg-convert, Debian package "
-                 "librsvg2-bin, is not installed); the SVGs are complete.";
+      png_note =
+          "PNG copies of the plots: not written (rsvg-convert, Debian package "
+          "librsvg2-bin, is not installed); the SVGs are complete.";
     } else {
       bool ok = true;
       std::string why;
@@ -713,10 +728,10 @@ WrittenGraspReport WriteGraspReport(const std::filesystem::path& run_dir, bool w
   w.files.push_back(run_dir / "tables.md");
   WriteText(run_dir / "summary.json", GraspSummaryJson(r).dump(2) + "\n");
   w.files.push_back(run_dir / "summary.json");
-  for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
-           {"trials.csv", GraspTrialsCsv(r)},
-           {"attempts.csv", GraspAttemptsCsv(r)},
-           {"items.csv", GraspItemsCsv(r)}}) {
+  for (const auto& [name, text] :
+       std::vector<std::pair<std::string, std::string>>{{"trials.csv", GraspTrialsCsv(r)},
+                                                        {"attempts.csv", GraspAttemptsCsv(r)},
+                                                        {"items.csv", GraspItemsCsv(r)}}) {
     WriteText(run_dir / name, text);
     w.files.push_back(run_dir / name);
   }

@@ -15,13 +15,13 @@ namespace cb::report {
 
 /// One executed or planned grasp attempt of a record (docs/reports.md, "Grasp trial records").
 struct GraspAttemptRecord {
-  int attempt = 0;                   ///< 1-based
-  std::string strategy;              ///< "flatness" or "height"
-  bool executed = false;             ///< a grasp was carried out (false: nothing plannable)
+  int attempt = 0;        ///< 1-based
+  std::string strategy;   ///< "flatness" or "height"
+  bool executed = false;  ///< a grasp was carried out (false: nothing plannable)
   bool success = false;
   bool touch_after_close = false;
   int n_candidates = 0;
-  std::vector<std::string> skip_reasons;  ///< planner refusals before the chosen candidate
+  std::vector<std::string> skip_reasons;     ///< planner refusals before the chosen candidate
   std::map<std::string, double> timings_ms;  ///< capture_ms, parse_ms, plan_ms, ...
 };
 
@@ -36,7 +36,7 @@ struct GraspTrialRecord {
   int n_attempts = 0;           ///< executed grasps
   double wall_time_s = 0;       ///< NaN when absent (failed records)
   std::vector<GraspAttemptRecord> attempts;
-  int line = 0;                 ///< 1-based line in trials.jsonl
+  int line = 0;  ///< 1-based line in trials.jsonl
 };
 
 /// Parses one grasp record; throws cb::Error "<where>: field '<name>': <problem>".
@@ -62,11 +62,11 @@ Proportion WilsonProportion(int k, int n, double z = 1.959963984540054);
 /// Figures of a group of trials (an item, a category, or all).
 struct GraspGroupFigures {
   std::string name;
-  int n = 0;         ///< ok trials
-  int n_failed = 0;  ///< failed trials (left out of the figures)
-  Proportion first_attempt;     ///< Table 4.1
+  int n = 0;                 ///< ok trials
+  int n_failed = 0;          ///< failed trials (left out of the figures)
+  Proportion first_attempt;  ///< Table 4.1
   Proportion success_within_cap;
-  double mean_attempts = 0;     ///< Table 4.2: mean attempts over successful trials (NaN: none)
+  double mean_attempts = 0;  ///< Table 4.2: mean attempts over successful trials (NaN: none)
   double sd_attempts = 0;
   std::vector<int> attempts_histogram;  ///< [k-1] = successes needing k attempts
   int no_success = 0;                   ///< ok trials without a success

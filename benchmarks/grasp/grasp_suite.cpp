@@ -108,11 +108,13 @@ RunnerSummary RunGraspSuite(const GraspSuiteOptions& options, const std::string&
   nlohmann::json items = nlohmann::json::array();
   for (const auto& s : specs)
     if (s.trial == 0)
-      items.push_back({{"item", s.item.name}, {"category", s.item.category},
+      items.push_back({{"item", s.item.name},
+                       {"category", s.item.category},
                        {"material", fs::relative(s.item.material, CB_SOURCE_DIR).string()}});
   run["items"] = items;
-  run["seeds"] = "drop seed of trial k of item i = GraspTrialSeed(seed, i, k) "
-                 "(benchmarks/grasp/grasp_trial.h); each record has its own";
+  run["seeds"] =
+      "drop seed of trial k of item i = GraspTrialSeed(seed, i, k) "
+      "(benchmarks/grasp/grasp_trial.h); each record has its own";
   const fs::path run_json = fs::path(run_dir) / "run.json";
   std::ofstream(run_json) << run.dump(2) << "\n";
 
@@ -120,9 +122,9 @@ RunnerSummary RunGraspSuite(const GraspSuiteOptions& options, const std::string&
   for (const auto& s : specs) {
     TrialJob job;
     job.trial_id = GraspTrialId(s.item, s.trial);
-    job.failure_fields = {{"suite", "grasp"},         {"item", s.item.name},
-                          {"category", s.item.category}, {"item_index", s.item.index},
-                          {"trial", s.trial},         {"seed", s.seed}};
+    job.failure_fields = {
+        {"suite", "grasp"},           {"item", s.item.name}, {"category", s.item.category},
+        {"item_index", s.item.index}, {"trial", s.trial},    {"seed", s.seed}};
     job.run = [s, topt]() { return RunGraspTrial(s, topt); };
     jobs.push_back(std::move(job));
   }

@@ -22,8 +22,8 @@ struct GraspSuiteOptions {
   std::string urdf;           ///< arms' URDF (default: urdf/clopema.urdf of the source tree)
   GraspTrialOptions trial;
   RunnerOptions runner;
-  bool write_report = true;   ///< tables, CSVs and plots at the end
-  std::string command_line;   ///< recorded in run.json
+  bool write_report = true;  ///< tables, CSVs and plots at the end
+  std::string command_line;  ///< recorded in run.json
   bool IsValid(std::string* why) const;
 };
 

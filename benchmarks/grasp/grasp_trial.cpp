@@ -95,7 +95,8 @@ bool GraspTrialOptions::IsValid(std::string* why) const {
     return fail("parse.method must be geometry (the only method with grasp candidates)");
   if (!parse.compute_grasps) return fail("parse.compute_grasps must be on");
   if (cell.urdf.empty()) return fail("cell.urdf must name the arms' URDF");
-  if (!(success_height > 0 && success_height < 1)) return fail("success_height must be in (0, 1) m");
+  if (!(success_height > 0 && success_height < 1))
+    return fail("success_height must be in (0, 1) m");
   std::string w;
   if (!planner.IsValid(&w)) return fail(w);
   if (!parse.IsValid(&w)) return fail("parse: " + w);
@@ -140,8 +141,8 @@ json RunGraspTrial(const GraspTrialSpec& spec, const GraspTrialOptions& options)
   sim::CrumpleOptions drop = options.drop;
   drop.seed = spec.seed;
   const sim::CrumpleResult dropped = sim::Crumple(&cell.world(), drop);
-  if (!dropped.ok) throw Error("grasp trial " + GraspTrialId(spec.item, spec.trial) +
-                               ": drop: " + dropped.reason);
+  if (!dropped.ok)
+    throw Error("grasp trial " + GraspTrialId(spec.item, spec.trial) + ": drop: " + dropped.reason);
   json drops = json::array();
   for (const auto& d : dropped.drops)
     drops.push_back({{"grasp_point", Vec(d.grasp_point)},
@@ -155,7 +156,8 @@ json RunGraspTrial(const GraspTrialSpec& spec, const GraspTrialOptions& options)
   int success_attempt = 0;  // 1-based, 0 = none
   int total_refusals = 0;
   for (int a = 0; a < options.max_attempts; ++a) {
-    const policies::GraspStrategy strategy = policies::StrategyForAttempt(a, options.first_strategy);
+    const policies::GraspStrategy strategy =
+        policies::StrategyForAttempt(a, options.first_strategy);
     json at = {{"attempt", a + 1}, {"strategy", policies::GraspStrategyName(strategy)}};
     json timings = json::object();
     auto t = Clock::now();
@@ -167,9 +169,8 @@ json RunGraspTrial(const GraspTrialSpec& spec, const GraspTrialOptions& options)
     at["n_wrinkles"] = parse.wrinkles.size();
     at["n_candidates"] = parse.grasps.size();
     t = Clock::now();
-    const policies::GraspPlan plan =
-        policies::PlanGrasp(*model, cell.Robot(), parse.grasps, frame.camera, strategy,
-                            options.planner, failed_points);
+    const policies::GraspPlan plan = policies::PlanGrasp(
+        *model, cell.Robot(), parse.grasps, frame.camera, strategy, options.planner, failed_points);
     timings["plan_ms"] = MsSince(t);
     json skips = json::array();
     for (const auto& s : plan.skips)
@@ -215,10 +216,10 @@ json RunGraspTrial(const GraspTrialSpec& spec, const GraspTrialOptions& options)
     const Outcome approach = Run(cell, plan.approach, "approach");
     motions["approach"] = OutcomeJson(approach);
     if (approach.ok()) {
-      const Outcome close = Run(
-          cell, policies::GripperInPlace(arm, cell.Robot().joints[arm], GripperCommand::kClose,
-                                         options.planner),
-          "close");
+      const Outcome close = Run(cell,
+                                policies::GripperInPlace(arm, cell.Robot().joints[arm],
+                                                         GripperCommand::kClose, options.planner),
+                                "close");
       motions["close"] = OutcomeJson(close);
       held = close.ok() && Touch(close, arm);
       held_nodes = static_cast<int>(cell.world().HeldNodes(arm).size());
@@ -230,8 +231,8 @@ json RunGraspTrial(const GraspTrialSpec& spec, const GraspTrialOptions& options)
           motions["lift"] = OutcomeJson(lifted);
           touch_after_hold = lifted.ok() && Touch(lifted, arm);
           HeldHeights(cell.world(), arm, &held_min_z, &held_mean_z);
-          success = touch_after_hold && std::isfinite(held_min_z) &&
-                    held_min_z >= options.success_height;
+          success =
+              touch_after_hold && std::isfinite(held_min_z) && held_min_z >= options.success_height;
         } else {
           motions["lift"] = {{"status", "not_planned"}, {"reason", lift.why}};
         }

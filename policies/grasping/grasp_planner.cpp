@@ -131,7 +131,8 @@ GraspPlan PlanGrasp(const robot::RobotModel& model, const RobotState& state,
       std::snprintf(text, sizeof(text),
                     "poses: the tilted gripper's tips would go below the table (ridge %.1f cm "
                     "high, normal %.0f deg from vertical)",
-                    100.0 * poses.point.z(), std::acos(poses.normal.z()) * 180.0 / 3.14159265358979);
+                    100.0 * poses.point.z(),
+                    std::acos(poses.normal.z()) * 180.0 / 3.14159265358979);
       plan.skips.push_back({ci, -1, text});
       continue;
     }
@@ -168,11 +169,13 @@ GraspPlan PlanGrasp(const robot::RobotModel& model, const RobotState& state,
         robot::PlannedPath jm =
             robot::PlanJointMove(model, arm, start, ik.q, others, options.transfer);
         if (!jm.ok) {
-          plan.skips.push_back({ci, arm, "to before pose: " + leg1.why + "; joint move: " + jm.why});
+          plan.skips.push_back(
+              {ci, arm, "to before pose: " + leg1.why + "; joint move: " + jm.why});
           continue;
         }
         // The gripper opens at the start of the approach.
-        if (!jm.trajectory.points.empty()) jm.trajectory.points.front().gripper = GripperCommand::kOpen;
+        if (!jm.trajectory.points.empty())
+          jm.trajectory.points.front().gripper = GripperCommand::kOpen;
         leg1 = jm;
         joint_move = true;
       } else if (!leg1.trajectory.points.empty()) {
@@ -188,7 +191,8 @@ GraspPlan PlanGrasp(const robot::RobotModel& model, const RobotState& state,
       const robot::PlannedPath leg2 = robot::PlanCartesianPath(
           model, arm, q_before, {{poses.after, GripperCommand::kNone}}, others, options.trajectory);
       if (!leg2.ok || leg2.trajectory.points.empty()) {
-        plan.skips.push_back({ci, arm, "descent: " + (leg2.ok ? std::string("empty path") : leg2.why)});
+        plan.skips.push_back(
+            {ci, arm, "descent: " + (leg2.ok ? std::string("empty path") : leg2.why)});
         continue;
       }
       traj = leg1.trajectory;
@@ -208,8 +212,9 @@ GraspPlan PlanGrasp(const robot::RobotModel& model, const RobotState& state,
     }
   }
   plan.why = "all " + std::to_string(tried) + " candidates tried were refused";
-  if (tried == 0) plan.why = "no candidate left to try (" + std::to_string(plan.skips.size()) +
-                             " excluded or without poses)";
+  if (tried == 0)
+    plan.why = "no candidate left to try (" + std::to_string(plan.skips.size()) +
+               " excluded or without poses)";
   return plan;
 }
 
@@ -255,9 +260,8 @@ PlannedMotion PlanReleaseAndRetreat(const robot::RobotModel& model, const RobotS
   ArmTrajectory traj = StayThen(arm, q, options.gripper_time, GripperCommand::kOpen);
   Eigen::Isometry3d up = model.ForwardKinematics(arm, q);
   up.translation().z() += options.poses.approach_distance;
-  const robot::PlannedPath rise =
-      robot::PlanCartesianPath(model, arm, q, {{up, GripperCommand::kNone}}, others,
-                               options.trajectory);
+  const robot::PlannedPath rise = robot::PlanCartesianPath(
+      model, arm, q, {{up, GripperCommand::kNone}}, others, options.trajectory);
   ArmJoints from = q;
   if (rise.ok && !rise.trajectory.points.empty()) {
     Append(&traj, rise.trajectory);
@@ -267,8 +271,8 @@ PlannedMotion PlanReleaseAndRetreat(const robot::RobotModel& model, const RobotS
   const robot::PlannedPath home =
       robot::PlanJointMove(model, arm, from, model.arm(arm).home, others, options.transfer);
   if (!home.ok) {
-    out.why = "retreat: " + (rise.ok ? std::string() : "rise: " + rise.why + "; ") +
-              "home: " + home.why;
+    out.why =
+        "retreat: " + (rise.ok ? std::string() : "rise: " + rise.why + "; ") + "home: " + home.why;
     return out;
   }
   Append(&traj, home.trajectory);

@@ -71,14 +71,14 @@ struct CandidateSkip {
 /// A planned grasp: the chosen candidate, its poses, and the approach motion.
 struct GraspPlan {
   bool ok = false;
-  std::string why;           ///< when !ok: "no grasp candidates", "all 12 candidates refused"
+  std::string why;  ///< when !ok: "no grasp candidates", "all 12 candidates refused"
   GraspStrategy strategy = GraspStrategy::kFlatnessPriority;
-  int candidate = -1;        ///< index into the candidate list
-  int rank = -1;             ///< the candidate's rank under the strategy
-  int arm = -1;              ///< arm that grasps
-  GraspPoses poses;          ///< world frame
-  ArmJoints q_before{};      ///< [rad] at the before-grasp pose
-  ArmJoints q_after{};       ///< [rad] at the after-grasp pose
+  int candidate = -1;    ///< index into the candidate list
+  int rank = -1;         ///< the candidate's rank under the strategy
+  int arm = -1;          ///< arm that grasps
+  GraspPoses poses;      ///< world frame
+  ArmJoints q_before{};  ///< [rad] at the before-grasp pose
+  ArmJoints q_after{};   ///< [rad] at the after-grasp pose
   /// Current joints -> before (gripper opened at the start) -> after; label "approach".
   RobotMotionAction approach;
   bool approach_joint_move = false;  ///< first leg planned in joint space (Cartesian refused)

@@ -20,9 +20,11 @@ bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 bool GraspPoseOptions::IsValid(std::string* why) const {
   if (!(approach_distance > 0 && approach_distance < 1.0))
     return Fail(why, "grasp poses: approach_distance must be in (0, 1) m");
-  if (!(opening > 0 && opening < 0.5)) return Fail(why, "grasp poses: opening must be in (0, 0.5) m");
+  if (!(opening > 0 && opening < 0.5))
+    return Fail(why, "grasp poses: opening must be in (0, 0.5) m");
   if (!(finger_thickness >= 0 && finger_thickness < 0.1 && finger_width >= 0 && finger_width < 0.2))
-    return Fail(why, "grasp poses: finger_thickness must be in [0, 0.1) m, finger_width in [0, 0.2) m");
+    return Fail(why,
+                "grasp poses: finger_thickness must be in [0, 0.1) m, finger_width in [0, 0.2) m");
   if (!(min_tool_height >= 0 && min_tool_height < 0.5))
     return Fail(why, "grasp poses: min_tool_height must be in [0, 0.5) m");
   if (!(min_depth >= 0 && min_depth < 0.2))
@@ -61,8 +63,8 @@ std::vector<Eigen::Vector3d> FingertipCornersTool(const GraspPoseOptions& o) {
   return c;
 }
 
-GraspPoses ComputeGraspPoses(const perception::GraspCandidate& candidate,
-                             const CameraModel& camera, const GraspPoseOptions& options) {
+GraspPoses ComputeGraspPoses(const perception::GraspCandidate& candidate, const CameraModel& camera,
+                             const GraspPoseOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw Error(why);
   if (!Finite(candidate.position) || !Finite(candidate.normal) ||

@@ -57,9 +57,9 @@ struct GraspPoseOptions {
 
 /// The two poses of one grasp and the quantities they were made of (world frame).
 struct GraspPoses {
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< [m] grasping point (the ridge point)
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); ///< unit surface normal used (world)
-  Eigen::Vector3d closing = Eigen::Vector3d::UnitX(); ///< unit closing direction (tool0 x)
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();     ///< [m] grasping point (the ridge point)
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   ///< unit surface normal used (world)
+  Eigen::Vector3d closing = Eigen::Vector3d::UnitX();  ///< unit closing direction (tool0 x)
   bool normal_replaced = false;  ///< the measured normal was too tilted: +z was used
   double depth = 0;              ///< [m] descent of tool0 below the ridge point along -normal
   /// False when even with no descent a fingertip corner would be below min_tool_height (the
@@ -86,7 +86,7 @@ std::vector<Eigen::Vector3d> FingertipCornersTool(const GraspPoseOptions& option
 
 /// The before- and after-grasp poses of a candidate seen by `camera` (see the file comment).
 /// Throws cb::Error for invalid options or a candidate with non-finite numbers.
-GraspPoses ComputeGraspPoses(const perception::GraspCandidate& candidate,
-                             const CameraModel& camera, const GraspPoseOptions& options = {});
+GraspPoses ComputeGraspPoses(const perception::GraspCandidate& candidate, const CameraModel& camera,
+                             const GraspPoseOptions& options = {});
 
 }  // namespace cb::policies

@@ -24,7 +24,8 @@ const char* GraspStrategyName(GraspStrategy strategy);
 GraspStrategy GraspStrategyFromName(std::string_view name);
 
 /// Strategy of attempt `attempt` (0-based): `first` on even attempts, the other on odd ones.
-GraspStrategy StrategyForAttempt(int attempt, GraspStrategy first = GraspStrategy::kFlatnessPriority);
+GraspStrategy StrategyForAttempt(int attempt,
+                                 GraspStrategy first = GraspStrategy::kFlatnessPriority);
 
 /// Indices of `candidates` in the strategy's rank order (rank 0 first). Candidates without a
 /// rank (-1) come last in their input order; equal ranks keep the input order.

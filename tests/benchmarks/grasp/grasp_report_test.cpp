@@ -32,15 +32,17 @@ json Record(const std::string& item, const std::string& cat, int item_index, int
   json attempts = json::array();
   const int n = success_at ? success_at : max_attempts;
   for (int a = 1; a <= n; ++a)
-    attempts.push_back({{"attempt", a},
-                        {"strategy", a % 2 ? "flatness" : "height"},
-                        {"executed", true},
-                        {"n_candidates", 12},
-                        {"skips", json::array({{{"candidate", 3}, {"arm", 1},
-                                                 {"reason", "before pose: unreachable: 1.52 m"}}})},
-                        {"touch_after_close", a == success_at},
-                        {"success", a == success_at},
-                        {"timings", {{"capture_ms", 4.0 * a}, {"parse_ms", 30.0}, {"plan_ms", 2.0}}}});
+    attempts.push_back(
+        {{"attempt", a},
+         {"strategy", a % 2 ? "flatness" : "height"},
+         {"executed", true},
+         {"n_candidates", 12},
+         {"skips",
+          json::array(
+              {{{"candidate", 3}, {"arm", 1}, {"reason", "before pose: unreachable: 1.52 m"}}})},
+         {"touch_after_close", a == success_at},
+         {"success", a == success_at},
+         {"timings", {{"capture_ms", 4.0 * a}, {"parse_ms", 30.0}, {"plan_ms", 2.0}}}});
   char id[64];
   std::snprintf(id, sizeof(id), "%s/%02d", item.c_str(), trial);
   return {{"suite", "grasp"},
@@ -75,14 +77,16 @@ fs::path WriteRun(const std::string& name, const std::vector<json>& records) {
   bench::TrialJob bad;
   bad.trial_id = "jeans-1/09";
   bad.failure_fields = {{"suite", "grasp"}, {"item", "jeans-1"}, {"category", "jeans"},
-                        {"item_index", 9}, {"trial", 9}, {"seed", 77}};
+                        {"item_index", 9},  {"trial", 9},        {"seed", 77}};
   bad.run = []() -> json { throw Error("drop: simulation failed: nan position"); };
   jobs.push_back(bad);
   bench::RunnerOptions o;
   o.jobs = 2;
   bench::RunTrials(jobs, (dir / "trials.jsonl").string(), o);
-  std::ofstream(dir / "run.json") << json({{"suite", "grasp"}, {"git_revision", "abc123"},
-                                           {"date", "2026-01-01T00:00:00Z"}, {"machine", "test"},
+  std::ofstream(dir / "run.json") << json({{"suite", "grasp"},
+                                           {"git_revision", "abc123"},
+                                           {"date", "2026-01-01T00:00:00Z"},
+                                           {"machine", "test"},
                                            {"options", {{"seed", 5}}}})
                                          .dump();
   return dir;
@@ -188,7 +192,8 @@ TEST(GraspReport, FiguresAgainstHandCounts) {
 TEST(GraspReport, RefusalClass) {
   EXPECT_EQ(RefusalClass("descent: waypoint 12: collision: left link_b vs table"),
             "descent: waypoint #");
-  EXPECT_EQ(RefusalClass("excluded: 1.2 cm from a failed grasp"), "excluded: #.# cm from a failed grasp");
+  EXPECT_EQ(RefusalClass("excluded: 1.2 cm from a failed grasp"),
+            "excluded: #.# cm from a failed grasp");
 }
 
 TEST(GraspReport, WritesEveryFileAndDispatches) {

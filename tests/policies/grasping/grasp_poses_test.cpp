@@ -143,9 +143,8 @@ TEST(GraspPoses, TiltedGripperKeepsItsTipsAboveTheTable) {
       ComputeGraspPoses(CandidateAtWorld(cam, {0.1, 0, 0.01}, n, 0.0, 0.02, 0.02), cam);
   EXPECT_FALSE(low.fits);
   // upright, the same low ridge fits (corners in the tip plane)
-  EXPECT_TRUE(ComputeGraspPoses(CandidateAtWorld(cam, {0.1, 0, 0.01}, {0, 0, 1}, 0, 0.02, 0.02),
-                                cam)
-                  .fits);
+  EXPECT_TRUE(
+      ComputeGraspPoses(CandidateAtWorld(cam, {0.1, 0, 0.01}, {0, 0, 1}, 0, 0.02, 0.02), cam).fits);
 }
 
 // A normal tilted beyond 60 deg (a depth-edge artefact) is replaced by +z.
