@@ -545,6 +545,9 @@ SettleStatus ClothWorld::Settle(const SettleOptions& options, ClothHealth* healt
 }
 
 double ClothWorld::Time() const { return impl_->time; }
+void ClothWorld::AdvanceClock(int steps) {
+  for (int k = 0; k < steps; ++k) impl_->time += impl_->opt.time_step;  // as Step() counts
+}
 int ClothWorld::NodeCount() const { return impl_->cloth->m_nodes.size(); }
 
 std::vector<Eigen::Vector3f> ClothWorld::NodePositions() const {

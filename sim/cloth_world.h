@@ -88,6 +88,10 @@ class ClothWorld {
   SettleStatus Settle(const SettleOptions& options, ClothHealth* health = nullptr);
 
   double Time() const;
+  /// Advances the clock by `steps` fixed steps without simulating: for a cloth at rest that
+  /// nothing touches (an arm moving through free space), stepping would change nothing that
+  /// matters. The caller decides when that holds (SimRobotOptions::freeze_speed).
+  void AdvanceClock(int steps);
   int NodeCount() const;
   std::vector<Eigen::Vector3f> NodePositions() const;
   std::vector<Eigen::Vector3f> NodeVelocities() const;

@@ -39,6 +39,7 @@ nlohmann::json OptionsJson(const GraspSuiteOptions& o, const std::string& urdf) 
           {"max_attempts", o.trial.max_attempts},
           {"first_strategy", policies::GraspStrategyName(o.trial.first_strategy)},
           {"success_height", o.trial.success_height},
+          {"freeze_speed", o.trial.cell.robot.freeze_speed},
           {"drops", o.trial.drop.drops},
           {"planner",
            {{"approach_distance", p.poses.approach_distance},

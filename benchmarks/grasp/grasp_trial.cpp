@@ -83,6 +83,9 @@ GraspTrialOptions::GraspTrialOptions() {
   parse.keep_maps = false;
   drop.drops = 1;
   cell.render.render_rgb = false;  // perception reads depth and mask only
+  // the arms' free-space legs over the resting dropped cloth need no cloth steps (~2.2 of a
+  // trial's ~6 simulated seconds); 1 mm/s is a fifth of the 5 mm/s rest criterion
+  cell.robot.freeze_speed = 0.001;
 }
 
 bool GraspTrialOptions::IsValid(std::string* why) const {

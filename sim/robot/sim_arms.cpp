@@ -40,6 +40,8 @@ bool SimRobotOptions::IsValid(std::string* why) const {
     return Fail(why, "robot options: start_tolerance must be positive");
   if (!(std::isfinite(table_tolerance) && table_tolerance >= 0))
     return Fail(why, "robot options: table_tolerance must be >= 0");
+  if (!(std::isfinite(freeze_speed) && freeze_speed >= 0))
+    return Fail(why, "robot options: freeze_speed must be >= 0");
   return true;
 }
 
@@ -281,13 +283,22 @@ Outcome SimArms::Execute(ClothWorld* world, const RobotMotionAction& motion,
       }
     };
     apply_reached(0.0);
+    // a resting cloth that nothing holds is not stepped (SimRobotOptions::freeze_speed)
+    auto frozen = [&]() {
+      return options_.freeze_speed > 0 && !world->Holding() &&
+             world->MaxNodeSpeed() < options_.freeze_speed;
+    };
     const int steps = StepsFor(end, dt);
     for (int k = 1; k <= steps && health.ok; ++k) {
       const double t = k * dt;
       for (int a = 0; a < ArmCount(); ++a)
         if (traj[a]) arms_[a].q = JointsAt(*traj[a], t);
-      drive();
-      health = world->Step(1);
+      if (frozen()) {
+        world->AdvanceClock(1);
+      } else {
+        drive();
+        health = world->Step(1);
+      }
       if (health.ok) apply_reached(t);
     }
     const int hold = StepsFor(motion.hold_time, dt);

@@ -36,6 +36,13 @@ struct SimRobotOptions {
   double table_tolerance = 5e-4;
   /// Draw the arms in the virtual camera's depth (label kRobot, not in the cloth mask).
   bool render = true;
+  /// [m/s] While no gripper holds cloth and every node is slower than this, the cloth is not
+  /// stepped (its clock still advances): arms do not touch the cloth except by the hold
+  /// (docs/simulation.md), so a resting cloth stays as it is while an arm moves through free
+  /// space. 0 = always step. The grasp suite uses 1 mm/s (a fifth of the 5 mm/s rest criterion,
+  /// so a cloth that is still creeping is stepped); the default keeps the exact stepping that
+  /// the committed dual-arm results were made with.
+  double freeze_speed = 0.0;
   bool IsValid(std::string* why) const;
 };
 

@@ -185,6 +185,38 @@ TEST(SimArmsTest, ClosingOverAFoldHoldsItAndTheLiftCarriesItRigidly) {
   EXPECT_TRUE(SameCloth(s, cell.world().State()));
 }
 
+// SimRobotOptions::freeze_speed: an arm moving through free space over a resting cloth leaves it
+// exactly as it was (no steps) while the clock advances; once a gripper holds, stepping resumes.
+TEST(SimArmsTest, FreeSpaceLegOverARestingClothDoesNotStepIt) {
+  const ClothMaterial mat;
+  SimCellOptions o = ArmOptions();
+  o.robot.freeze_speed = 0.001;
+  SimCell cell(mat, o);
+  cell.world().Settle(SettleOptions{});
+  ASSERT_LT(cell.world().MaxNodeSpeed(), 0.001);
+  cell.PlaceArm(0, Ik(cell, 0, Down(0.1, 0.1, 0.2)));
+  const ClothState before = cell.world().State();
+  const ArmTrajectory leg = LineTo(cell, 0, Down(-0.1, 0.0, 0.2));
+  const Outcome out = cell.Execute(Motion({leg}));
+  ASSERT_TRUE(out.ok()) << out.reason;
+  const ClothState after = cell.world().State();
+  EXPECT_EQ(after.positions, before.positions);
+  EXPECT_EQ(after.velocities, before.velocities);
+  EXPECT_NEAR(after.time - before.time, leg.points.back().time, 1.01 / 240);
+  EXPECT_NEAR(out.action_time, leg.points.back().time, 1.01 / 240);
+
+  // a held fold is carried: the lift is stepped
+  SimCell held(mat, o);
+  held.PlaceArm(0, Ik(held, 0, Down(0, 0, 0.012)));
+  held.world().SetState(FoldState(mat));
+  ArmTrajectory lift = LineTo(held, 0, Down(0, 0, 0.112));
+  lift.points.front().gripper = GripperCommand::kClose;
+  ASSERT_TRUE(held.Execute(Motion({lift})).ok());
+  ASSERT_FALSE(held.world().HeldNodes(0).empty());
+  const int k = held.world().HeldNodes(0).front();
+  EXPECT_GT(held.world().NodePositions()[k].z(), 0.1);
+}
+
 TEST(SimArmsTest, TipsAboveFlatClothHoldNothing) {
   SimCell cell(ClothMaterial{}, ArmOptions());
   cell.world().Step(24);  // rests at half its thickness
