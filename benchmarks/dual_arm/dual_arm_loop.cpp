@@ -233,7 +233,7 @@ cv::Mat PlannedPosesPicture(const Frame& frame, const std::vector<perception::Wr
           static_cast<uint8_t>(std::clamp(255.0 * (hi - z) / (hi - lo) * 0.8 + 40.0, 0.0, 255.0));
     }
   cv::Mat img;
-  cv::cvtColor(grey, img, cv::COLOR_GRAY2BGR);
+  cv::applyColorMap(grey, img, cv::COLORMAP_BONE);  // light = high; leaves red/blue readable
   img.setTo(cv::Scalar(30, 30, 30), grey == 0);
   auto pt = [](const Eigen::Vector2d& q) {
     return cv::Point(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
@@ -262,8 +262,9 @@ cv::Mat PlannedPosesPicture(const Frame& frame, const std::vector<perception::Wr
     // image directions: world +x = image right, world +y = image up
     const Eigen::Vector2d g(p->grasp_dir.x(), -p->grasp_dir.y());
     const Eigen::Vector2d f(p->pull_dir.x(), -p->pull_dir.y());
-    const double pull_px = std::max(12.0, p->distance / pitch);
-    cv::arrowedLine(img, pt(p->grasp_px - 30.0 * g), pt(p->grasp_px), cv::Scalar(0, 0, 255), 2,
+    // pulls are ~1 cm (a few pixels): drawn 3x, at least 20 px
+    const double pull_px = std::max(20.0, 3.0 * p->distance / pitch);
+    cv::arrowedLine(img, pt(p->grasp_px), pt(p->grasp_px + 30.0 * g), cv::Scalar(0, 0, 255), 2,
                     cv::LINE_AA, 0, 0.3);
     cv::arrowedLine(img, pt(p->grasp_px), pt(p->grasp_px + pull_px * f), cv::Scalar(255, 80, 0),
                     2, cv::LINE_AA, 0, 0.3);

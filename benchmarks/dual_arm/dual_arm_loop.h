@@ -50,10 +50,11 @@ DualArmTrialResult RunDualArmLoop(Cell& cell, const robot::RobotModel& model,
 nlohmann::json DecisionJson(const policies::DualArmDecision& d,
                             const std::vector<perception::Wrinkle>& wrinkles);
 
-/// A thesis Fig. 4.8-style picture: the depth map (colour), the three largest wrinkles by volume
-/// (red = the largest, then orange, yellow), the grasp points (white rings), the grasping
-/// directions (red arrows) and the pulling directions (blue arrows, length = the pull) of the
-/// arms used; a line of text says what was decided.
+/// A thesis Fig. 4.8-style picture: the depth map (bone colour map, light = high), the three
+/// largest wrinkles by volume (red = the largest, then orange, yellow), the grasp points (white
+/// rings), the grasping directions (red arrows from the grasp point into the cloth) and the
+/// pulling directions (blue arrows, 3x the pull, at least 20 px) of the arms used; a line of
+/// text says what was decided.
 cv::Mat PlannedPosesPicture(const Frame& frame, const std::vector<perception::Wrinkle>& wrinkles,
                             const policies::DualArmDecision& decision);
 
