@@ -1,5 +1,6 @@
 # cb_policies: manipulation policies. They see Frames and perception results, never Bullet.
 add_library(cb_policies
+  flattening/cloth_region.cpp
   flattening/single_arm.cpp
   flattening/table_geometry.cpp
 )

@@ -48,20 +48,6 @@ WrinkleAxis ComputeWrinkleAxis(const perception::Wrinkle& w) {
   return a;
 }
 
-cv::Mat SolidClothRegion(const Frame& frame) {
-  cv::Mat region;
-  if (!frame.mask.empty()) {
-    region = frame.mask != 0;
-  } else {
-    region = frame.depth == frame.depth;  // NaN != NaN: finite pixels
-  }
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(region.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  cv::Mat solid = cv::Mat::zeros(region.size(), CV_8U);
-  cv::drawContours(solid, contours, -1, cv::Scalar(255), cv::FILLED);
-  return solid;
-}
-
 std::vector<Eigen::Vector2d> OutlinePoints(const cv::Mat& region) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(region.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
@@ -71,44 +57,12 @@ std::vector<Eigen::Vector2d> OutlinePoints(const cv::Mat& region) {
   return out;
 }
 
-namespace {
-
-bool Inside(const cv::Mat& region, const Eigen::Vector2d& p) {
-  const double ur = std::round(p.x()), vr = std::round(p.y());
-  if (!(ur >= 0 && vr >= 0 && ur < region.cols && vr < region.rows)) return false;
-  return region.at<uint8_t>(static_cast<int>(vr), static_cast<int>(ur)) != 0;
-}
-
-// The region pixel nearest to p (p itself when inside); an empty region gives p.
-Eigen::Vector2d NearestInside(const cv::Mat& region, const Eigen::Vector2d& p) {
-  if (Inside(region, p)) return p;
-  double best = std::numeric_limits<double>::infinity();
-  Eigen::Vector2d q = p;
-  for (int v = 0; v < region.rows; ++v) {
-    const uint8_t* row = region.ptr<uint8_t>(v);
-    for (int u = 0; u < region.cols; ++u) {
-      if (!row[u]) continue;
-      const double d = (Eigen::Vector2d(u, v) - p).squaredNorm();
-      if (d < best) {
-        best = d;
-        q = {u, v};
-      }
-    }
-  }
-  return q;
-}
-
-}  // namespace
-
 ContourHit MarchToContour(const cv::Mat& region, const std::vector<Eigen::Vector2d>& outline,
                           const Eigen::Vector2d& start, const Eigen::Vector2d& dir,
                           double normal_radius_px) {
   ContourHit h;
-  if (!Inside(region, start) || !(dir.norm() > 0.5)) return h;
-  constexpr double kStep = 0.5;  // px: fine enough not to jump a one-pixel neck
-  const double limit = std::hypot(region.cols, region.rows);
-  double t = 0;
-  while (t + kStep < limit && Inside(region, start + (t + kStep) * dir)) t += kStep;
+  if (!InsideRegion(region, start) || !(dir.norm() > 0.5)) return h;
+  const double t = MarchToBorder(region, start, dir);
   h.ok = true;
   h.distance_px = t;
   h.px = start + t * dir;

@@ -19,6 +19,7 @@
 
 #include "cell/frame.h"
 #include "perception/types.h"
+#include "policies/flattening/cloth_region.h"  // SolidClothRegion, MarchToBorder
 
 namespace cb::policies {
 
@@ -43,10 +44,6 @@ struct WrinkleAxis {
 /// PCA axis of a wrinkle; the axis sign is fixed so that its x component is >= 0 (then y > 0
 /// when x is 0), so the result does not depend on the order of the polyline.
 WrinkleAxis ComputeWrinkleAxis(const perception::Wrinkle& wrinkle);
-
-/// The cloth as one solid region (CV_8U, 255 inside): the filled outer contours of the mask, or
-/// of the finite depth when the frame has no mask, so that holes do not count as border.
-cv::Mat SolidClothRegion(const Frame& frame);
 
 /// Where a ray meets the garment contour.
 struct ContourHit {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "policies/flattening/cloth_region.h"
 #include "policies/flattening/table_geometry.h"
 
 namespace cb::policies {
@@ -25,56 +26,6 @@ bool SingleArmOptions::IsValid(std::string* why) const {
 }
 
 namespace {
-
-// The cloth region as one solid blob: the filled outer contours of the mask (or of the valid
-// depth when the frame has no mask), so that the border is the outline, not a hole's edge.
-cv::Mat SolidClothRegion(const Frame& frame) {
-  cv::Mat region;
-  if (!frame.mask.empty()) {
-    region = frame.mask != 0;
-  } else {
-    region = frame.depth == frame.depth;  // NaN != NaN: finite pixels
-  }
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(region.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  cv::Mat solid = cv::Mat::zeros(region.size(), CV_8U);
-  cv::drawContours(solid, contours, -1, cv::Scalar(255), cv::FILLED);
-  return solid;
-}
-
-bool Inside(const cv::Mat& region, const Eigen::Vector2d& p) {
-  const int u = static_cast<int>(std::lround(p.x())), v = static_cast<int>(std::lround(p.y()));
-  return u >= 0 && v >= 0 && u < region.cols && v < region.rows && region.at<uint8_t>(v, u) != 0;
-}
-
-// Distance [px] from `start` along `dir` to the last inside pixel before the region ends.
-double MarchToBorder(const cv::Mat& region, const Eigen::Vector2d& start,
-                     const Eigen::Vector2d& dir) {
-  constexpr double kStep = 0.5;  // px: fine enough not to jump a one-pixel neck
-  const double limit = std::hypot(region.cols, region.rows);
-  double t = 0;
-  while (t + kStep < limit && Inside(region, start + (t + kStep) * dir)) t += kStep;
-  return t;
-}
-
-// The region pixel nearest to p (p itself when inside); empty region gives p.
-Eigen::Vector2d NearestInside(const cv::Mat& region, const Eigen::Vector2d& p) {
-  if (Inside(region, p)) return p;
-  double best = std::numeric_limits<double>::infinity();
-  Eigen::Vector2d q = p;
-  for (int v = 0; v < region.rows; ++v) {
-    const uint8_t* row = region.ptr<uint8_t>(v);
-    for (int u = 0; u < region.cols; ++u) {
-      if (!row[u]) continue;
-      const double d = (Eigen::Vector2d(u, v) - p).squaredNorm();
-      if (d < best) {
-        best = d;
-        q = {u, v};
-      }
-    }
-  }
-  return q;
-}
 
 // The height [m] of the surface seen at pixel px (its world z), or 0 (the table) when unknown.
 double SurfaceHeight(const Frame& frame, const Eigen::Vector2d& px) {
