@@ -213,25 +213,8 @@ DualArmTrialResult RunDualArmLoop(Cell& cell, const robot::RobotModel& model,
 
 cv::Mat PlannedPosesPicture(const Frame& frame, const std::vector<perception::Wrinkle>& wrinkles,
                             const policies::DualArmDecision& d) {
-  // the depth map in colour (near = warm), cloth only
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (int v = 0; v < frame.depth.rows; ++v)
-    for (int u = 0; u < frame.depth.cols; ++u) {
-      const float z = frame.depth.at<float>(v, u);
-      if (!std::isfinite(z) || (!frame.mask.empty() && !frame.mask.at<uint8_t>(v, u))) continue;
-      lo = std::min(lo, static_cast<double>(z));
-      hi = std::max(hi, static_cast<double>(z));
-    }
-  if (!(hi > lo)) hi = lo + 1e-3;
-  cv::Mat grey(frame.depth.size(), CV_8U, cv::Scalar(0));
-  for (int v = 0; v < frame.depth.rows; ++v)
-    for (int u = 0; u < frame.depth.cols; ++u) {
-      const float z = frame.depth.at<float>(v, u);
-      const bool cloth = frame.mask.empty() || frame.mask.at<uint8_t>(v, u);
-      if (!std::isfinite(z) || !cloth) continue;
-      grey.at<uint8_t>(v, u) =
-          static_cast<uint8_t>(std::clamp(255.0 * (hi - z) / (hi - lo) * 0.8 + 40.0, 0.0, 255.0));
-    }
+  // the depth map in grey (near = light), cloth only
+  const cv::Mat grey = ClothDepthGrey(frame, 0.8, 40.0);
   cv::Mat img;
   cv::applyColorMap(grey, img, cv::COLORMAP_BONE);  // light = high; leaves red/blue readable
   img.setTo(cv::Scalar(30, 30, 30), grey == 0);

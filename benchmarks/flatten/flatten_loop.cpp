@@ -141,8 +141,7 @@ int ClothPixelsOnImageBorder(const Frame& frame) {
   return n;
 }
 
-cv::Mat DepthPicture(const Frame& frame, const policies::SingleArmDecision* decision) {
-  // Stretch the cloth's depth range to the colour map: near (high) = warm.
+cv::Mat ClothDepthGrey(const Frame& frame, double gain, double offset) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (int v = 0; v < frame.depth.rows; ++v)
     for (int u = 0; u < frame.depth.cols; ++u) {
@@ -158,9 +157,15 @@ cv::Mat DepthPicture(const Frame& frame, const policies::SingleArmDecision* deci
       const float z = frame.depth.at<float>(v, u);
       const bool cloth = frame.mask.empty() || frame.mask.at<uint8_t>(v, u);
       if (!std::isfinite(z) || !cloth) continue;
-      grey.at<uint8_t>(v, u) = static_cast<uint8_t>(std::clamp(
-          255.0 * (hi - z) / (hi - lo) * 0.9 + 25.0, 0.0, 255.0));
+      grey.at<uint8_t>(v, u) = static_cast<uint8_t>(
+          std::clamp(255.0 * (hi - z) / (hi - lo) * gain + offset, 0.0, 255.0));
     }
+  return grey;
+}
+
+cv::Mat DepthPicture(const Frame& frame, const policies::SingleArmDecision* decision) {
+  // Stretch the cloth's depth range to the colour map: near (high) = warm.
+  const cv::Mat grey = ClothDepthGrey(frame, 0.9, 25.0);
   cv::Mat colour;
   cv::applyColorMap(grey, colour, cv::COLORMAP_JET);
   colour.setTo(cv::Scalar(40, 40, 40), grey == 0);

@@ -58,6 +58,10 @@ FlattenTrialResult RunFlattenLoop(Cell& cell, const PerceiveFn& perceive,
 /// pull drawn as an arrow when given. Used for strips.
 cv::Mat DepthPicture(const Frame& frame, const policies::SingleArmDecision* decision = nullptr);
 
+/// The cloth's depth stretched to grey, CV_8U: near (high) bright, 255 x (hi - z) / (hi - lo) x
+/// gain + offset over the cloth's depth range [lo, hi]; 0 off the cloth (mask) and at no data.
+cv::Mat ClothDepthGrey(const Frame& frame, double gain, double offset);
+
 /// Cloth pixels (mask, or finite depth without a mask) on the image's outermost rows/columns.
 int ClothPixelsOnImageBorder(const Frame& frame);
 
