@@ -110,6 +110,23 @@ bool Overlaps(const Obb& b, const Eigen::Vector3d& ac, const Eigen::Vector3d& ah
   return true;
 }
 
+/// Whether two oriented boxes, each grown by `grow` on every side, overlap (separating axes in
+/// a's frame).
+bool ObbsOverlap(const Obb& a, const Obb& b, double grow) {
+  Obb bl;
+  bl.c = a.r.transpose() * (b.c - a.c);
+  bl.r = a.r.transpose() * b.r;
+  bl.h = b.h.array() + grow;
+  return Overlaps(bl, Eigen::Vector3d::Zero(), a.h.array() + grow);
+}
+
+/// A pair of shapes with their bounding capsules: the capsules first (cheap), the boxes only
+/// when the capsules cannot separate them.
+bool PairCollides(const Capsule& x, const Capsule& y, const VisualShape& sx,
+                  const VisualShape& sy, double clearance) {
+  return CapsuleDistance(x, y) < clearance && BoxesWithin(sx, sy, clearance);
+}
+
 /// Roles of a link in the self-collision test (by its name without the arm prefix).
 enum Role { kOther, kTip, kWrist, kForearm, kBase, kShoulder, kUpperArm };
 
@@ -139,6 +156,10 @@ bool SelfPair(Role x, Role y) {
 
 }  // namespace
 
+bool BoxesWithin(const VisualShape& a, const VisualShape& b, double clearance) {
+  return ObbsOverlap(ToObb(a), ToObb(b), 0.5 * clearance);
+}
+
 double CapsuleDistance(const Capsule& x, const Capsule& y) {
   return std::sqrt(SegmentDistance2(x.a, x.b, y.a, y.b)) - x.radius - y.radius;
 }
@@ -166,19 +187,23 @@ bool InCollision(const RobotModel& model, const std::vector<ArmJoints>& q,
     return report("expected " + std::to_string(model.ArmCount()) + " arm configurations, got " +
                   std::to_string(q.size()));
   }
+  std::vector<std::vector<VisualShape>> shapes(q.size());
   std::vector<std::vector<Capsule>> caps(q.size());
   for (size_t arm = 0; arm < q.size(); ++arm) {
     for (double v : q[arm])
       if (!std::isfinite(v)) return report(model.arm(arm).name + " joints are not finite");
-    caps[arm] = model.CollisionCapsules(static_cast<int>(arm), q[arm]);
+    shapes[arm] = model.CollisionShapes(static_cast<int>(arm), q[arm]);
+    caps[arm] = model.CollisionCapsules(static_cast<int>(arm), q[arm]);  // same order
   }
-  // arm against arm: every capsule pair (links, gripper, fingers, base and pedestal)
+  // arm against arm: every shape pair (links, gripper, fingers, base and pedestal), capsules
+  // first, then the boxes of the pairs the capsules cannot separate
   for (size_t i = 0; i < q.size(); ++i) {
     for (size_t j = i + 1; j < q.size(); ++j) {
-      for (const Capsule& x : caps[i]) {
-        for (const Capsule& y : caps[j]) {
-          if (CapsuleDistance(x, y) < options.clearance)
-            return report(Pretty(x.link) + " vs " + Pretty(y.link));
+      for (size_t a = 0; a < caps[i].size(); ++a) {
+        for (size_t b = 0; b < caps[j].size(); ++b) {
+          if (PairCollides(caps[i][a], caps[j][b], shapes[i][a], shapes[j][b],
+                            options.clearance))
+            return report(Pretty(caps[i][a].link) + " vs " + Pretty(caps[j][b].link));
         }
       }
     }
@@ -190,7 +215,7 @@ bool InCollision(const RobotModel& model, const std::vector<ArmJoints>& q,
     for (size_t a = 0; a < caps[i].size(); ++a) {
       for (size_t b = a + 1; b < caps[i].size(); ++b) {
         if (!SelfPair(roles[a], roles[b])) continue;
-        if (CapsuleDistance(caps[i][a], caps[i][b]) < options.clearance)
+        if (PairCollides(caps[i][a], caps[i][b], shapes[i][a], shapes[i][b], options.clearance))
           return report(Pretty(caps[i][a].link) + " vs " + Pretty(caps[i][b].link));
       }
     }
@@ -205,7 +230,7 @@ bool InCollision(const RobotModel& model, const std::vector<ArmJoints>& q,
   };
   for (size_t i = 0; i < q.size(); ++i) {
     const int arm = static_cast<int>(i);
-    for (const VisualShape& s : model.CollisionShapes(arm, q[i])) {
+    for (const VisualShape& s : shapes[i]) {
       const std::string base = model.arm(arm).name + "_base_link";
       if (s.link == base) continue;  // the pedestal stands beside the table by design
       if (IsFinger(s.link)) {

@@ -1,7 +1,10 @@
 #pragma once
 // Collision checks of the cell on the URDF's primitive shapes: arm-arm and arm-self on their
-// bounding capsules, arm-table on the exact boxes (cylinders by their boxes) against the slab
-// under the table top of cell/camera_model.h's world (z <= 0 over the table area).
+// bounding capsules, then, for the pairs the capsules cannot separate, on the shapes' boxes
+// (exact for boxes, cylinders by their bounding boxes: a capsule over-reaches a short wide
+// cylinder such as the MA1400's B-axis housing by its radius at each end, ~2x its length);
+// arm-table on the boxes against the slab under the table top of cell/camera_model.h's world
+// (z <= 0 over the table area). Every test is conservative: it never misses a collision.
 // docs/robot.md describes the model.
 
 #include <string>
@@ -23,6 +26,11 @@ struct CollisionOptions {
   /// False, with the reason in `why`, for a negative clearance or a non-positive table size.
   bool IsValid(std::string* why) const;
 };
+
+/// Whether the boxes of two primitives (boxes exact, cylinders and spheres by their bounding
+/// boxes), each grown by clearance / 2 on every side, overlap: false means the shapes are at
+/// least `clearance` apart along some axis.
+bool BoxesWithin(const VisualShape& a, const VisualShape& b, double clearance);
 
 /// Distance between the surfaces of two capsules [m] (negative when they overlap).
 double CapsuleDistance(const Capsule& x, const Capsule& y);

@@ -321,7 +321,8 @@ bool CheckDualMotion(const RobotModel& model, const std::vector<ArmTrajectory>& 
     const int n = std::max(1, static_cast<int>(std::ceil(big / kCheckStep)));
     for (int j = 1; j <= n; ++j) {
       const double t = times[k - 1] + (times[k] - times[k - 1]) * j / n;
-      if (InCollision(model, state(t), options, &w)) return fail("t = " + Num(t) + " s: " + w);
+      if (InCollision(model, state(t), options, &w))
+        return fail("t = " + Num(t) + " s of " + Num(times.back()) + " s: " + w);
     }
     prev = end;
   }

@@ -38,6 +38,7 @@ struct DualArmArgs {
   double interval_deg = 10.0;
   int explorations = 3;
   double pull_gain = 1.0;
+  double lean_deg = policies::FlatteningPoseOptions().lean * 180.0 / 3.14159265358979323846;
   bool no_report = false;
 };
 
@@ -67,6 +68,9 @@ void AddCommonOptions(CLI::App* c, DualArmArgs* a) {
       ->capture_default_str();
   c->add_option("--pull-gain", a->pull_gain, "multiplies the Eq. 4.7 pulling distance")
       ->capture_default_str();
+  c->add_option("--lean-deg", a->lean_deg,
+                 "sideways lean of the grippers, wrist towards the arm's base [deg]")
+      ->capture_default_str();
   c->add_flag("--no-report", a->no_report, "do not write tables and plots at the end");
 }
 
@@ -80,6 +84,7 @@ void RunSuite(const DualArmArgs& a, const std::string& suite, const std::string&
   o.loop.policy.exploration.interval = a.interval_deg * 3.14159265358979323846 / 180.0;
   o.loop.policy.exploration.max_explorations = a.explorations;
   o.loop.policy.poses.pull_gain = a.pull_gain;
+  o.loop.policy.poses.lean = a.lean_deg * 3.14159265358979323846 / 180.0;
   o.pictures = a.pictures;
   o.runner.jobs = a.jobs;
   o.write_report = !a.no_report;

@@ -34,6 +34,9 @@ struct DualArmTrialConfig {
 
 /// Options of a suite run.
 struct DualArmSuiteOptions {
+  /// The arms' free-space legs over a resting cloth need no cloth steps (SimRobotOptions::
+  /// freeze_speed, 1 mm/s as in the grasp suite: a fifth of the 5 mm/s rest criterion).
+  DualArmSuiteOptions() { cell.robot.freeze_speed = 0.001; }
   std::string suite = "benchmark8";  ///< "benchmark8", "towels" or "garments"
   /// Repeats per state (thesis 4.6.2: "each experiment is repeated 5 times" for benchmark8;
   /// Tables 4.4 and 4.5 have one trial per experiment). 0 = the suite's default (5, 1, 1).

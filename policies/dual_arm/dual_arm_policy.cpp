@@ -172,6 +172,10 @@ DualArmDecision DecideDualArm(const Frame& frame, const std::vector<perception::
       if (offsets[k] == off) return static_cast<int>(k);
     return 0;
   };
+  auto poses_of = [&](int arm, const FlatteningParameters& p, double off) {
+    return FlatteningPoses(p, options.poses, model.gripper(),
+                           model.BasePose(arm).translation().head<2>(), off);
+  };
   auto plan_arm = [&](int arm, const FlatteningParameters& p, double off,
                       bool dual) -> const ArmFlatteningPlan& {
     // single-arm grasps (key 4, 5) differ from the halves' (key arm + 2 x assignment)
@@ -182,9 +186,8 @@ DualArmDecision DecideDualArm(const Frame& frame, const std::vector<perception::
     std::vector<ArmJoints> others;
     for (int k = 0; k < static_cast<int>(state.joints.size()); ++k)
       if (k != arm) others.push_back(state.joints[k]);
-    ArmFlatteningPlan plan = PlanArmFlattening(model, arm, state.joints[arm],
-                                               FlatteningPoses(p, options.poses, off), others,
-                                               options);
+    ArmFlatteningPlan plan = PlanArmFlattening(model, arm, state.joints[arm], poses_of(arm, p, off),
+                                               others, options);
     if (!plan.ok) d.refusals.push_back({{arm}, {off}, plan.why});
     return cache.emplace(key, std::move(plan)).first->second;
   };
@@ -257,8 +260,8 @@ DualArmDecision DecideDualArm(const Frame& frame, const std::vector<perception::
       d.kind = "dual";
       d.arms = {0, 1};
       d.offsets = {d.exploration.left, d.exploration.right};
-      d.poses = {FlatteningPoses(*d.dual_params[0], options.poses, d.exploration.left),
-                 FlatteningPoses(*d.dual_params[1], options.poses, d.exploration.right)};
+      d.poses = {poses_of(0, *d.dual_params[0], d.exploration.left),
+                 poses_of(1, *d.dual_params[1], d.exploration.right)};
       return done();
     }
   }
@@ -284,7 +287,7 @@ DualArmDecision DecideDualArm(const Frame& frame, const std::vector<perception::
   d.kind = "single";
   d.arms = {arm};
   d.offsets = {off};
-  d.poses = {FlatteningPoses(*d.single_params, options.poses, off)};
+  d.poses = {poses_of(arm, *d.single_params, off)};
   return done();
 }
 

@@ -9,7 +9,7 @@ bool FlatteningPoseOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (!(tilt >= 0 && tilt < 1.5)) return fail("tilt must be in [0, 1.5) rad");
+  if (!(lean >= 0 && lean < 1.2)) return fail("lean must be in [0, 1.2) rad");
   if (!(plan_distance > 0)) return fail("plan_distance must be positive");
   if (!(touch_height >= 0)) return fail("touch_height must be >= 0");
   if (!(touch_outside >= 0 && grasp_inset >= 0)) return fail("touch_outside, grasp_inset >= 0");
@@ -25,12 +25,19 @@ const std::array<const char*, 7>& FlatteningPoseNames() {
   return names;
 }
 
-Eigen::Isometry3d GraspOrientation(const Eigen::Vector2d& g2, double tilt,
+Eigen::Isometry3d GraspOrientation(const Eigen::Vector2d& g2, double lean,
+                                   const Eigen::Vector2d& base_xy,
                                    const Eigen::Vector3d& position) {
   const Eigen::Vector3d g(g2.x(), g2.y(), 0.0);
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d z = std::sin(tilt) * g - std::cos(tilt) * up;  // approach
-  const Eigen::Vector3d x = std::cos(tilt) * g + std::sin(tilt) * up;  // closing
+  // b: perpendicular to g in the table plane, on the base's side of the grasp
+  Eigen::Vector3d b = up.cross(g);
+  const Eigen::Vector2d to_base = base_xy - position.head<2>();
+  double side = b.head<2>().dot(to_base);
+  if (std::abs(side) < 1e-9) side = b.x() * (base_xy.x() < 0 ? -1.0 : 1.0);  // base on the line
+  if (side < 0) b = -b;
+  const Eigen::Vector3d z = -std::cos(lean) * up - std::sin(lean) * b;  // approach
+  const Eigen::Vector3d x = g;                                           // closing
   const Eigen::Vector3d y = z.cross(x);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear().col(0) = x;
@@ -42,6 +49,8 @@ Eigen::Isometry3d GraspOrientation(const Eigen::Vector2d& g2, double tilt,
 
 std::array<robot::ToolWaypoint, 7> FlatteningPoses(const FlatteningParameters& p,
                                                    const FlatteningPoseOptions& o,
+                                                   const robot::GripperGeometry& gripper,
+                                                   const Eigen::Vector2d& base_xy,
                                                    double direction_offset) {
   const double c = std::cos(direction_offset), s = std::sin(direction_offset);
   Eigen::Vector2d g(c * p.grasp_dir.x() - s * p.grasp_dir.y(),
@@ -51,8 +60,9 @@ std::array<robot::ToolWaypoint, 7> FlatteningPoses(const FlatteningParameters& p
   const Eigen::Vector3d f3(p.pull_dir.x(), p.pull_dir.y(), 0.0);
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d base = p.grasp_point;
-  base.z() = o.touch_height;
-  const Eigen::Isometry3d R = GraspOrientation(g, o.tilt, Eigen::Vector3d::Zero());
+  // the leaning fingers' lower edge (y = -+finger_width / 2) drops by that x sin(lean)
+  base.z() = o.touch_height + 0.5 * gripper.finger_width * std::sin(o.lean);
+  const Eigen::Isometry3d R = GraspOrientation(g, o.lean, base_xy, base);
   const Eigen::Vector3d approach = R.linear().col(2);
   const double d = p.distance * o.pull_gain;
 

@@ -5,19 +5,25 @@
 //
 // Geometry (all positions are tool0, the point between the fingertips, robot/robot_model.h):
 //   g = grasping direction (table plane, from outside into the cloth), f = pulling direction,
-//   p = grasp point on the contour, h = touch_height, ez = world up.
+//   p = grasp point on the contour, h = tool0 height at the table (touch_height plus the lean's
+//   drop of the lowest fingertip edge, see below), ez = world up.
 //   touch-table  p - touch_outside g            at height h (fingertips just above the table)
-//   grasping     p + grasp_inset g              at height h (slid under the edge along g)
-//   plan         touch-table - plan_distance a  (a = approach axis, tilted down along g)
+//   grasping     p + grasp_inset g              at height h (fingers over the edge along g)
+//   plan         touch-table - plan_distance a  (a = approach axis)
 //   pulling      grasping + d f + lift ez       (d = Eq. 4.7 distance x pull_gain)
 //   put-on-table grasping + d f                 at height h (the garment back on the table)
 //   free-garment put-on-table + free_distance f (the fingers slide out of the edge)
 //   leave-table  free-garment + leave_height ez
-// so plan, touch-table and grasping lie in the vertical plane through p along g, and grasping,
-// pulling, put-on-table, free-garment and leave-table in the vertical plane through the grasp
-// along f, as the caption of Fig. 4.7 says. The orientation is the grasp's throughout: tool z
-// (approach) = sin(tilt) g - cos(tilt) ez, tool x (closing) = cos(tilt) g + sin(tilt) ez.
-
+// so grasping, pulling, put-on-table, free-garment and leave-table lie in the vertical plane
+// through the grasp along f, as the caption of Fig. 4.7 says. The orientation is the grasp's
+// throughout: the fingers close along g (tool x = g, horizontal) and the approach axis leans
+// sideways by `lean` about g, its wrist towards the arm's own base: tool z = -cos(lean) ez -
+// sin(lean) b, b = the unit table direction perpendicular to g on the base's side. Why leaning
+// (Fig. 4.7 draws a tilted gripper): with a vertical gripper the wrist sits straight above
+// tool0, so two grasps closer than the wrists' width (~25 cm for the MA1400's B-axis housings)
+// always collide and Alg. 7's direction offsets, which turn the gripper about its own axis,
+// cannot move the wrists apart; leaning each wrist towards its own base moves them apart
+// (tool0 to the wrist is ~0.32 m along the tool axis) and makes Alg. 7's rotations swing them.
 #include <Eigen/Geometry>
 #include <array>
 #include <string>
@@ -30,18 +36,21 @@ namespace cb::policies {
 /// Pre-defined parameters of the flattening motion (thesis Fig. 4.7 shows them without values;
 /// ours are chosen for the 2 cm wide, 5 cm long fingers of robot_model.h).
 struct FlatteningPoseOptions {
-  /// [rad] angle of the approach axis from the vertical. Fig. 4.7 draws a tilted gripper; we
-  /// default to 0 (vertical), because with the fingers closing in the vertical plane along g
-  /// (tool x) a tilt puts the lower fingertip below the table top (0.5 mm tolerance,
-  /// sim/robot/sim_arms.h) unless tool0 is raised above the cloth, and the simulated gripper
-  /// holds only the nodes between the fingers (sim/robot/gripper.h): at 20-45 deg the held band
-  /// is ~8 mm wide, less than the cloth's 9.4 mm node spacing, so grasps would miss. Vertical,
-  /// the band between the fingers is 5 cm x 3 cm at the table.
-  double tilt = 0.0;
+  /// [rad] sideways lean of the approach axis about g, wrist towards the arm's base (above).
+  /// 25 deg: the largest lean in 5 deg steps at which the band of resting cloth held between
+  /// the leaning fingers still spans the default cloth's 9.43 mm node spacing (0.5 m / 53):
+  /// nodes h below tool0 are held (sim/robot/gripper.h: |y| <= 1.5 cm, z <= 0 in the leaning
+  /// tool frame) over (1.5 cm - h / sin(lean)) / cos(lean) across g, which is 9.43 mm for
+  /// h = 2.7 mm (tool0 at 4.2 mm, the nodes at 1.5 mm), 10.0 mm at 20 deg and 9.2 mm at 30 deg.
+  /// The tool axes of the two arms then lean 2 x 25 deg apart (the wrists, ~0.32 m up the axis,
+  /// ~27 cm further apart than with vertical grippers).
+  double lean = 25.0 * 3.14159265358979323846 / 180.0;
   double plan_distance = 0.10;  ///< [m] plan pose back along the approach axis from touch-table
-  /// [m] tool0 above the table at touch-table, grasp and put: 1 mm, below the resting cloth's
-  /// mid-plane (half its 3 mm thickness) so the nodes are between the fingers.
-  double touch_height = 0.001;
+  /// [m] the fingertips' lowest edge above the table at touch-table, grasp and put (tool0 is
+  /// higher by finger_width / 2 x sin(lean)): 0, the fingers touch the table ("touch-table"),
+  /// within the cell's 0.5 mm tolerance (sim/robot/sim_arms.h). With the 25 deg lean tool0 is
+  /// then 4.2 mm up, 2.7 mm above a resting single layer's nodes (half its 3 mm thickness).
+  double touch_height = 0.0;
   double touch_outside = 0.02;  ///< [m] touch-table pose outside the contour
   double grasp_inset = 0.015;   ///< [m] grasping pose inside the contour (fingers over the edge)
                                 ///< (1.5 cm: the detected contour is the outermost cloth pixel)
@@ -57,14 +66,20 @@ struct FlatteningPoseOptions {
 /// "free_garment", "leave_table").
 const std::array<const char*, 7>& FlatteningPoseNames();
 
-/// world_T_tool0 for the grasp orientation along g (unit, table plane) with the given tilt.
-Eigen::Isometry3d GraspOrientation(const Eigen::Vector2d& g, double tilt,
-                                   const Eigen::Vector3d& position);
+/// world_T_tool0 for the grasp orientation: fingers closing along g (unit, table plane), the
+/// approach axis leaning by `lean` about g with the wrist towards `base_xy` (world, the arm's
+/// base; a base on the line through `position` along g leans towards -x for position x < 0).
+Eigen::Isometry3d GraspOrientation(const Eigen::Vector2d& g, double lean,
+                                   const Eigen::Vector2d& base_xy, const Eigen::Vector3d& position);
 
 /// The seven poses of one arm with their gripper commands: open at plan, close at grasp, open at
-/// put-on-table, none elsewhere. `direction_offset` [rad] rotates g about the vertical (Alg. 7).
+/// put-on-table, none elsewhere. `base_xy` is the arm's base (robot::RobotModel::BasePose),
+/// `gripper` its fingers (for the lean's drop of the fingertips); `direction_offset` [rad]
+/// rotates g about the vertical (Alg. 7).
 std::array<robot::ToolWaypoint, 7> FlatteningPoses(const FlatteningParameters& params,
                                                    const FlatteningPoseOptions& options,
+                                                   const robot::GripperGeometry& gripper,
+                                                   const Eigen::Vector2d& base_xy,
                                                    double direction_offset = 0.0);
 
 }  // namespace cb::policies

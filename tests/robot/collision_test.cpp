@@ -93,6 +93,44 @@ TEST(CapsuleDistance, AnalyticCases) {
       1e-12);
 }
 
+VisualShape Cylinder(double r, double length, const Eigen::Vector3d& centre,
+                     const Eigen::Vector3d& axis) {
+  VisualShape s;
+  s.type = VisualShape::Type::kCylinder;
+  s.size = {r, r, length};
+  s.pose = Eigen::Isometry3d::Identity();
+  s.pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+  s.pose.translation() = centre;
+  return s;
+}
+
+// Two B-axis housings (r 6.5 cm, 14 cm long) on one axis: their bounding capsules reach
+// 6.5 + 7 cm from each centre and overlap up to 27 cm apart, the cylinders only touch at 14 cm.
+TEST(BoxesWithin, CoaxialWristHousingsByTheirEndFaces) {
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  const auto a = Cylinder(0.065, 0.14, {0, 0, 0.3}, x);
+  for (double gap : {0.004, 0.006, 0.09}) {
+    const auto b = Cylinder(0.065, 0.14, {0.14 + gap, 0, 0.3}, x);
+    EXPECT_EQ(BoxesWithin(a, b, 0.005), gap < 0.005) << gap;
+  }
+}
+
+// Boxes by the separating axes: a cube turned 45 deg about z beside an upright one.
+TEST(BoxesWithin, TurnedCubeBesideAnUprightOne) {
+  VisualShape a;
+  a.type = VisualShape::Type::kBox;
+  a.size = {0.1, 0.1, 0.1};
+  VisualShape b = a;
+  const double reach = 0.05 * std::sqrt(2.0);  // the turned cube's corner along x
+  b.pose.rotate(Eigen::AngleAxisd(kPi / 4, Eigen::Vector3d::UnitZ()));
+  for (double gap : {0.003, 0.008, 0.05}) {
+    b.pose.translation() = Eigen::Vector3d(0.05 + reach + gap, 0.01, 0);
+    // growing the turned cube by 2.5 mm per side moves its corner 3.5 mm out: gaps of 5 mm
+    // and just above still count, 8 mm does not
+    EXPECT_EQ(BoxesWithin(a, b, 0.005), gap < 0.005) << gap;
+  }
+}
+
 TEST_F(Collision, ClearanceCountsAsContact) {
   // the arms apart by a margin m between their nearest capsules: free with clearance < m,
   // colliding with clearance > m
@@ -105,7 +143,8 @@ TEST_F(Collision, ClearanceCountsAsContact) {
   CollisionOptions o;
   o.clearance = nearest - 0.005;
   EXPECT_FALSE(InCollision(m_, q, o));
-  o.clearance = nearest + 0.005;
+  // the capsules over-reach their shapes' boxes (checked next) by at most their radii (< 0.15 m)
+  o.clearance = nearest + 0.2;
   std::string why;
   EXPECT_TRUE(InCollision(m_, q, o, &why));
   EXPECT_NE(why.find(" vs right "), std::string::npos) << why;

@@ -18,14 +18,25 @@ FlatteningParameters Params(Eigen::Vector2d g, Eigen::Vector2d f) {
   return p;
 }
 
+const robot::GripperGeometry kGripper;  // 2 cm wide fingers
+// an arm base to the left of and behind every test grasp (the left arm's side)
+const Eigen::Vector2d kLeftBase(-0.4, -0.85);
+
+FlatteningPoseOptions Vertical() {
+  FlatteningPoseOptions o;
+  o.lean = 0;
+  return o;
+}
+
 void ExpectVec(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   EXPECT_NEAR((a - b).norm(), 0.0, 1e-12) << a.transpose() << " vs " << b.transpose();
 }
 
 // Hand-derived positions for a grasp on an edge facing +y (g = -y into the cloth, f = +y):
 TEST(FlatteningPoses, PositionsAndGrippers) {
-  FlatteningPoseOptions o;  // tilt 0, touch 1 mm, outside 2 cm, inset 1.5 cm, lift 2 cm, ...
-  const auto w = FlatteningPoses(Params({0, -1}, {0, 1}), o);
+  FlatteningPoseOptions o = Vertical();  // touch 0, outside 2 cm, inset 1.5 cm, lift 2 cm, ...
+  o.touch_height = 0.001;
+  const auto w = FlatteningPoses(Params({0, -1}, {0, 1}), o, kGripper, kLeftBase);
   ExpectVec(w[1].pose.translation(), {0.1, 0.22, 0.001});    // touch-table
   ExpectVec(w[0].pose.translation(), {0.1, 0.22, 0.101});    // plan: 10 cm above
   ExpectVec(w[2].pose.translation(), {0.1, 0.185, 0.001});   // grasp
@@ -42,12 +53,12 @@ TEST(FlatteningPoses, PositionsAndGrippers) {
   ExpectVec(w[2].pose.linear().col(0), {0, -1, 0});
 }
 
-// Fig. 4.7 caption: plan, touch-table, grasp coplanar; grasp, pull, put, free, leave coplanar;
-// with a tilted gripper and grasp and pull directions that are not aligned.
-TEST(FlatteningPoses, CoplanarAsTheCaptionSays) {
+// Fig. 4.7 caption: grasp, pull, put, free, leave coplanar (the vertical plane along f), with
+// grasp and pull directions that are not aligned; the leaning gripper's axes.
+TEST(FlatteningPoses, LeaningGripperAsDerived) {
   FlatteningPoseOptions o;
-  o.tilt = 40.0 * kPi / 180.0;
-  const auto w = FlatteningPoses(Params({0.3, -1}, {-0.2, 1}), o, 0.1);
+  o.lean = 20.0 * kPi / 180.0;
+  const auto w = FlatteningPoses(Params({0.3, -1}, {-0.2, 1}), o, kGripper, kLeftBase, 0.1);
   auto coplanar = [&](std::vector<int> idx) {
     const Eigen::Vector3d a = w[idx[0]].pose.translation();
     // the plane through the first two points and the vertical
@@ -56,29 +67,58 @@ TEST(FlatteningPoses, CoplanarAsTheCaptionSays) {
     n.normalize();
     for (int i : idx) EXPECT_NEAR(n.dot(w[i].pose.translation() - a), 0.0, 1e-12) << i;
   };
-  coplanar({1, 2, 0});
   coplanar({2, 4, 3, 5, 6});
+  // g rotated by the 0.1 rad offset
+  const Eigen::Vector2d g0 = Eigen::Vector2d(0.3, -1).normalized();
+  const Eigen::Vector3d g(std::cos(0.1) * g0.x() - std::sin(0.1) * g0.y(),
+                          std::sin(0.1) * g0.x() + std::cos(0.1) * g0.y(), 0);
   for (const auto& p : w) {
     const Eigen::Matrix3d R = p.pose.linear();
     EXPECT_NEAR((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
     EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
-    // approach 40 deg from the vertical
-    EXPECT_NEAR(std::acos(-R(2, 2)), o.tilt, 1e-12);
+    ExpectVec(R.col(0), g);  // the fingers close along g, horizontally
+    // the approach axis 20 deg from the vertical, leaning about g
+    EXPECT_NEAR(std::acos(-R(2, 2)), o.lean, 1e-12);
+    EXPECT_NEAR(R.col(2).dot(g), 0.0, 1e-12);
   }
+  // the wrist (back along the approach axis) leans towards the base: the tool points away
+  const Eigen::Vector3d grasp = w[2].pose.translation();
+  const Eigen::Vector3d wrist = grasp - 0.32 * w[2].pose.linear().col(2);
+  const Eigen::Vector2d to_base = kLeftBase - grasp.head<2>();
+  EXPECT_GT((wrist - grasp).head<2>().dot(to_base), 0.0);
+  EXPECT_NEAR((wrist - grasp).head<2>().norm(), 0.32 * std::sin(o.lean), 1e-12);
+  // the lowest fingertip edge (y = -+1 cm) is at touch_height: tool0 is raised by 1 cm sin(lean)
+  EXPECT_NEAR(grasp.z(), o.touch_height + 0.01 * std::sin(o.lean), 1e-12);
+  double lowest = 1;
+  for (double sy : {-1.0, 1.0})
+    lowest = std::min(lowest, (grasp + sy * 0.01 * w[2].pose.linear().col(1)).z());
+  EXPECT_NEAR(lowest, o.touch_height, 1e-12);
+}
+
+// The right arm's base (+x) leans the same grasp the other way.
+TEST(FlatteningPoses, LeanFollowsTheArmsBase) {
+  const FlatteningPoseOptions o;
+  const auto l = FlatteningPoses(Params({0, -1}, {0, 1}), o, kGripper, kLeftBase);
+  const auto r = FlatteningPoses(Params({0, -1}, {0, 1}), o, kGripper, {0.4, -0.85});
+  // grasp on an edge facing +y, g = -y: the left arm's wrist leans to -x, the right's to +x
+  EXPECT_LT(-l[2].pose.linear().col(2).x(), 0.0);
+  EXPECT_GT(-r[2].pose.linear().col(2).x(), 0.0);
 }
 
 TEST(FlatteningPoses, OffsetRotatesTheGraspDirection) {
-  FlatteningPoseOptions o;
-  const auto w = FlatteningPoses(Params({0, -1}, {0, 1}), o, kPi / 2);
+  FlatteningPoseOptions o = Vertical();
+  o.touch_height = 0.001;
+  const auto w = FlatteningPoses(Params({0, -1}, {0, 1}), o, kGripper, kLeftBase, kPi / 2);
   ExpectVec(w[2].pose.linear().col(0), {1, 0, 0});  // g = -y rotated +90 deg about z = +x
   // positions follow the rotated g: the grasp is 1.5 cm along +x from the point
   ExpectVec(w[2].pose.translation(), {0.115, 0.2, 0.001});
 }
 
 TEST(FlatteningPoses, PullGainScalesTheDistance) {
-  FlatteningPoseOptions o;
+  FlatteningPoseOptions o = Vertical();
+  o.touch_height = 0.001;
   o.pull_gain = 2.0;
-  const auto w = FlatteningPoses(Params({0, -1}, {0, 1}), o);
+  const auto w = FlatteningPoses(Params({0, -1}, {0, 1}), o, kGripper, kLeftBase);
   ExpectVec(w[4].pose.translation(), {0.1, 0.245, 0.001});
   o.pull_gain = 0;
   std::string why;
