@@ -221,11 +221,16 @@ cv::Mat PlannedPosesPicture(const Frame& frame, const std::vector<perception::Wr
   auto pt = [](const Eigen::Vector2d& q) {
     return cv::Point(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
   };
-  // the three largest wrinkles by volume: red, orange, yellow (BGR)
+  // the chosen wrinkle (the largest by volume worth flattening) red, then the next two largest
+  // by volume orange and yellow (BGR), as Fig. 4.8 draws its three
   std::vector<int> order(wrinkles.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return wrinkles[a].volume > wrinkles[b].volume; });
+  if (d.wrinkle_index >= 0 && d.wrinkle_index < static_cast<int>(wrinkles.size())) {
+    order.erase(std::find(order.begin(), order.end(), d.wrinkle_index));
+    order.insert(order.begin(), d.wrinkle_index);
+  }
   const cv::Scalar colours[3] = {{0, 0, 255}, {0, 140, 255}, {0, 230, 255}};
   for (int k = std::min<int>(3, order.size()) - 1; k >= 0; --k) {
     const auto& w = wrinkles[order[k]];

@@ -50,8 +50,9 @@ DualArmTrialResult RunDualArmLoop(Cell& cell, const robot::RobotModel& model,
 nlohmann::json DecisionJson(const policies::DualArmDecision& d,
                             const std::vector<perception::Wrinkle>& wrinkles);
 
-/// A thesis Fig. 4.8-style picture: the depth map (bone colour map, light = high), the three
-/// largest wrinkles by volume (red = the largest, then orange, yellow), the grasp points (white
+/// A thesis Fig. 4.8-style picture: the depth map (bone colour map, light = high), the chosen
+/// wrinkle (red: the largest by volume whose flattening distance is at least the halting one)
+/// and the next two largest by volume (orange, yellow), the grasp points (white
 /// rings), the grasping directions (red arrows from the grasp point into the cloth) and the
 /// pulling directions (blue arrows, 3x the pull, at least 20 px) of the arms used; a line of
 /// text says what was decided.
