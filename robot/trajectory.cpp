@@ -7,9 +7,12 @@
 namespace cb::robot {
 namespace {
 
-/// Largest joint change between two collision checks along a segment [rad]: 0.02 rad moves a
-/// point 1.4 m from the axis (the MA1400's reach) by 2.8 cm, under the links' capsule radii.
-constexpr double kCheckStep = 0.02;
+/// Largest joint change between two collision checks along a segment [rad]: 0.01 rad moves a
+/// point 1.4 m from the axis (the MA1400's reach) by 1.4 cm, a wrist ~0.8 m from the S and L
+/// axes by 0.8 cm. The simulated cell checks every simulation step instead (sim/robot/
+/// sim_arms.h); a planner that must never be refused there plans with a larger clearance
+/// (policies/dual_arm: 1 cm against the cell's 5 mm).
+constexpr double kCheckStep = 0.01;
 /// Shortest duration of a segment [s]: keeps the times strictly increasing when consecutive
 /// points coincide (a gripper command without motion).
 constexpr double kMinSegmentTime = 1e-3;

@@ -37,8 +37,9 @@ struct DualArmArgs {
   std::string pictures = "first";
   double interval_deg = 10.0;
   int explorations = 3;
-  double pull_gain = 1.0;
+  double pull_gain = policies::FlatteningPoseOptions().pull_gain;
   double lean_deg = policies::FlatteningPoseOptions().lean * 180.0 / 3.14159265358979323846;
+  int solver_iterations = sim::ClothWorldOptions{}.solver_iterations;
   bool no_report = false;
 };
 
@@ -66,10 +67,16 @@ void AddCommonOptions(CLI::App* c, DualArmArgs* a) {
       ->capture_default_str();
   c->add_option("--explorations", a->explorations, "Alg. 7 explorations per side N_E")
       ->capture_default_str();
-  c->add_option("--pull-gain", a->pull_gain, "multiplies the Eq. 4.7 pulling distance")
+  c->add_option("--pull-gain", a->pull_gain,
+                 "multiplies the Eq. 4.7 pulling distance (1 = the thesis's; the default pulls "
+                 "the whole Gaussian cross-section, docs/policies.md)")
       ->capture_default_str();
   c->add_option("--lean-deg", a->lean_deg,
                  "sideways lean of the grippers, wrist towards the arm's base [deg]")
+      ->capture_default_str();
+  c->add_option("--solver-iterations", a->solver_iterations,
+                 "Bullet position-solver iterations of the cloth (more: less snap-back of pulls)")
+      ->check(CLI::Range(1, 200))
       ->capture_default_str();
   c->add_flag("--no-report", a->no_report, "do not write tables and plots at the end");
 }
@@ -85,6 +92,7 @@ void RunSuite(const DualArmArgs& a, const std::string& suite, const std::string&
   o.loop.policy.exploration.max_explorations = a.explorations;
   o.loop.policy.poses.pull_gain = a.pull_gain;
   o.loop.policy.poses.lean = a.lean_deg * 3.14159265358979323846 / 180.0;
+  o.cell.world.solver_iterations = a.solver_iterations;
   o.pictures = a.pictures;
   o.runner.jobs = a.jobs;
   o.write_report = !a.no_report;

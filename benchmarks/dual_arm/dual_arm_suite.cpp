@@ -264,6 +264,7 @@ RunnerSummary RunDualArmSuite(const DualArmSuiteOptions& options, const std::str
         {"lean_deg", pol.poses.lean * kRadToDeg},
         {"touch_height", pol.poses.touch_height},
         {"freeze_speed", options.cell.robot.freeze_speed},
+        {"solver_iterations", options.cell.world.solver_iterations},
         {"pull_gain", pol.poses.pull_gain},
         {"grasp_inset", pol.poses.grasp_inset},
         {"lift", pol.poses.lift},

@@ -43,6 +43,12 @@ DualArmMode DualArmModeFromName(const std::string& name);
 
 /// Options of the policy.
 struct DualArmOptions {
+  /// Plans with 1 cm clearance, 5 mm more than the cell checks (sim/robot/sim_arms.h), because
+  /// the cell checks at every simulation step and the planner every 0.01 rad of joint motion
+  /// (robot/trajectory.cpp): between two planner samples the wrists come closer by up to
+  /// ~4 mm each. With equal clearances the cell refused 2 of 79 planned dual-arm pulls of the
+  /// towel suite (arms holding the cloth) for "left link_b vs right link_b".
+  DualArmOptions() { trajectory.collision.clearance = 0.01; }
   DualArmMode mode = DualArmMode::kDual;
   /// [m] thesis 4.6.2: the garment is flat when every detected wrinkle's flattening distance
   /// (Eq. 4.7) is below 0.5 cm. Wrinkles below it are also never chosen (pulling them would

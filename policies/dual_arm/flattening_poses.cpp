@@ -19,6 +19,11 @@ bool FlatteningPoseOptions::IsValid(std::string* why) const {
   return true;
 }
 
+double GaussianExcessWithinSigma() {
+  const double pi = 3.14159265358979323846;
+  return std::erf(1.0) - 2.0 / (std::exp(1.0) * std::sqrt(pi));
+}
+
 const std::array<const char*, 7>& FlatteningPoseNames() {
   static const std::array<const char*, 7> names = {
       "plan", "touch_table", "grasp", "pull", "put_on_table", "free_garment", "leave_table"};

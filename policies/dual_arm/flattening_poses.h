@@ -33,23 +33,28 @@
 
 namespace cb::policies {
 
+/// The fraction of a Gaussian ridge's arc-length excess (arc length minus chord across its
+/// cross-section) that lies between its inflection points at +-sigma, in the small-slope limit:
+/// int_{-1}^{1} u^2 e^{-u^2} du / int u^2 e^{-u^2} du = erf(1) - 2 / (e sqrt(pi)) = 0.4276.
+double GaussianExcessWithinSigma();
+
 /// Pre-defined parameters of the flattening motion (thesis Fig. 4.7 shows them without values;
 /// ours are chosen for the 2 cm wide, 5 cm long fingers of robot_model.h).
 struct FlatteningPoseOptions {
   /// [rad] sideways lean of the approach axis about g, wrist towards the arm's base (above).
-  /// 25 deg: the largest lean in 5 deg steps at which the band of resting cloth held between
-  /// the leaning fingers still spans the default cloth's 9.43 mm node spacing (0.5 m / 53):
-  /// nodes h below tool0 are held (sim/robot/gripper.h: |y| <= 1.5 cm, z <= 0 in the leaning
-  /// tool frame) over (1.5 cm - h / sin(lean)) / cos(lean) across g, which is 9.43 mm for
-  /// h = 2.7 mm (tool0 at 4.2 mm, the nodes at 1.5 mm), 10.0 mm at 20 deg and 9.2 mm at 30 deg.
-  /// The tool axes of the two arms then lean 2 x 25 deg apart (the wrists, ~0.32 m up the axis,
-  /// ~27 cm further apart than with vertical grippers).
-  double lean = 25.0 * 3.14159265358979323846 / 180.0;
+  /// 20 deg: the largest lean in 5 deg steps at which the band of resting cloth held between
+  /// the leaning fingers still spans the node spacing of every cloth we simulate (the towel's
+  /// 9.57 mm grid is the widest; cotton 9.43 mm, garment lattices 8.7 mm between rows): nodes h
+  /// below tool0 are held (sim/robot/gripper.h: |y| <= 1.5 cm, z <= 0 in the leaning tool
+  /// frame) over (1.5 cm - h / sin(lean)) / cos(lean) across g, which is 10.0 mm at 20 deg
+  /// (tool0 at 3.4 mm, a single layer's nodes at 1.5 mm, h = 1.9 mm) and 9.43 mm at 25 deg,
+  /// where 18 of 198 towel grasps missed. The two arms' tool axes then lean 40 deg apart.
+  double lean = 20.0 * 3.14159265358979323846 / 180.0;
   double plan_distance = 0.10;  ///< [m] plan pose back along the approach axis from touch-table
   /// [m] the fingertips' lowest edge above the table at touch-table, grasp and put (tool0 is
   /// higher by finger_width / 2 x sin(lean)): 0, the fingers touch the table ("touch-table"),
-  /// within the cell's 0.5 mm tolerance (sim/robot/sim_arms.h). With the 25 deg lean tool0 is
-  /// then 4.2 mm up, 2.7 mm above a resting single layer's nodes (half its 3 mm thickness).
+  /// within the cell's 0.5 mm tolerance (sim/robot/sim_arms.h). With the 20 deg lean tool0 is
+  /// then 3.4 mm up, 1.9 mm above a resting single layer's nodes (half its 3 mm thickness).
   double touch_height = 0.0;
   double touch_outside = 0.02;  ///< [m] touch-table pose outside the contour
   double grasp_inset = 0.015;   ///< [m] grasping pose inside the contour (fingers over the edge)
@@ -57,8 +62,14 @@ struct FlatteningPoseOptions {
   double lift = 0.02;           ///< [m] the pulled edge is lifted this much while pulling
   double free_distance = 0.03;  ///< [m] slide out along the pulling direction after opening
   double leave_height = 0.10;   ///< [m] rise from the free-garment pose
-  /// Multiplies the Eq. 4.7 distance (1 = the thesis's pull).
-  double pull_gain = 1.0;
+  /// Multiplies the Eq. 4.7 distance. Eq. 4.7 measures G - E between a triplet's two contour
+  /// points, and ours sit at the cross-section's inflection points (+-sigma of a Gaussian ridge,
+  /// test WrinklesE2E.FlatteningDistanceMatchesTheArcLengthExcess), which hold only
+  /// GaussianExcessWithinSigma() = 42.8 % of the ridge's excess length; the rest lies in its
+  /// flanks. A pull by the thesis's distance (gain 1) therefore flattens about half a wrinkle
+  /// (benchmark8: 1.05 cm pulls left 0.54 cm). The default covers the whole cross-section:
+  /// 1 / 0.428 = 2.34, with Coeff_spring 1.10 kept inside Eq. 4.7 (docs/policies.md).
+  double pull_gain = 1.0 / GaussianExcessWithinSigma();
   bool IsValid(std::string* why) const;
 };
 

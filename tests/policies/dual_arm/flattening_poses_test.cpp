@@ -22,9 +22,11 @@ const robot::GripperGeometry kGripper;  // 2 cm wide fingers
 // an arm base to the left of and behind every test grasp (the left arm's side)
 const Eigen::Vector2d kLeftBase(-0.4, -0.85);
 
+// vertical gripper, the thesis's pull (gain 1): hand-derivable positions
 FlatteningPoseOptions Vertical() {
   FlatteningPoseOptions o;
   o.lean = 0;
+  o.pull_gain = 1.0;
   return o;
 }
 
@@ -112,6 +114,29 @@ TEST(FlatteningPoses, OffsetRotatesTheGraspDirection) {
   ExpectVec(w[2].pose.linear().col(0), {1, 0, 0});  // g = -y rotated +90 deg about z = +x
   // positions follow the rotated g: the grasp is 1.5 cm along +x from the point
   ExpectVec(w[2].pose.translation(), {0.115, 0.2, 0.001});
+}
+
+// The default pull gain's fraction against arc lengths integrated numerically: Gaussian ridges
+// of 0.5-3 cm height and 1.5-2.5 cm sigma keep 41-43 % of their excess within +-sigma.
+TEST(FlatteningPoses, ExcessFractionWithinSigmaOfGaussianRidges) {
+  EXPECT_NEAR(GaussianExcessWithinSigma(), 0.42759, 1e-5);
+  auto excess = [](double a, double sigma, double lim) {  // midpoint rule, 20000 intervals
+    const int n = 20000;
+    double sum = 0;
+    for (int i = 0; i < n; ++i) {
+      const double x = -lim + (i + 0.5) * 2 * lim / n;
+      const double d = -a * x / (sigma * sigma) * std::exp(-0.5 * x * x / (sigma * sigma));
+      sum += (std::sqrt(1 + d * d) - 1) * 2 * lim / n;
+    }
+    return sum;
+  };
+  for (double a : {0.005, 0.015, 0.03}) {
+    for (double sigma : {0.015, 0.025}) {
+      const double ratio = excess(a, sigma, sigma) / excess(a, sigma, 8 * sigma);
+      EXPECT_NEAR(ratio, GaussianExcessWithinSigma(), 0.02) << a << " " << sigma;
+    }
+  }
+  EXPECT_NEAR(FlatteningPoseOptions().pull_gain, 1.0 / GaussianExcessWithinSigma(), 1e-12);
 }
 
 TEST(FlatteningPoses, PullGainScalesTheDistance) {
