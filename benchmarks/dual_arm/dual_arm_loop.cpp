@@ -158,6 +158,7 @@ DualArmTrialResult RunDualArmLoop(Cell& cell, const robot::RobotModel& model,
       it["decision"] = DecisionJson(d, p.wrinkles);
       if (d.kind == "halt") halt = d.halt;
     }
+    if (d.kind == "halt" && d.halt.empty()) d.halt = halt;  // the loop's own halt, for the picture
     if (options.keep_pictures) result.pictures.push_back(PlannedPosesPicture(frame, p.wrinkles, d));
     if (!halt.empty()) {
       it["timings_ms"] = timings;
