@@ -118,6 +118,7 @@ DualArmTrialResult RunDualArmLoop(Cell& cell, const robot::RobotModel& model,
   rec["halt_distance"] = options.policy.halt_distance;
   rec["iterations"] = nlohmann::json::array();
   int actions = 0;
+  int missed = 0;  // consecutive actions whose grasp missed (DualArmOptions::wrinkle_rank)
 
   for (int iter = 0;; ++iter) {
     nlohmann::json it;
@@ -153,7 +154,10 @@ DualArmTrialResult RunDualArmLoop(Cell& cell, const robot::RobotModel& model,
       halt = "max_iterations";
     } else {
       t = std::chrono::steady_clock::now();
-      d = policies::DecideDualArm(frame, p.wrinkles, model, cell.Robot(), options.policy);
+      policies::DualArmOptions policy = options.policy;
+      policy.wrinkle_rank += missed;  // after missed grasps, the next wrinkle by volume
+      it["wrinkle_rank"] = policy.wrinkle_rank;
+      d = policies::DecideDualArm(frame, p.wrinkles, model, cell.Robot(), policy);
       timings["decide"] = MsSince(t);
       it["decision"] = DecisionJson(d, p.wrinkles);
       if (d.kind == "halt") halt = d.halt;
@@ -205,6 +209,7 @@ DualArmTrialResult RunDualArmLoop(Cell& cell, const robot::RobotModel& model,
     rec["iterations"].push_back(it);
     if (stopped) break;
     ++actions;
+    missed = grasp_success ? 0 : missed + 1;
   }
   rec["actions"] = actions;
   rec["flattened"] = rec["halt"] == "flat" || rec["halt"] == "no_wrinkle";

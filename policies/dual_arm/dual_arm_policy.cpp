@@ -32,6 +32,7 @@ bool DualArmOptions::IsValid(std::string* why) const {
   if (!poses.IsValid(&w)) return fail("poses: " + w);
   if (!trajectory.IsValid(&w)) return fail("trajectory: " + w);
   if (!(grasp_hold_time >= 0)) return fail("grasp_hold_time must be >= 0");
+  if (wrinkle_rank < 0) return fail("wrinkle_rank must be >= 0");
   return true;
 }
 
@@ -137,12 +138,10 @@ DualArmDecision DecideDualArm(const Frame& frame, const std::vector<perception::
   if (wrinkles.empty()) return halt("no_wrinkle", "no wrinkle detected");
   if (IsFlat(wrinkles, options.halt_distance)) return halt("flat", "every flattening distance < "
                                                               "halt_distance");
-  // the largest wrinkle by volume among those worth flattening
-  for (int i = 0; i < static_cast<int>(wrinkles.size()); ++i) {
-    if (!(wrinkles[i].flattening_distance >= options.halt_distance)) continue;
-    if (d.wrinkle_index < 0 || wrinkles[i].volume > wrinkles[d.wrinkle_index].volume)
-      d.wrinkle_index = i;
-  }
+  // the largest wrinkle by volume among those worth flattening (the next after missed grasps)
+  d.wrinkle_index = WrinkleByVolumeRank(wrinkles, options.halt_distance, options.wrinkle_rank);
+  if (d.wrinkle_index < 0)  // not flat, yet no finite distance >= halt_distance: NaN distances
+    return halt("no_wrinkle", "no wrinkle has a finite flattening distance");
   const perception::Wrinkle& w = wrinkles[d.wrinkle_index];
   d.wrinkle_volume = w.volume;
   d.wrinkle_distance = w.flattening_distance;

@@ -61,6 +61,11 @@ struct DualArmOptions {
   /// [s] keep still after closing the grippers before pulling (the thesis holds 1 s on the real
   /// robot for the tactile signal; in simulation the hold is immediate, 0.2 s is enough).
   double grasp_hold_time = 0.2;
+  /// Which wrinkle by volume among those worth flattening: 0 the largest (thesis 4.5.2). The
+  /// flattening loop raises it by one after each action whose grasp missed (a touch signal
+  /// off): the cloth is then as it was, and the same decision would only miss again; like the
+  /// grasping of 4.5.1 ("candidates tried in rank order until the touch signal confirms").
+  int wrinkle_rank = 0;
   bool IsValid(std::string* why) const;
 };
 

@@ -10,11 +10,16 @@
 
 namespace cb::policies {
 
-int LargestWrinkleByVolume(const std::vector<perception::Wrinkle>& wrinkles) {
-  int best = -1;
+int WrinkleByVolumeRank(const std::vector<perception::Wrinkle>& wrinkles, double min_distance,
+                        int rank) {
+  std::vector<int> order;
   for (int i = 0; i < static_cast<int>(wrinkles.size()); ++i)
-    if (best < 0 || wrinkles[i].volume > wrinkles[best].volume) best = i;
-  return best;
+    if (wrinkles[i].flattening_distance >= min_distance) order.push_back(i);
+  if (order.empty()) return -1;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return wrinkles[a].volume > wrinkles[b].volume; });
+  const int n = static_cast<int>(order.size());
+  return order[((rank % n) + n) % n];
 }
 
 WrinkleAxis ComputeWrinkleAxis(const perception::Wrinkle& w) {

@@ -23,9 +23,12 @@
 
 namespace cb::policies {
 
-/// Index of the wrinkle with the largest volume (thesis Eq. 4.6: the greedy heuristic of 4.5.2
-/// eliminates the largest wrinkle per iteration); ties keep the first; -1 when empty.
-int LargestWrinkleByVolume(const std::vector<perception::Wrinkle>& wrinkles);
+/// Index of the wrinkle of the given rank by volume (rank 0 = the largest: thesis Eq. 4.6, the
+/// greedy heuristic of 4.5.2 eliminates the largest wrinkle per iteration) among those whose
+/// flattening distance is at least `min_distance` (worth flattening); ranks beyond the count
+/// wrap around; ties keep the first; -1 when no wrinkle qualifies.
+int WrinkleByVolumeRank(const std::vector<perception::Wrinkle>& wrinkles, double min_distance,
+                        int rank = 0);
 
 /// A wrinkle's principal axis in the image (PCA of its ridge polyline, or of its end points when
 /// the polyline has fewer than two points).

@@ -14,7 +14,7 @@
 namespace cb::bench {
 namespace {
 
-TEST(DualArmLoop, OneIterationEndToEnd) {
+sim::Snapshot SmallWrinkledCloth() {
   sim::ClothMaterial m;
   m.name = "small";
   m.size_x = 0.36;
@@ -24,11 +24,20 @@ TEST(DualArmLoop, OneIterationEndToEnd) {
   m.mass = 0.04;
   SingleWrinkleOptions wo;
   wo.settle.max_time = 2.0;
-  const sim::Snapshot snap = MakeSingleWrinkle(m, 0.2, wo);
+  return MakeSingleWrinkle(m, 0.2, wo);
+}
+
+sim::SimCellOptions CellWithArms() {
   sim::SimCellOptions copt;
   copt.urdf = (std::filesystem::path(CB_SOURCE_DIR) / "urdf" / "clopema.urdf").string();
   copt.render.render_rgb = false;
-  sim::SimCell cell(snap, copt);
+  copt.robot.freeze_speed = 0.001;  // as the suites
+  return copt;
+}
+
+TEST(DualArmLoop, OneIterationEndToEnd) {
+  const sim::Snapshot snap = SmallWrinkledCloth();
+  sim::SimCell cell(snap, CellWithArms());
   ASSERT_NE(cell.robot_model(), nullptr);
   perception::ParseOptions popt;
   popt.keep_maps = false;
@@ -66,6 +75,33 @@ TEST(DualArmLoop, OneIterationEndToEnd) {
       << rec["halt"];
   ASSERT_EQ(r.pictures.size(), 2u);
   EXPECT_EQ(r.pictures[0].type(), CV_8UC3);
+}
+
+// A gripper that never feels enough cloth (min_touch_nodes above the cloth's node count): every
+// grasp misses, the cloth stays, and the loop asks for the next wrinkle by volume each time
+// instead of repeating the missed decision (DualArmOptions::wrinkle_rank).
+TEST(DualArmLoop, MissedGraspsMoveOnToTheNextWrinkle) {
+  sim::SimCellOptions copt = CellWithArms();
+  copt.robot.gripper.min_touch_nodes = 100000;
+  sim::SimCell cell(SmallWrinkledCloth(), copt);
+  perception::ParseOptions popt;
+  popt.keep_maps = false;
+  popt.compute_grasps = false;
+  DualArmLoopOptions lo;
+  lo.max_iterations = 2;
+  const DualArmTrialResult r = RunDualArmLoop(
+      cell, *cell.robot_model(), [&](const Frame& f) { return perception::ParseFrame(f, popt); },
+      lo);
+  const auto& rec = r.record;
+  ASSERT_EQ(rec["status"], "ok") << rec.dump(1);
+  ASSERT_EQ(rec["actions"], 2) << rec.dump(1);
+  for (int i = 0; i < 2; ++i) {
+    const auto& it = rec["iterations"][i];
+    EXPECT_FALSE(it["grasp_success"].get<bool>());
+    EXPECT_EQ(it["wrinkle_rank"], i);
+    for (const auto& m : it["motions"]) EXPECT_EQ(m["status"], "ok") << m.dump();
+  }
+  EXPECT_EQ(rec["halt"], "max_iterations");
 }
 
 }  // namespace

@@ -44,8 +44,15 @@ TEST(WrinkleGeometry, LargestByVolume) {
   std::vector<perception::Wrinkle> ws = {StraightWrinkle({0, 0}, {1, 0}, 1e-6, 0.01),
                                          StraightWrinkle({0, 0}, {1, 0}, 3e-6, 0.01),
                                          StraightWrinkle({0, 0}, {1, 0}, 3e-6, 0.02)};
-  EXPECT_EQ(LargestWrinkleByVolume(ws), 1);  // ties keep the first
-  EXPECT_EQ(LargestWrinkleByVolume({}), -1);
+  for (auto& w : ws) w.flattening_distance = 0.01;
+  EXPECT_EQ(WrinkleByVolumeRank(ws, 0.005), 1);  // ties keep the first
+  EXPECT_EQ(WrinkleByVolumeRank(ws, 0.005, 1), 2);
+  EXPECT_EQ(WrinkleByVolumeRank(ws, 0.005, 2), 0);
+  EXPECT_EQ(WrinkleByVolumeRank(ws, 0.005, 3), 1);  // wraps around
+  ws[1].flattening_distance = 0.004;                // not worth flattening: skipped
+  EXPECT_EQ(WrinkleByVolumeRank(ws, 0.005), 2);
+  EXPECT_EQ(WrinkleByVolumeRank(ws, 0.02), -1);
+  EXPECT_EQ(WrinkleByVolumeRank({}, 0.005), -1);
 }
 
 TEST(WrinkleGeometry, AxisDoesNotDependOnPolylineOrder) {
