@@ -35,18 +35,24 @@ sim::SimCellOptions CellWithArms() {
   return copt;
 }
 
-TEST(DualArmLoop, OneIterationEndToEnd) {
-  const sim::Snapshot snap = SmallWrinkledCloth();
-  sim::SimCell cell(snap, CellWithArms());
-  ASSERT_NE(cell.robot_model(), nullptr);
+// The loop with the suites' parse (geometry, no maps, no grasp candidates) for at most
+// `max_iterations` actions.
+DualArmTrialResult RunLoop(sim::SimCell& cell, int max_iterations) {
   perception::ParseOptions popt;
   popt.keep_maps = false;
   popt.compute_grasps = false;
   DualArmLoopOptions lo;
-  lo.max_iterations = 1;
-  const DualArmTrialResult r = RunDualArmLoop(
+  lo.max_iterations = max_iterations;
+  return RunDualArmLoop(
       cell, *cell.robot_model(), [&](const Frame& f) { return perception::ParseFrame(f, popt); },
       lo);
+}
+
+TEST(DualArmLoop, OneIterationEndToEnd) {
+  const sim::Snapshot snap = SmallWrinkledCloth();
+  sim::SimCell cell(snap, CellWithArms());
+  ASSERT_NE(cell.robot_model(), nullptr);
+  const DualArmTrialResult r = RunLoop(cell, 1);
   const auto& rec = r.record;
   ASSERT_EQ(rec["status"], "ok") << rec.dump(1);
   ASSERT_GE(rec["iterations"].size(), 1u);
@@ -84,14 +90,7 @@ TEST(DualArmLoop, MissedGraspsMoveOnToTheNextWrinkle) {
   sim::SimCellOptions copt = CellWithArms();
   copt.robot.gripper.min_touch_nodes = 100000;
   sim::SimCell cell(SmallWrinkledCloth(), copt);
-  perception::ParseOptions popt;
-  popt.keep_maps = false;
-  popt.compute_grasps = false;
-  DualArmLoopOptions lo;
-  lo.max_iterations = 2;
-  const DualArmTrialResult r = RunDualArmLoop(
-      cell, *cell.robot_model(), [&](const Frame& f) { return perception::ParseFrame(f, popt); },
-      lo);
+  const DualArmTrialResult r = RunLoop(cell, 2);
   const auto& rec = r.record;
   ASSERT_EQ(rec["status"], "ok") << rec.dump(1);
   ASSERT_EQ(rec["actions"], 2) << rec.dump(1);
