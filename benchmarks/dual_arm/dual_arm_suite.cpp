@@ -207,6 +207,9 @@ nlohmann::json RunDualArmTrial(const DualArmTrialConfig& c, const DualArmSuiteOp
   popt.method = perception::ParseMethod::kGeometry;  // triplets give Eq. 4.6 and 4.7
   popt.keep_maps = false;
   popt.compute_grasps = false;
+  // coverage relative to this cloth's own flat area (the calibration's measured area is the
+  // cotton cloth's; towels and garments differ, and a garment's coverage would exceed 1)
+  popt.calibration.flat_area = snap.material.FlatArea();
   DualArmLoopOptions lopt = o.loop;
   lopt.policy.mode = c.mode;
   lopt.keep_pictures = o.pictures == "all" || (o.pictures == "first" && c.repeat == 1);
@@ -220,6 +223,7 @@ nlohmann::json RunDualArmTrial(const DualArmTrialConfig& c, const DualArmSuiteOp
                         {"repeat", c.repeat},
                         {"angle_deg", c.angle_deg},
                         {"state_seed", c.state_seed},
+                        {"flat_area", popt.calibration.flat_area},
                         {"perturbation",
                          {{"seed", pert.seed},
                           {"rotation_deg", pert.rotation * kRadToDeg},
