@@ -1,5 +1,7 @@
 #include "policies/dual_arm/wrinkle_geometry.h"
 
+#include "policies/dual_arm/dual_arm_policy.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -155,6 +157,17 @@ TEST(Halting, EveryDistanceBelowHalfACentimetre) {
                        StraightWrinkle({0, 0}, {1, 0}, 1e-9, 0.005)}));
   EXPECT_FALSE(IsFlat({StraightWrinkle({0, 0}, {1, 0}, 1, std::nan(""))}));
   EXPECT_TRUE(IsFlat({StraightWrinkle({0, 0}, {1, 0}, 1, 0.009)}, 0.01));
+}
+
+// NaN distances are "not flat" (IsFlat) yet no wrinkle is worth flattening: the policy halts
+// with the reason instead of choosing none (it indexed wrinkle -1 before).
+TEST(Halting, NanDistancesHaltWithAReason) {
+  const DualArmDecision d =
+      DecideDualArm(Frame{}, {StraightWrinkle({0, 0}, {1, 0}, 1, std::nan(""))},
+                    robot::RobotModel{}, RobotState{});
+  EXPECT_EQ(d.kind, "halt");
+  EXPECT_EQ(d.halt, "no_wrinkle");
+  EXPECT_NE(d.why.find("finite"), std::string::npos) << d.why;
 }
 
 }  // namespace
