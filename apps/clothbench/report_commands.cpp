@@ -23,10 +23,12 @@ void RegisterReportCommands(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "report",
-      "Regenerate a flattening run's report from RUN_DIR/trials.jsonl (+ run.json): tables.md "
-      "(thesis Tables 3.1, 3.2, Fig. 3.12 figures), summary.json, rni.csv, sd_differences.csv, "
-      "quality.csv, iterations.csv, flatness_curves.svg, quality.svg, timings.svg (and PNGs "
-      "when rsvg-convert is installed)");
+      "Regenerate a run's report from RUN_DIR/trials.jsonl (+ run.json), by the run's kind: "
+      "flattening (flatten8: tables.md with thesis Tables 3.1, 3.2, Fig. 3.12 figures, "
+      "summary.json, rni.csv, sd_differences.csv, quality.csv, iterations.csv, "
+      "flatness_curves.svg, quality.svg, timings.svg), grasping (Tables 4.1, 4.2) or dual-arm "
+      "(Tables 4.3-4.5); PNG copies of the plots when rsvg-convert is installed "
+      "(docs/reports.md). The flattening options below apply to flattening runs only");
   cmd->add_option("RUN_DIR", args->run_dir, "run folder holding trials.jsonl")->required();
   cmd->add_option("--rni-threshold", args->options.rni_threshold,
                   "flatness [%] whose first reach is the RNI (thesis 3.7.3)")
