@@ -8,6 +8,7 @@ add_executable(clothbench
   clothbench/dual_arm_commands.cpp
   clothbench/garment_commands.cpp
   clothbench/grasp_commands.cpp
+  clothbench/run_folder.cpp
 )
 target_link_libraries(clothbench PRIVATE cb_cell CLI11::CLI11 spdlog::spdlog)
 target_link_libraries(clothbench PRIVATE cb_perception)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "apps/clothbench/commands.h"
+#include "apps/clothbench/run_folder.h"
 #include "benchmarks/dual_arm/dual_arm_report.h"
 #include "benchmarks/dual_arm/dual_arm_suite.h"
 #include "benchmarks/dual_arm/states.h"
@@ -97,25 +98,12 @@ void RunSuite(const DualArmArgs& a, const std::string& suite, const std::string&
   o.runner.jobs = a.jobs;
   o.write_report = !a.no_report;
   o.command_line = command;
-  std::string dir = a.out.empty() ? "out/dual_arm/" + suite : a.out;
-  if (!a.resume.empty()) {
-    if (!fs::exists(fs::path(a.resume) / "trials.jsonl"))
-      throw Error(a.resume + ": no trials.jsonl to resume");
-    dir = a.resume;
-    o.runner.resume = true;
-  }
+  const std::string dir =
+      ResolveRunFolder(a.out.empty() ? "out/dual_arm/" + suite : a.out, a.resume, &o.runner);
   bench::InstallStopHandler();
-  const bench::RunnerSummary s = bench::RunDualArmSuite(o, dir);
-  std::cout << "run folder: " << dir << "\n"
-            << s.run << " trials run, " << s.failed << " failed, " << s.skipped << " skipped\n";
-  if (fs::exists(fs::path(dir) / "tables.md")) std::cout << "tables: " << dir << "/tables.md\n";
+  PrintRunSummary(dir, bench::RunDualArmSuite(o, dir));
 }
 
-std::string CommandLine(int argc, char** argv) {
-  std::ostringstream s;
-  for (int i = 0; i < argc; ++i) s << (i ? " " : "") << argv[i];
-  return s.str();
-}
 
 }  // namespace
 

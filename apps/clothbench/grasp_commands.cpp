@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "apps/clothbench/commands.h"
+#include "apps/clothbench/run_folder.h"
 #include "benchmarks/grasp/grasp_report.h"
 #include "cell/error.h"
 #ifdef CB_WITH_GRASP_SUITE
@@ -29,8 +30,7 @@ bool GraspReportIfGraspRun(const std::string& run_dir, bool write_png) {
 
 void RegisterGraspCommands(CLI::App& app, int argc, char** argv) {
 #ifdef CB_WITH_GRASP_SUITE
-  std::ostringstream command;
-  for (int i = 0; i < argc; ++i) command << (i ? " " : "") << argv[i];
+  const std::string command = CommandLine(argc, argv);
   CLI::App* run = app.get_subcommand("run");  // made by RegisterRunCommands
   struct Args {
     std::string out = "out/grasp/run";
@@ -69,7 +69,7 @@ void RegisterGraspCommands(CLI::App& app, int argc, char** argv) {
       ->capture_default_str();
   g->add_option("--urdf", a.urdf, "arms' URDF (default: urdf/clopema.urdf of the source tree)");
   g->add_flag("--no-report", a.no_report, "do not write tables and plots at the end");
-  const std::string cmd = command.str();
+  const std::string cmd = command;
   g->callback([cmd]() {
     bench::GraspSuiteOptions o;
     o.items = a.items;
@@ -81,18 +81,9 @@ void RegisterGraspCommands(CLI::App& app, int argc, char** argv) {
     o.runner.jobs = a.jobs;
     o.write_report = !a.no_report;
     o.command_line = cmd;
-    std::string dir = a.out;
-    if (!a.resume.empty()) {
-      if (!fs::exists(fs::path(a.resume) / "trials.jsonl"))
-        throw Error(a.resume + ": no trials.jsonl to resume");
-      dir = a.resume;
-      o.runner.resume = true;
-    }
+    const std::string dir = ResolveRunFolder(a.out, a.resume, &o.runner);
     bench::InstallStopHandler();
-    const bench::RunnerSummary s = bench::RunGraspSuite(o, dir);
-    std::cout << "run folder: " << dir << "\n"
-              << s.run << " trials run, " << s.failed << " failed, " << s.skipped << " skipped\n";
-    if (fs::exists(fs::path(dir) / "tables.md")) std::cout << "tables: " << dir << "/tables.md\n";
+    PrintRunSummary(dir, bench::RunGraspSuite(o, dir));
   });
 #else
   (void)app;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "apps/clothbench/commands.h"
+#include "apps/clothbench/run_folder.h"
 #include "benchmarks/flatten/flatten_suite.h"
 #include "benchmarks/flatten/regression.h"
 #include "cell/error.h"
@@ -84,11 +85,6 @@ bench::FlattenSuiteOptions SuiteOptions(const FlattenArgs& a, const std::string&
   return o;
 }
 
-std::string CommandLine(int argc, char** argv) {
-  std::ostringstream s;
-  for (int i = 0; i < argc; ++i) s << (i ? " " : "") << argv[i];
-  return s.str();
-}
 
 }  // namespace
 
@@ -108,19 +104,9 @@ void RegisterRunCommands(CLI::App& app, int argc, char** argv) {
   AddFlattenOptions(f8, &flat);
   f8->callback([command]() {
     bench::FlattenSuiteOptions o = SuiteOptions(flat, command);
-    std::string dir = flat.out;
-    if (!flat.resume.empty()) {
-      if (!fs::exists(fs::path(flat.resume) / "trials.jsonl"))
-        throw Error(flat.resume + ": no trials.jsonl to resume");
-      dir = flat.resume;
-      o.runner.resume = true;
-    }
+    const std::string dir = ResolveRunFolder(flat.out, flat.resume, &o.runner);
     bench::InstallStopHandler();
-    const bench::RunnerSummary s = bench::RunFlattenSuite(o, dir);
-    std::cout << "run folder: " << dir << "\n"
-              << s.run << " trials run, " << s.failed << " failed, " << s.skipped
-              << " skipped\n";
-    if (fs::exists(fs::path(dir) / "tables.md")) std::cout << "tables: " << dir << "/tables.md\n";
+    PrintRunSummary(dir, bench::RunFlattenSuite(o, dir));
   });
 
   static FlattenArgs reg;

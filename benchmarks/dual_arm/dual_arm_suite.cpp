@@ -157,19 +157,9 @@ std::vector<DualArmTrialConfig> ResolveDualArmTrials(const DualArmSuiteOptions& 
       }
     }
   }
-  if (!o.only.empty()) {
-    std::vector<DualArmTrialConfig> picked;
-    for (const auto& name : o.only) {
-      bool found = false;
-      for (const auto& c : states)
-        if (c.state == name) {
-          picked.push_back(c);
-          found = true;
-        }
-      if (!found) throw Error("no state named '" + name + "' in suite " + o.suite);
-    }
-    states = picked;
-  }
+  states = PickByName(
+      states, o.only, [](const DualArmTrialConfig& c) { return c.state; }, "state",
+      "suite " + o.suite);
   std::vector<policies::DualArmMode> modes = o.modes;
   if (modes.empty()) {
     modes = {policies::DualArmMode::kDual};
@@ -246,9 +236,7 @@ nlohmann::json RunDualArmTrial(const DualArmTrialConfig& c, const DualArmSuiteOp
 RunnerSummary RunDualArmSuite(const DualArmSuiteOptions& options, const std::string& run_dir) {
   std::string why;
   if (!options.IsValid(&why)) throw Error("dual-arm suite: " + why);
-  std::error_code ec;
-  fs::create_directories(run_dir, ec);
-  if (ec) throw Error(run_dir + ": cannot create run folder: " + ec.message());
+  CreateRunFolder(run_dir);
   const std::vector<DualArmTrialConfig> trials = ResolveDualArmTrials(options, run_dir);
   const auto& pol = options.loop.policy;
   nlohmann::json run = {

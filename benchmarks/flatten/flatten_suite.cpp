@@ -79,18 +79,9 @@ std::vector<FlattenConfig> ResolveFlattenConfigs(const FlattenSuiteOptions& opti
       all.push_back(c);
     }
   }
-  if (options.only.empty()) return all;
-  std::vector<FlattenConfig> picked;
-  for (const auto& name : options.only) {
-    bool found = false;
-    for (const auto& c : all)
-      if (c.name == name) {
-        picked.push_back(c);
-        found = true;
-      }
-    if (!found) throw Error("no cloth state named '" + name + "' in " + options.configs);
-  }
-  return picked;
+  return PickByName(
+      all, options.only, [](const FlattenConfig& c) { return c.name; }, "cloth state",
+      options.configs);
 }
 
 Perceived PerceiveWithParse(const Frame& frame, const perception::ParseOptions& options) {
@@ -213,9 +204,7 @@ nlohmann::json OptionsJson(const FlattenSuiteOptions& o) {
 RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::string& run_dir) {
   std::string why;
   if (!options.IsValid(&why)) throw Error("flatten suite: " + why);
-  std::error_code ec;
-  fs::create_directories(fs::path(run_dir) / "strips", ec);
-  if (ec) throw Error(run_dir + ": cannot create run folder: " + ec.message());
+  CreateRunFolder((fs::path(run_dir) / "strips").string());
   const std::vector<FlattenConfig> configs = ResolveFlattenConfigs(options, run_dir);
   const std::string suite = options.configs == "flatten8" ? "flatten8" : "flatten-random";
 

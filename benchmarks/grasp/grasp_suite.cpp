@@ -92,9 +92,7 @@ std::vector<GraspTrialSpec> ResolveGraspTrials(const GraspSuiteOptions& options)
 RunnerSummary RunGraspSuite(const GraspSuiteOptions& options, const std::string& run_dir) {
   std::string why;
   if (!options.IsValid(&why)) throw Error("grasp suite: " + why);
-  std::error_code ec;
-  fs::create_directories(run_dir, ec);
-  if (ec) throw Error(run_dir + ": cannot create run folder: " + ec.message());
+  CreateRunFolder(run_dir);
   const std::vector<GraspTrialSpec> specs = ResolveGraspTrials(options);
   GraspTrialOptions topt = options.trial;
   const std::string urdf = options.urdf.empty() ? DefaultUrdf() : options.urdf;

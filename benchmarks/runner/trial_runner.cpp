@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <thread>
@@ -130,6 +131,12 @@ RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& tr
     spdlog::warn("stopped on request: {} of {} trials finished; rerun with --resume", finished,
                  todo.size());
   return summary;
+}
+
+void CreateRunFolder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(dir + ": cannot create run folder: " + ec.message());
 }
 
 }  // namespace cb::bench

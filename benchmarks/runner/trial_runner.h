@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "cell/error.h"
+
 namespace cb::bench {
 
 /// One trial: a unique id and the work, which returns the trial's record (a JSON object; the
@@ -40,9 +42,36 @@ std::set<std::string> FinishedTrialIds(const std::string& trials_path);
 RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& trials_path,
                         const RunnerOptions& options);
 
+/// The items whose name (`name_of(item)`) is in `names` (`--only`), in the order of `names`,
+/// every match of each; empty `names` = all. Throws cb::Error "no <what> named '<name>' in
+/// <where>" for a name without a match.
+template <class T, class NameOf>
+std::vector<T> PickByName(const std::vector<T>& all, const std::vector<std::string>& names,
+                          NameOf name_of, const std::string& what, const std::string& where);
+
+/// Creates `dir` (and its parents); throws cb::Error naming the folder when it cannot.
+void CreateRunFolder(const std::string& dir);
+
 /// Makes the first SIGINT/SIGTERM request a stop (finished trials are kept, running ones finish
 /// or are abandoned at exit); a second one terminates at once.
 void InstallStopHandler();
 bool StopRequested();
+
+template <class T, class NameOf>
+std::vector<T> PickByName(const std::vector<T>& all, const std::vector<std::string>& names,
+                          NameOf name_of, const std::string& what, const std::string& where) {
+  if (names.empty()) return all;
+  std::vector<T> picked;
+  for (const auto& name : names) {
+    bool found = false;
+    for (const auto& item : all)
+      if (name_of(item) == name) {
+        picked.push_back(item);
+        found = true;
+      }
+    if (!found) throw Error("no " + what + " named '" + name + "' in " + where);
+  }
+  return picked;
+}
 
 }  // namespace cb::bench
