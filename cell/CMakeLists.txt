@@ -2,6 +2,7 @@
 add_library(cb_cell
   camera_model.cpp
   cell.cpp
+  cell_spec.cpp
   frame.cpp
   io/camera_yaml.cpp
   io/depth_png.cpp

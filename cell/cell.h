@@ -7,9 +7,14 @@
 
 #include "cell/action.h"
 #include "cell/frame.h"
+#include "cell/ground_truth.h"
 #include "cell/outcome.h"
 
 namespace cb {
+
+namespace robot {
+class RobotModel;  // robot/robot_model.h; cell/ does not link the robot library
+}
 
 /// A depth sensor: captures a Frame (depth in metres, mask, camera model, optional RGB).
 class DepthSensor {
@@ -46,6 +51,10 @@ class Cell {
   /// The arms' current joints, gripper openings and touch signals; empty for a cell without
   /// arms (the pull-only cell of the flattening benchmark).
   virtual RobotState Robot() const { return {}; }
+  /// The kinematic model of the cell's arms (from its URDF); null for a cell without arms.
+  virtual const robot::RobotModel* robot_model() const { return nullptr; }
+  /// What only a simulator knows (cell/ground_truth.h); null for a real cell.
+  virtual const GroundTruth* ground_truth() const { return nullptr; }
 
  protected:
   virtual Outcome DoExecute(const Action& action) = 0;

@@ -10,6 +10,7 @@ add_library(cb_sim
   crumple.cpp
   garment_pattern.cpp
   cloth_topology.cpp
+  perturb.cpp
 )
 target_include_directories(cb_sim PUBLIC ${CB_SOURCE_ROOT})
 target_link_libraries(cb_sim PUBLIC cb_cell Eigen3::Eigen PRIVATE PkgConfig::BULLET yaml-cpp

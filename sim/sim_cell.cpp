@@ -46,6 +46,27 @@ class SimCell::Sensor_ : public DepthSensor {
   std::unique_ptr<DepthRenderer> renderer_;
 };
 
+// The world's nodes, holds, flat area and clock, read when asked (nothing is cached).
+class SimCell::GroundTruth_ : public GroundTruth {
+ public:
+  explicit GroundTruth_(const ClothWorld* world) : world_(world) {}
+  std::vector<Eigen::Vector3d> NodePositions() const override {
+    const std::vector<Eigen::Vector3f> p = world_->NodePositions();
+    std::vector<Eigen::Vector3d> out(p.size());
+    for (size_t i = 0; i < p.size(); ++i) out[i] = p[i].cast<double>();
+    return out;
+  }
+  std::vector<int> HeldNodes(int arm) const override {
+    if (arm < 0 || arm > 1) return {};
+    return world_->HeldNodes(arm);
+  }
+  double FlatArea() const override { return world_->material().FlatArea(); }
+  double SimTime() const override { return world_->Time(); }
+
+ private:
+  const ClothWorld* world_;
+};
+
 namespace {
 SimCellOptions Checked(const SimCellOptions& o) {
   std::string why;
@@ -67,17 +88,21 @@ SimCell::SimCell(const ClothMaterial& material, const SimCellOptions& options)
     : options_(Checked(options)),
       world_(std::make_unique<ClothWorld>(material, options_.world, 0.0)),
       arms_(MakeArms(options_)),
-      sensor_(std::make_unique<Sensor_>(world_.get(), arms_.get(), &options_)) {}
+      sensor_(std::make_unique<Sensor_>(world_.get(), arms_.get(), &options_)),
+      truth_(std::make_unique<GroundTruth_>(world_.get())) {}
 
 SimCell::SimCell(const Snapshot& snapshot, const SimCellOptions& options)
     : options_(Checked(options)),
       world_(WorldFromSnapshot(snapshot, options_.world)),
       arms_(MakeArms(options_)),
-      sensor_(std::make_unique<Sensor_>(world_.get(), arms_.get(), &options_)) {}
+      sensor_(std::make_unique<Sensor_>(world_.get(), arms_.get(), &options_)),
+      truth_(std::make_unique<GroundTruth_>(world_.get())) {}
 
 SimCell::~SimCell() = default;
 
 DepthSensor& SimCell::Sensor() { return *sensor_; }
+
+const GroundTruth* SimCell::ground_truth() const { return truth_.get(); }
 
 void SimCell::SaveSnapshot(const std::string& path) const { sim::SaveSnapshot(path, *world_); }
 

@@ -49,7 +49,9 @@ class SimCell : public Cell {
   RobotState Robot() const override;
 
   /// The kinematic model of the arms; null when the cell has none.
-  const robot::RobotModel* robot_model() const;
+  const robot::RobotModel* robot_model() const override;
+  /// The simulator's view of the cloth (node positions, held nodes, flat area, time).
+  const GroundTruth* ground_truth() const override;
   /// The simulated arms (state, held offsets, validation); null when the cell has none.
   const SimArms* arms() const { return arms_.get(); }
   /// Places an arm at joints `q` without simulating (SimArms::Place). Throws cb::Error without
@@ -66,10 +68,12 @@ class SimCell : public Cell {
 
  private:
   class Sensor_;
+  class GroundTruth_;
   SimCellOptions options_;
   std::unique_ptr<ClothWorld> world_;
   std::unique_ptr<SimArms> arms_;
   std::unique_ptr<Sensor_> sensor_;
+  std::unique_ptr<GroundTruth_> truth_;
 };
 
 }  // namespace cb::sim

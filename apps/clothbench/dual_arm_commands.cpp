@@ -32,7 +32,7 @@ struct DualArmArgs {
   std::string resume;
   int jobs = 2;
   int repeats = 0;
-  int max_iterations = bench::DualArmLoopOptions{}.max_iterations;
+  int max_iterations = bench::DualArmSuiteOptions{}.episode.max_iterations;
   std::vector<std::string> policies;
   std::vector<std::string> only;
   std::string pictures = "first";
@@ -88,12 +88,12 @@ void RunSuite(const DualArmArgs& a, const std::string& suite, const std::string&
   o.repeats = a.repeats;
   o.only = a.only;
   for (const auto& p : a.policies) o.modes.push_back(policies::DualArmModeFromName(p));
-  o.loop.max_iterations = a.max_iterations;
-  o.loop.policy.exploration.interval = a.interval_deg * 3.14159265358979323846 / 180.0;
-  o.loop.policy.exploration.max_explorations = a.explorations;
-  o.loop.policy.poses.pull_gain = a.pull_gain;
-  o.loop.policy.poses.lean = a.lean_deg * 3.14159265358979323846 / 180.0;
-  o.cell.world.solver_iterations = a.solver_iterations;
+  o.episode.max_iterations = a.max_iterations;
+  o.policy.exploration.interval = a.interval_deg * 3.14159265358979323846 / 180.0;
+  o.policy.exploration.max_explorations = a.explorations;
+  o.policy.poses.pull_gain = a.pull_gain;
+  o.policy.poses.lean = a.lean_deg * 3.14159265358979323846 / 180.0;
+  o.cell.solver_iterations = a.solver_iterations;
   o.pictures = a.pictures;
   o.runner.jobs = a.jobs;
   o.write_report = !a.no_report;

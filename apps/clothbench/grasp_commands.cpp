@@ -39,7 +39,7 @@ void RegisterGraspCommands(CLI::App& app, int argc, char** argv) {
     int trials = 20;
     int jobs = 2;
     uint64_t seed = 1;
-    int max_attempts = bench::GraspTrialOptions{}.max_attempts;
+    int max_attempts = policies::GraspingPolicyOptions{}.max_attempts;
     std::string first = "flatness";
     std::string urdf;
     bool no_report = false;
@@ -76,8 +76,8 @@ void RegisterGraspCommands(CLI::App& app, int argc, char** argv) {
     o.trials = a.trials;
     o.seed = a.seed;
     o.urdf = a.urdf;
-    o.trial.max_attempts = a.max_attempts;
-    o.trial.first_strategy = policies::GraspStrategyFromName(a.first);
+    o.trial.policy.max_attempts = a.max_attempts;
+    o.trial.policy.first_strategy = policies::GraspStrategyFromName(a.first);
     o.runner.jobs = a.jobs;
     o.write_report = !a.no_report;
     o.command_line = cmd;

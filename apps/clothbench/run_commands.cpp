@@ -72,9 +72,9 @@ bench::FlattenSuiteOptions SuiteOptions(const FlattenArgs& a, const std::string&
   o.only = a.only;
   o.methods.clear();
   for (const auto& m : a.methods) o.methods.push_back(perception::ParseMethodFromName(m));
-  o.loop.max_iterations = a.max_iterations;
-  if (a.target < 100.0) o.loop.flatness_target = a.target;
-  o.loop.policy.metres_per_score = a.metres_per_score;
+  o.episode.max_iterations = a.max_iterations;
+  if (a.target < 100.0) o.policy.flatness_target = a.target;
+  o.policy.pull.metres_per_score = a.metres_per_score;
   o.runner.jobs = a.jobs;
   const CameraModel d = CameraModel::DefaultOverhead();
   o.cell.camera = CameraModel::LookAt(d.width, d.height, 2.0 * std::atan(0.5 * d.width / d.fx),

@@ -8,14 +8,14 @@ cb_warnings(cb_dual_arm_states)
 
 add_library(cb_dual_arm_report dual_arm_report.cpp)
 target_include_directories(cb_dual_arm_report PUBLIC ${CB_SOURCE_ROOT})
-target_link_libraries(cb_dual_arm_report PUBLIC cb_report cb_stats nlohmann_json::nlohmann_json)
+target_link_libraries(cb_dual_arm_report PUBLIC cb_report cb_stats cb_episode nlohmann_json::nlohmann_json)
 cb_warnings(cb_dual_arm_report)
 
-if(TARGET cb_robot AND TARGET cb_sim_cell)
-  add_library(cb_dual_arm dual_arm_loop.cpp dual_arm_suite.cpp)
-  target_link_libraries(cb_dual_arm PUBLIC cb_policy_dual_arm cb_perception cb_flatten
-                        cb_flatten_suite cb_dual_arm_states cb_dual_arm_report cb_runner
-                        cb_sim_cell cb_robot nlohmann_json::nlohmann_json opencv_imgproc
+if(TARGET cb_robot AND TARGET cb_cell_factory)
+  add_library(cb_dual_arm dual_arm_suite.cpp)
+  target_link_libraries(cb_dual_arm PUBLIC cb_policy_dual_arm cb_perception cb_suite cb_episode
+                        cb_dual_arm_states cb_dual_arm_report cb_runner cb_cell_factory cb_episode_pictures
+                        cb_state_files cb_robot nlohmann_json::nlohmann_json opencv_imgproc
                         opencv_imgcodecs spdlog::spdlog)
   target_compile_definitions(cb_dual_arm PRIVATE CB_SOURCE_DIR="${CB_SOURCE_ROOT}")
   cb_warnings(cb_dual_arm)

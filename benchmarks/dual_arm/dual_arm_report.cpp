@@ -56,97 +56,40 @@ std::string CsvEscape(const std::string& s) {
 
 }  // namespace
 
-DualArmTrialFigures ComputeDualArmFigures(const nlohmann::json& t, const std::string& where) {
-  if (!t.is_object()) throw Error(where + ": trial is not a JSON object");
-  for (const char* k : {"trial_id", "config", "status"})
-    if (!t.contains(k) || !t[k].is_string())
-      throw Error(where + ": field '" + k + "': missing or not a string");
+DualArmTrialFigures ComputeDualArmFigures(const EpisodeRecord& t) {
   DualArmTrialFigures f;
-  f.trial_id = t["trial_id"];
-  f.config = t["config"];
-  f.status = t["status"];
-  f.failure = t.value("failure", "");
-  f.halt = t.value("halt", "");
-  f.group = t.value("group", "");
-  f.policy = t.value("policy", "");
-  f.config_index = t.value("config_index", 0);
-  f.repeat = t.value("repeat", 1);
-  f.angle_deg = t.value("angle_deg", 0.0);
-  f.wall_time_s = t.value("wall_time_s", 0.0);
+  f.trial_id = t.trial_id;
+  f.config = t.config;
+  f.status = t.status;
+  f.failure = t.failure;
+  f.halt = policies::HaltName(t.halt);
+  f.group = t.trial.value("group", "");
+  f.policy = t.trial.value("mode", "");
+  f.config_index = t.config_index;
+  f.repeat = t.trial.value("repeat", 1);
+  f.angle_deg = t.trial.value("angle_deg", 0.0);
+  f.wall_time_s = t.wall_time_s;
   f.flattened = f.status == "ok" && (f.halt == "flat" || f.halt == "no_wrinkle");
   f.final_global_flatness = kNaN;
-  if (t.contains("iterations")) {
-    if (!t["iterations"].is_array()) throw Error(where + ": field 'iterations': not an array");
-    for (const auto& it : t["iterations"]) {
-      f.final_global_flatness = Get(it, "global_flatness");
-      if (it.contains("decision") && it["decision"].is_object()) {
-        const auto& d = it["decision"];
-        ++f.decisions;
-        if (d.value("dual_planned", false)) ++f.dual_planned;
-        if (d.value("halt", "") == "no_plan") ++f.no_plan;
-      }
-      if (!it.contains("motions") || !it["motions"].is_array() || it["motions"].empty()) continue;
-      const auto& m0 = it["motions"][0];
-      const bool executed = m0.value("status", "") == "ok";
-      if (!executed) continue;
-      ++f.actions;
-      ++f.grasps;
-      if (it.value("grasp_success", false)) ++f.grasp_successes;
-      const std::string kind =
-          it.contains("decision") ? it["decision"].value("kind", "") : std::string();
-      if (kind == "single") ++f.single_actions;
-      double ms = 0;
-      if (it.contains("timings_ms") && it["timings_ms"].is_object())
-        for (const char* k : {"capture", "parse", "decide", "act"}) {
-          const double v = Get(it["timings_ms"], k);
-          if (std::isfinite(v)) ms += v;
-        }
-      f.iteration_ms.push_back(ms);
-      if (kind == "dual") f.dual_iteration_ms.push_back(ms);
+  for (const IterationRecord& it : t.iterations) {
+    if (it.perception) f.final_global_flatness = it.perception->global_flatness;
+    const nlohmann::json& d = it.decision.details;
+    if (!d.empty()) {  // the policy planned (it was asked and the task was not done)
+      ++f.decisions;
+      if (d.value("dual_planned", false)) ++f.dual_planned;
+      if (d.value("halt", "") == "no_plan") ++f.no_plan;
     }
+    if (it.actions.empty() || it.actions[0].outcome.status != OutcomeStatus::kOk) continue;
+    ++f.actions;
+    ++f.grasps;
+    if (it.judgement.value("grasp_success", false)) ++f.grasp_successes;
+    if (it.decision.kind == "single") ++f.single_actions;
+    const Timings& tm = it.timings;
+    const double ms = tm.capture_ms + tm.parse_ms + tm.decide_ms + tm.act_ms;
+    f.iteration_ms.push_back(ms);
+    if (it.decision.kind == "dual") f.dual_iteration_ms.push_back(ms);
   }
   return f;
-}
-
-std::vector<nlohmann::json> ReadDualArmTrials(const fs::path& file,
-                                              std::vector<std::string>* warnings) {
-  std::ifstream in(file);
-  if (!in) throw Error(file.string() + ": cannot read");
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  std::vector<nlohmann::json> out;
-  std::map<std::string, size_t> seen;
-  for (size_t i = 0; i < lines.size(); ++i) {
-    if (lines[i].find_first_not_of(" \t\r") == std::string::npos) continue;
-    nlohmann::json j = nlohmann::json::parse(lines[i], nullptr, false);
-    if (j.is_discarded()) {
-      bool last = true;
-      for (size_t k = i + 1; k < lines.size(); ++k)
-        if (lines[k].find_first_not_of(" \t\r") != std::string::npos) last = false;
-      if (last) {
-        if (warnings)
-          warnings->push_back(file.string() + ":" + std::to_string(i + 1) +
-                              ": truncated last line skipped");
-        continue;
-      }
-      throw Error(file.string() + ":" + std::to_string(i + 1) + ": not valid JSON");
-    }
-    if (!j.is_object() || !j.contains("trial_id") || !j["trial_id"].is_string())
-      throw Error(file.string() + ":" + std::to_string(i + 1) + ": field 'trial_id' missing");
-    const std::string id = j["trial_id"];
-    j["_line"] = i + 1;
-    if (auto it = seen.find(id); it != seen.end()) {
-      if (warnings)
-        warnings->push_back(file.string() + ": trial '" + id + "' on lines " +
-                            std::to_string(out[it->second]["_line"].get<size_t>()) + " and " +
-                            std::to_string(i + 1) + ": the later kept");
-      out[it->second] = j;
-    } else {
-      seen[id] = out.size();
-      out.push_back(j);
-    }
-  }
-  return out;
 }
 
 nlohmann::json DualArmSummary(const std::vector<DualArmTrialFigures>& trials,
@@ -407,17 +350,15 @@ std::string DualArmTrialsCsv(const std::vector<DualArmTrialFigures>& trials) {
   return c.str();
 }
 
-std::string DualArmIterationsCsv(const std::vector<nlohmann::json>& trials) {
+std::string DualArmIterationsCsv(const std::vector<EpisodeRecord>& trials) {
   std::ostringstream c;
   c << "trial_id,iter,wrinkle_count,max_flattening_distance,global_flatness,kind,halt,arms,"
        "offsets_deg,wrinkle_volume,wrinkle_distance,wrinkle_angle_deg,dual_planned,"
        "refusals,grasp_success,capture_ms,parse_ms,decide_ms,act_ms\n";
   for (const auto& t : trials) {
-    if (!t.contains("iterations")) continue;
-    for (const auto& it : t["iterations"]) {
-      const nlohmann::json d = it.contains("decision") ? it["decision"] : nlohmann::json::object();
+    for (const auto& it : t.iterations) {
+      const nlohmann::json& d = it.decision.details;
       const nlohmann::json w = d.contains("wrinkle") ? d["wrinkle"] : nlohmann::json::object();
-      const nlohmann::json tm = it.contains("timings_ms") ? it["timings_ms"] : nlohmann::json::object();
       std::string arms, offs;
       if (d.contains("arms"))
         for (const auto& a : d["arms"]) {
@@ -429,16 +370,19 @@ std::string DualArmIterationsCsv(const std::vector<nlohmann::json>& trials) {
           if (!offs.empty()) offs.push_back(' ');
           offs.append(Fmt("%.0f", o.get<double>()));
         }
-      c << CsvEscape(t["trial_id"].get<std::string>()) << "," << it.value("iter", 0) << ","
-        << it.value("wrinkle_count", 0) << "," << Fmt("%.5f", Get(it, "max_flattening_distance"))
-        << "," << Fmt("%.3f", Get(it, "global_flatness")) << "," << d.value("kind", "") << ","
-        << d.value("halt", t.value("halt", "")) << "," << arms << "," << offs << ","
+      const bool last = &it == &t.iterations.back();
+      std::string halt = policies::HaltName(it.decision.halt);
+      if (halt.empty() && last) halt = policies::HaltName(t.halt);
+      const PerceptionRecord p = it.perception.value_or(PerceptionRecord{});
+      c << CsvEscape(t.trial_id) << "," << it.iter << "," << p.wrinkle_count << ","
+        << Fmt("%.5f", p.max_flattening_distance) << "," << Fmt("%.3f", p.global_flatness) << ","
+        << it.decision.kind << "," << halt << "," << arms << "," << offs << ","
         << Fmt("%.3g", Get(w, "volume")) << "," << Fmt("%.5f", Get(w, "flattening_distance"))
         << "," << Fmt("%.1f", Get(w, "angle_deg")) << "," << (d.value("dual_planned", false) ? 1 : 0)
         << "," << (d.contains("refusals") ? d["refusals"].size() : 0) << ","
-        << (it.value("grasp_success", false) ? 1 : 0) << "," << Fmt("%.1f", Get(tm, "capture"))
-        << "," << Fmt("%.1f", Get(tm, "parse")) << "," << Fmt("%.1f", Get(tm, "decide")) << ","
-        << Fmt("%.1f", Get(tm, "act")) << "\n";
+        << (it.judgement.value("grasp_success", false) ? 1 : 0) << ","
+        << Fmt("%.1f", it.timings.capture_ms) << "," << Fmt("%.1f", it.timings.parse_ms) << ","
+        << Fmt("%.1f", it.timings.decide_ms) << "," << Fmt("%.1f", it.timings.act_ms) << "\n";
     }
   }
   return c.str();
@@ -529,9 +473,9 @@ bool IsDualArmRun(const fs::path& run_dir) {
 }
 
 std::vector<fs::path> WriteDualArmReport(const fs::path& run_dir) {
-  std::vector<std::string> warnings;
-  const std::vector<nlohmann::json> records =
-      ReadDualArmTrials(run_dir / "trials.jsonl", &warnings);
+  const EpisodesFile file = ReadEpisodesJsonl(run_dir / "trials.jsonl");
+  const std::vector<EpisodeRecord>& records = file.trials;
+  const std::vector<std::string>& warnings = file.warnings;
   if (records.empty()) throw Error((run_dir / "trials.jsonl").string() + ": no trial");
   nlohmann::json run = nlohmann::json::object();
   if (fs::exists(run_dir / "run.json")) {
@@ -540,9 +484,7 @@ std::vector<fs::path> WriteDualArmReport(const fs::path& run_dir) {
     if (!run.is_object()) throw Error((run_dir / "run.json").string() + ": not a JSON object");
   }
   std::vector<DualArmTrialFigures> figures;
-  for (const auto& r : records)
-    figures.push_back(ComputeDualArmFigures(
-        r, (run_dir / "trials.jsonl").string() + ":" + std::to_string(r["_line"].get<size_t>())));
+  for (const auto& r : records) figures.push_back(ComputeDualArmFigures(r));
   std::stable_sort(figures.begin(), figures.end(), [](const auto& a, const auto& b) {
     return std::tie(a.group, a.policy, a.config_index, a.repeat) <
            std::tie(b.group, b.policy, b.config_index, b.repeat);

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/episode/episode_record.h"
+
 namespace cb::bench {
 
 /// The figures of one trial record.
@@ -37,13 +39,9 @@ struct DualArmTrialFigures {
   std::vector<double> dual_iteration_ms;  ///< of those by two arms
 };
 
-/// Figures of one trial object (throws cb::Error naming `where` for a malformed record).
-DualArmTrialFigures ComputeDualArmFigures(const nlohmann::json& trial, const std::string& where);
-
-/// Reads trials.jsonl: a truncated last line is skipped (`warnings`), a repeated trial_id keeps
-/// the later record; any other malformed line throws cb::Error "<file>:<line>: ...".
-std::vector<nlohmann::json> ReadDualArmTrials(const std::filesystem::path& file,
-                                              std::vector<std::string>* warnings = nullptr);
+/// Figures of one trial record (benchmarks/episode/episode_record.h; the dual-arm policy's
+/// decision details, docs/trials_format.md).
+DualArmTrialFigures ComputeDualArmFigures(const EpisodeRecord& trial);
 
 /// summary.json: per state and policy (and per group for garments) the RNI figures, rates,
 /// timings, and the thesis's numbers.
@@ -55,7 +53,7 @@ std::string DualArmTablesMarkdown(const nlohmann::json& summary, const nlohmann:
 
 /// trials.csv (one row per trial) and iterations.csv (one row per iteration).
 std::string DualArmTrialsCsv(const std::vector<DualArmTrialFigures>& trials);
-std::string DualArmIterationsCsv(const std::vector<nlohmann::json>& trials);  ///< see above
+std::string DualArmIterationsCsv(const std::vector<EpisodeRecord>& trials);  ///< see above
 
 /// rni.svg: RNI per experiment, ours (mean, with each trial) beside the thesis's.
 std::string DualArmRniSvg(const nlohmann::json& summary);

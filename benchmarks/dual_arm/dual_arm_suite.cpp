@@ -13,9 +13,11 @@
 
 #include "benchmarks/dual_arm/dual_arm_report.h"
 #include "benchmarks/dual_arm/states.h"
-#include "benchmarks/flatten/flatten_suite.h"
+#include "benchmarks/episode/pictures.h"
+#include "benchmarks/states/state_files.h"
+#include "benchmarks/suite/suite.h"
 #include "cell/error.h"
-#include "sim/snapshot.h"
+#include "cell_factory/make_cell.h"
 
 #ifndef CB_SOURCE_DIR
 #error "CB_SOURCE_DIR must be defined (the source tree, for the committed scenes and URDF)"
@@ -27,13 +29,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-
-std::string UtcNow() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
 
 std::string ScenesDir(const DualArmSuiteOptions& o) {
   return o.scenes_dir.empty() ? (fs::path(CB_SOURCE_DIR) / "scenes" / "dual_arm").string()
@@ -69,30 +64,6 @@ nlohmann::json ReadManifest(const std::string& dir) {
   return m;
 }
 
-// Makes on-demand garment states once, even when trials ask at the same time.
-class StateMaker {
- public:
-  void Ensure(const DualArmTrialConfig& c, const sim::ClothWorldOptions& world) {
-    std::mutex* m;
-    {
-      std::lock_guard<std::mutex> lock(map_mu_);
-      m = &per_state_[c.snapshot];
-    }
-    std::lock_guard<std::mutex> lock(*m);
-    if (fs::exists(c.snapshot)) return;
-    const sim::ClothMaterial material = sim::LoadMaterialYaml(c.material);
-    const sim::Snapshot s = MakeTowelState(material, c.state_seed, world);
-    fs::create_directories(fs::path(c.snapshot).parent_path());
-    const std::string tmp = c.snapshot + ".tmp";
-    sim::SaveSnapshot(tmp, s.material, s.state);
-    fs::rename(tmp, c.snapshot);
-  }
-
- private:
-  std::mutex map_mu_;
-  std::map<std::string, std::mutex> per_state_;
-};
-
 }  // namespace
 
 bool GarmentPresetsAvailable(const std::string& dir, std::string* why) {
@@ -116,7 +87,8 @@ bool DualArmSuiteOptions::IsValid(std::string* why) const {
     return fail("pictures must be all, first or none");
   if (runner.jobs < 1) return fail("jobs must be >= 1");
   std::string w;
-  if (!loop.IsValid(&w)) return fail("loop: " + w);
+  if (!episode.IsValid(&w)) return fail("episode: " + w);
+  if (!policy.IsValid(&w)) return fail("policy: " + w);
   if (!parse.IsValid(&w)) return fail("parse: " + w);
   return true;
 }
@@ -179,46 +151,47 @@ std::vector<DualArmTrialConfig> ResolveDualArmTrials(const DualArmSuiteOptions& 
   return trials;
 }
 
-nlohmann::json RunDualArmTrial(const DualArmTrialConfig& c, const DualArmSuiteOptions& o,
-                               const std::string& run_dir) {
-  sim::Snapshot snap = sim::LoadSnapshot(c.snapshot);
+EpisodeRecord RunDualArmTrial(const DualArmTrialConfig& c, const DualArmSuiteOptions& o,
+                              const std::string& run_dir) {
+  CellSpec spec = o.cell;
+  if (spec.urdf.empty()) spec.urdf = (fs::path(CB_SOURCE_DIR) / "urdf" / "clopema.urdf").string();
+  spec.render_rgb = false;  // perception reads depth and mask only
+  spec.state.snapshot = c.snapshot;
   // repeats differ by a seeded rigid perturbation (the simulation is deterministic)
-  Perturbation pert;
-  pert.seed = RepeatSeed(c.index + (c.group == "tshirt" ? 100 : c.group == "shorts" ? 200 : 0),
-                         c.repeat);
-  PerturbState(&snap.state, &pert);
-  sim::SimCellOptions copt = o.cell;
-  if (copt.urdf.empty()) copt.urdf = (fs::path(CB_SOURCE_DIR) / "urdf" / "clopema.urdf").string();
-  copt.render.render_rgb = false;  // perception reads depth and mask only
-  sim::SimCell cell(snap, copt);
-  const robot::RobotModel* model = cell.robot_model();
-  if (!model) throw Error("the simulated cell has no arms (" + copt.urdf + ")");
+  spec.state.perturb_seed =
+      RepeatSeed(c.index + (c.group == "tshirt" ? 100 : c.group == "shorts" ? 200 : 0), c.repeat);
+  MadeCell made = MakeCell(spec);
+  if (!made.cell->robot_model()) throw Error("the cell has no arms (" + spec.urdf + ")");
   perception::ParseOptions popt = o.parse;
   popt.method = perception::ParseMethod::kGeometry;  // triplets give Eq. 4.6 and 4.7
   popt.keep_maps = false;
   popt.compute_grasps = false;
-  // coverage relative to this cloth's own flat area (the calibration's measured area is the
-  // cotton cloth's; towels and garments differ, and a garment's coverage would exceed 1)
-  popt.calibration.flat_area = snap.material.FlatArea();
-  DualArmLoopOptions lopt = o.loop;
-  lopt.policy.mode = c.mode;
-  lopt.keep_pictures = o.pictures == "all" || (o.pictures == "first" && c.repeat == 1);
-  DualArmTrialResult r = RunDualArmLoop(
-      cell, *model, [&popt](const Frame& f) { return perception::ParseFrame(f, popt); }, lopt);
-  nlohmann::json rec = {{"suite", o.suite},
-                        {"trial_id", c.trial_id},
-                        {"config", c.state},
-                        {"config_index", c.index},
-                        {"group", c.group},
-                        {"repeat", c.repeat},
-                        {"angle_deg", c.angle_deg},
-                        {"state_seed", c.state_seed},
-                        {"flat_area", popt.calibration.flat_area},
-                        {"perturbation",
-                         {{"seed", pert.seed},
-                          {"rotation_deg", pert.rotation * kRadToDeg},
-                          {"shift", {pert.shift.x(), pert.shift.y()}}}}};
-  rec.update(r.record);
+  // coverage relative to this cloth's own flat area where the cell knows it (the calibration's
+  // measured area is the cotton cloth's; towels and garments differ, and a garment's coverage
+  // would exceed 1)
+  if (const GroundTruth* truth = made.cell->ground_truth())
+    popt.calibration.flat_area = truth->FlatArea();
+  policies::DualArmOptions pol = o.policy;
+  pol.mode = c.mode;
+  policies::DualArmFlatteningPolicy policy(pol);
+  EpisodeOptions eopt = o.episode;
+  if (o.pictures == "all" || (o.pictures == "first" && c.repeat == 1))
+    eopt.picture = [&policy](const Frame& f, const perception::Parse& p,
+                             const policies::Decision* d, policies::HaltReason halt) {
+      policies::DualArmDecision shown = d ? policy.last() : policies::DualArmDecision{};
+      // a halt decided before planning (flat, no wrinkle, cap, out of view) is named too
+      if (shown.kind == "halt" && shown.halt.empty()) shown.halt = policies::HaltName(halt);
+      return PlannedPosesPicture(f, p.wrinkles, shown);
+    };
+  EpisodeResult r = RunEpisode(
+      *made.cell, [&popt](const Frame& f) { return perception::ParseFrame(f, popt); }, policy,
+      eopt);
+  EpisodeRecord rec = std::move(r.record);
+  rec.trial = {{"flat_area", popt.calibration.flat_area},
+               {"halt_distance", pol.halt_distance},
+               {"preparation", made.preparation}};
+  rec.result = {{"flattened", rec.status == "ok" && (rec.halt == policies::HaltReason::kFlat ||
+                                                     rec.halt == policies::HaltReason::kNoWrinkle)}};
   if (!r.pictures.empty()) {
     std::string stem = c.state + "_" + policies::DualArmModeName(c.mode) + "_r" +
                        std::to_string(c.repeat);
@@ -238,75 +211,68 @@ RunnerSummary RunDualArmSuite(const DualArmSuiteOptions& options, const std::str
   if (!options.IsValid(&why)) throw Error("dual-arm suite: " + why);
   CreateRunFolder(run_dir);
   const std::vector<DualArmTrialConfig> trials = ResolveDualArmTrials(options, run_dir);
-  const auto& pol = options.loop.policy;
-  nlohmann::json run = {
-      {"suite", options.suite},
-      {"kind", "dual_arm"},
-      {"git_revision", SourceRevision()},
-      {"date", UtcNow()},
-      {"machine", MachineDescription()},
-      {"command", options.command_line},
-      {"options",
-       {{"repeats", options.repeats},
-        {"jobs", options.runner.jobs},
-        {"max_iterations", options.loop.max_iterations},
-        {"halt_distance", pol.halt_distance},
-        {"exploration_interval_deg", pol.exploration.interval * kRadToDeg},
-        {"exploration_per_side", pol.exploration.max_explorations},
-        {"lean_deg", pol.poses.lean * kRadToDeg},
-        {"touch_height", pol.poses.touch_height},
-        {"freeze_speed", options.cell.robot.freeze_speed},
-        {"solver_iterations", options.cell.world.solver_iterations},
-        {"pull_gain", pol.poses.pull_gain},
-        {"grasp_inset", pol.poses.grasp_inset},
-        {"lift", pol.poses.lift},
-        {"contour_radius_px", pol.geometry.contour_radius_px},
-        {"max_border_pixels", options.loop.max_border_pixels},
-        {"camera",
-         {{"width", options.cell.camera.width},
-          {"height", options.cell.camera.height},
-          {"fx", options.cell.camera.fx},
-          {"elevation", options.cell.camera.world_T_camera.translation().z()}}}}}};
+  const auto& pol = options.policy;
+  const CameraModel camera = options.cell.camera.value_or(CameraModel::DefaultOverhead());
+  SuiteRun run;
+  run.suite = options.suite;
+  run.kind = "dual_arm";
+  run.options = {{"repeats", options.repeats},
+                 {"jobs", options.runner.jobs},
+                 {"max_iterations", options.episode.max_iterations},
+                 {"halt_distance", pol.halt_distance},
+                 {"exploration_interval_deg", pol.exploration.interval * kRadToDeg},
+                 {"exploration_per_side", pol.exploration.max_explorations},
+                 {"lean_deg", pol.poses.lean * kRadToDeg},
+                 {"touch_height", pol.poses.touch_height},
+                 {"freeze_speed", options.cell.freeze_speed.value_or(0.0)},
+                 {"solver_iterations", options.cell.solver_iterations
+                                           ? nlohmann::json(*options.cell.solver_iterations)
+                                           : nlohmann::json("default")},
+                 {"pull_gain", pol.poses.pull_gain},
+                 {"grasp_inset", pol.poses.grasp_inset},
+                 {"lift", pol.poses.lift},
+                 {"contour_radius_px", pol.geometry.contour_radius_px},
+                 {"max_border_pixels", options.episode.max_border_pixels},
+                 {"camera",
+                  {{"width", camera.width},
+                   {"height", camera.height},
+                   {"fx", camera.fx},
+                   {"elevation", camera.world_T_camera.translation().z()}}}};
   nlohmann::json list = nlohmann::json::array();
   for (const auto& t : trials)
     list.push_back({{"trial_id", t.trial_id}, {"snapshot", fs::path(t.snapshot).filename()},
                     {"state_seed", t.state_seed}, {"repeat", t.repeat}});
-  run["trials"] = list;
-  const fs::path run_json = fs::path(run_dir) / "run.json";
-  std::ofstream(run_json) << run.dump(2) << "\n";
+  run.extra["trials"] = list;
 
-  StateMaker maker;
-  std::vector<TrialJob> jobs;
+  auto states = std::make_shared<StateFiles>();
   for (const auto& c : trials) {
-    TrialJob job;
-    job.trial_id = c.trial_id;
-    job.failure_fields = {{"suite", options.suite},  {"config", c.state},
-                          {"config_index", c.index}, {"group", c.group},
-                          {"repeat", c.repeat},      {"policy", policies::DualArmModeName(c.mode)},
-                          {"max_iterations", options.loop.max_iterations}};
-    job.run = [&, c]() {
-      if (!c.material.empty()) maker.Ensure(c, options.cell.world);
+    SuiteTrial t;
+    t.identity.suite = options.suite;
+    t.identity.trial_id = c.trial_id;
+    t.identity.config = c.state;
+    t.identity.config_index = c.index;
+    t.identity.seed = c.state_seed;
+    t.identity.method = perception::ParseMethodName(perception::ParseMethod::kGeometry);
+    t.identity.policy = c.mode == policies::DualArmMode::kDual ? "dual-arm" : "single-arm";
+    t.identity.max_iterations = options.episode.max_iterations;
+    t.identity.trial = {{"group", c.group},
+                        {"mode", policies::DualArmModeName(c.mode)},
+                        {"repeat", c.repeat},
+                        {"angle_deg", c.angle_deg}};
+    t.run = [&options, &run_dir, states, c]() {
+      if (!c.material.empty())
+        states->Ensure({StateRecipe::Kind::kTowel, c.material, c.state_seed, 0,
+                        options.cell.solver_iterations},
+                       c.snapshot);
       return RunDualArmTrial(c, options, run_dir);
     };
-    jobs.push_back(std::move(job));
+    run.trials.push_back(std::move(t));
   }
-  RunnerOptions ropt = options.runner;
-  ropt.label = "dual-arm " + options.suite;
-  const auto t0 = std::chrono::steady_clock::now();
-  const RunnerSummary summary = RunTrials(jobs, (fs::path(run_dir) / "trials.jsonl").string(), ropt);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  run["wall_time_s"] = wall;
-  run["trials_run"] = summary.run;
-  run["trials_skipped"] = summary.skipped;
-  run["trials_failed"] = summary.failed;
-  std::ofstream(run_json) << run.dump(2) << "\n";
-  spdlog::info("dual-arm {}: {} trials run ({} failed), {} skipped, {:.1f} s wall", options.suite,
-               summary.run, summary.failed, summary.skipped, wall);
-  if (options.write_report && !StopRequested()) {
-    const auto files = WriteDualArmReport(run_dir);
-    spdlog::info("report: {} files written in {}", files.size(), run_dir);
-  }
-  return summary;
+  run.report = [](const std::string& dir) {
+    const auto files = WriteDualArmReport(dir);
+    spdlog::info("report: {} files written in {}", files.size(), dir);
+  };
+  return RunSuite(run, run_dir, options.runner, options.command_line, options.write_report);
 }
 
 }  // namespace cb::bench

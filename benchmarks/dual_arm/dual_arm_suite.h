@@ -5,16 +5,18 @@
 //   the simulated part: our virtual camera stands for the robot head);
 // - "garments": ten dual-arm trials each of towel, t-shirt and shorts (Table 4.5), on the
 //   garment presets of scenes/garments/ (crumpled per trial from a seed).
-// Each trial runs RunDualArmLoop on its own SimCell; results go to a run folder (DESIGN.md 5).
+// Each trial is one episode (benchmarks/episode/) of the dual-arm policy on its own cell (MakeCell);
+// results go to a run folder through the suite harness (DESIGN.md 5).
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "benchmarks/dual_arm/dual_arm_loop.h"
+#include "benchmarks/episode/episode.h"
 #include "benchmarks/runner/trial_runner.h"
+#include "cell/cell_spec.h"
 #include "perception/parse.h"
-#include "sim/sim_cell.h"
+#include "policies/dual_arm/dual_arm_flattening_policy.h"
 
 namespace cb::bench {
 
@@ -36,7 +38,12 @@ struct DualArmTrialConfig {
 struct DualArmSuiteOptions {
   /// The arms' free-space legs over a resting cloth need no cloth steps (SimRobotOptions::
   /// freeze_speed, 1 mm/s as in the grasp suite: a fifth of the 5 mm/s rest criterion).
-  DualArmSuiteOptions() { cell.robot.freeze_speed = 0.001; }
+  DualArmSuiteOptions() {
+    cell.freeze_speed = 0.001;
+    // The thesis's largest RNI is 14 (Table 4.4, single arm, robot head) and 19 with the
+    // Xtion; 20 bounds a trial without cutting any run the thesis reports.
+    episode.max_iterations = 20;
+  }
   std::string suite = "benchmark8";  ///< "benchmark8", "towels" or "garments"
   /// Repeats per state (thesis 4.6.2: "each experiment is repeated 5 times" for benchmark8;
   /// Tables 4.4 and 4.5 have one trial per experiment). 0 = the suite's default (5, 1, 1).
@@ -44,9 +51,10 @@ struct DualArmSuiteOptions {
   /// Policies (empty = the suite's: benchmark8 and garments dual; towels dual and single).
   std::vector<policies::DualArmMode> modes;
   std::vector<std::string> only;  ///< subset of states by name (empty = all)
-  DualArmLoopOptions loop;
+  EpisodeOptions episode;
+  policies::DualArmOptions policy;  ///< mode set per trial
   perception::ParseOptions parse;
-  sim::SimCellOptions cell;       ///< cell.urdf empty = urdf/clopema.urdf of the source tree
+  CellSpec cell;                  ///< cell.urdf empty = urdf/clopema.urdf of the source tree
   std::string scenes_dir;         ///< scenes/dual_arm of the source tree by default
   std::string garments_dir;       ///< scenes/garments of the source tree by default
   RunnerOptions runner;
@@ -63,7 +71,7 @@ std::vector<DualArmTrialConfig> ResolveDualArmTrials(const DualArmSuiteOptions& 
                                                      const std::string& run_dir);
 
 /// Runs one trial (own cell) and returns its record.
-nlohmann::json RunDualArmTrial(const DualArmTrialConfig& config, const DualArmSuiteOptions& options,
+EpisodeRecord RunDualArmTrial(const DualArmTrialConfig& config, const DualArmSuiteOptions& options,
                                const std::string& run_dir);
 
 /// Runs the suite into `run_dir`: run.json, trials.jsonl, pictures/, and the report.

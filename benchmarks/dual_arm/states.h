@@ -17,6 +17,7 @@
 #include "sim/cloth_material.h"
 #include "sim/cloth_world.h"
 #include "sim/crumple.h"
+#include "sim/perturb.h"
 #include "sim/snapshot.h"
 
 namespace cb::bench {
@@ -58,20 +59,9 @@ sim::CrumpleOptions TowelCrumpleOptions(uint64_t seed);
 sim::Snapshot MakeTowelState(const sim::ClothMaterial& material, uint64_t seed,
                              const sim::ClothWorldOptions& world = {});
 
-/// A state's rigid perturbation for one repeat: rotation about the vertical through the cloth's
-/// centroid by U(-max_rotation, max_rotation) and a shift in the table plane by
-/// U(-max_shift, max_shift) per axis, drawn by std::mt19937_64(seed). A cloth at rest on the flat
-/// table stays at rest (velocities are zeroed).
-struct Perturbation {
-  uint64_t seed = 0;
-  double max_rotation = 3.0 * 3.14159265358979323846 / 180.0;  ///< [rad] 3 deg
-  double max_shift = 0.01;                                      ///< [m] 1 cm
-  double rotation = 0;  ///< [rad] drawn
-  Eigen::Vector2d shift = Eigen::Vector2d::Zero();  ///< [m] drawn
-};
-
-/// Draws the perturbation (fills rotation and shift) and applies it to `state`.
-void PerturbState(sim::ClothState* state, Perturbation* perturbation);
+/// Repeats of a state differ by a seeded rigid perturbation (sim/perturb.h).
+using sim::Perturbation;
+using sim::PerturbState;
 
 /// The seed of repeat r (1-based) of state index i (1-based): i x 1000 + r.
 uint64_t RepeatSeed(int state_index, int repeat);

@@ -1,13 +1,10 @@
-# cb_flatten: the single-arm flattening loop. cb_flatten_suite: the suite over the simulated cell
-# (flatten8, random:N) and the CI flatness regression.
-add_library(cb_flatten flatten_loop.cpp)
-target_include_directories(cb_flatten PUBLIC ${CB_SOURCE_ROOT})
-target_link_libraries(cb_flatten PUBLIC cb_cell cb_policies nlohmann_json::nlohmann_json
-                      opencv_imgproc)
-cb_warnings(cb_flatten)
-
+# cb_flatten_suite: the flattening benchmark (flatten8, random:N) on the episode layer, and the
+# CI flatness regression.
 add_library(cb_flatten_suite flatten_suite.cpp regression.cpp)
-target_link_libraries(cb_flatten_suite PUBLIC cb_flatten cb_runner cb_report cb_perception
-                      cb_sim_cell spdlog::spdlog opencv_imgcodecs)
+target_include_directories(cb_flatten_suite PUBLIC ${CB_SOURCE_ROOT})
+target_link_libraries(cb_flatten_suite PUBLIC cb_suite cb_episode cb_runner cb_report cb_perception
+                      cb_policies cb_cell_factory cb_state_files cb_episode_pictures spdlog::spdlog
+                      opencv_imgcodecs
+                      PRIVATE cb_sim)
 target_compile_definitions(cb_flatten_suite PRIVATE CB_SOURCE_DIR="${CB_SOURCE_ROOT}")
 cb_warnings(cb_flatten_suite)

@@ -1,15 +1,17 @@
 #pragma once
-// The flattening benchmark suite (thesis 3.7): cloth states x perception methods, each trial the
-// single-arm loop on its own simulated cell, results in a run folder (DESIGN.md section 5).
+// The flattening benchmark suite (thesis 3.7): cloth states x perception methods, each trial one
+// episode (benchmarks/episode/) of the single-arm pull policy on its own cell, results in a run
+// folder (DESIGN.md section 5) through the suite harness (benchmarks/suite/).
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "benchmarks/flatten/flatten_loop.h"
+#include "benchmarks/episode/episode.h"
 #include "benchmarks/runner/trial_runner.h"
+#include "cell/cell_spec.h"
 #include "perception/parse.h"
-#include "sim/sim_cell.h"
+#include "policies/flattening/single_arm_policy.h"
 
 namespace cb::bench {
 
@@ -23,6 +25,7 @@ struct FlattenConfig {
 };
 
 struct FlattenSuiteOptions {
+  FlattenSuiteOptions() { episode.max_iterations = 30; }
   /// "flatten8" (the committed eight states) or "random:N" (N fresh states from `seed`).
   std::string configs = "flatten8";
   uint64_t seed = 1;  ///< base seed of random states
@@ -30,10 +33,13 @@ struct FlattenSuiteOptions {
   std::vector<std::string> only;
   std::vector<perception::ParseMethod> methods = {perception::ParseMethod::kGeometry,
                                                   perception::ParseMethod::kClustering};
-  FlattenLoopOptions loop;
+  /// The episode: 30 actions at most (the thesis ran "till no wrinkle"), out-of-view check.
+  EpisodeOptions episode;
+  policies::SingleArmPolicyOptions policy;
   perception::ParseOptions parse;  ///< method is set per trial
-  sim::SimCellOptions cell;
-  std::string scenes_dir;    ///< folder of the flatten8 snapshots (default: the source tree's)
+  /// The cell (camera, backend options); its state is set per trial.
+  CellSpec cell;
+  std::string scenes_dir;    ///< folder of the flatten8 snapshots (default: the data folder's)
   std::string material;      ///< material YAML for random states (default: cotton preset)
   RunnerOptions runner;
   bool write_strips = true;  ///< strips/<config>_<method>.png per trial
@@ -47,17 +53,12 @@ struct FlattenSuiteOptions {
 std::vector<FlattenConfig> ResolveFlattenConfigs(const FlattenSuiteOptions& options,
                                                  const std::string& run_dir);
 
-/// The Perceived figures of one frame through ParseFrame with `options`.
-Perceived PerceiveWithParse(const Frame& frame, const perception::ParseOptions& options);
+/// The flatten suite's perception: ParseFrame with `options`, without maps or grasps.
+perception::Parse PerceiveForFlattening(const Frame& frame, const perception::ParseOptions& options);
 
 /// Runs the suite into `run_dir` (created): run.json, trials.jsonl, strips/, and the report.
 /// Failed trials are recorded and the run goes on; throws cb::Error only for unusable options
 /// or an unwritable folder.
 RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::string& run_dir);
-
-/// The git revision of the source tree ("unknown" without git), with "-dirty" when modified.
-std::string SourceRevision();
-/// A one-line description of this machine (CPU model, cores, memory, OS).
-std::string MachineDescription();
 
 }  // namespace cb::bench

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "benchmarks/grasp/grasp_items.h"
+#include "benchmarks/grasp/grasp_record.h"
 #include "benchmarks/report/svg.h"
 #include "benchmarks/stats/stats.h"
 #include "cell/error.h"
@@ -111,84 +112,56 @@ const bench::ThesisGraspFigures* ThesisFor(const std::string& category) {
 
 }  // namespace
 
-GraspTrialRecord ParseGraspRecord(const json& j, const std::string& where) {
-  if (!j.is_object()) throw Error(where + ": expected a JSON object");
+GraspTrialRecord GraspTrialFromEpisode(const bench::EpisodeRecord& r) {
   GraspTrialRecord t;
-  t.trial_id = Field<std::string>(j, "trial_id", where, "", true);
-  t.status = Field<std::string>(j, "status", where, "ok", false);
-  t.failure = Field<std::string>(j, "failure", where, "", false);
-  t.item = Field<std::string>(j, "item", where, "", true);
-  t.category = Field<std::string>(j, "category", where, "", true);
-  t.item_index = Field<int>(j, "item_index", where, 0, false);
-  t.trial = Field<int>(j, "trial", where, 0, false);
-  t.seed = Field<std::uint64_t>(j, "seed", where, 0, false);
-  t.wall_time_s = Field<double>(j, "wall_time_s", where, kNan, false);
+  t.trial_id = r.trial_id;
+  t.status = r.status;
+  t.failure = r.failure;
+  t.item = r.trial.value("item", r.config);
+  t.category = r.trial.value("category", "");
+  t.item_index = r.config_index;
+  t.trial = r.trial.value("trial", 0);
+  t.seed = r.seed;
+  t.wall_time_s = r.wall_time_s;
+  t.max_attempts = r.trial.value("max_attempts", 0);
+  t.halt = policies::HaltName(r.halt);
   if (t.status != "ok") return t;
-  t.max_attempts = Field<int>(j, "max_attempts", where, 0, true);
-  t.success = Field<bool>(j, "success", where, false, true);
-  t.first_attempt_success = Field<bool>(j, "first_attempt_success", where, false, true);
-  t.attempts_to_success = Field<int>(j, "attempts_to_success", where, 0, false);
-  t.n_attempts = Field<int>(j, "n_attempts", where, 0, true);
-  t.halt = Field<std::string>(j, "halt", where, "", false);
+  const std::string where = "trial '" + r.trial_id + "'";
+  if (!r.result.contains("success") || !r.result["success"].is_boolean())
+    throw Error(where + ": field 'result.success': missing");
+  t.success = r.result["success"].get<bool>();
+  t.first_attempt_success = r.result.value("first_attempt_success", false);
+  t.attempts_to_success =
+      r.result["attempts_to_success"].is_number() ? r.result["attempts_to_success"].get<int>() : 0;
+  t.n_attempts = r.result.value("n_attempts", 0);
   if (t.success && t.attempts_to_success < 1)
-    throw Error(where + ": field 'attempts_to_success': must be >= 1 for a success");
-  if (!j.contains("attempts") || !j["attempts"].is_array())
-    throw Error(where + ": field 'attempts': missing or not an array");
-  for (const json& a : j["attempts"]) {
-    const std::string aw = where + ": attempt";
-    GraspAttemptRecord r;
-    r.attempt = Field<int>(a, "attempt", aw, 0, true);
-    r.strategy = Field<std::string>(a, "strategy", aw, "", true);
-    r.executed = Field<bool>(a, "executed", aw, false, true);
-    r.success = Field<bool>(a, "success", aw, false, false);
-    r.touch_after_close = Field<bool>(a, "touch_after_close", aw, false, false);
-    r.n_candidates = Field<int>(a, "n_candidates", aw, 0, false);
-    if (a.contains("skips") && a["skips"].is_array())
-      for (const json& s : a["skips"]) r.skip_reasons.push_back(s.value("reason", ""));
-    if (a.contains("timings") && a["timings"].is_object())
-      for (const auto& [k, v] : a["timings"].items())
-        if (v.is_number()) r.timings_ms[k] = v.get<double>();
-    t.attempts.push_back(std::move(r));
+    throw Error(where + ": field 'result.attempts_to_success': must be >= 1 for a success");
+  for (const bench::GraspAttempt& a :
+       bench::GraspAttempts(r, r.trial.value("success_height", 0.10))) {
+    GraspAttemptRecord g;
+    g.attempt = a.attempt;
+    g.strategy = a.strategy;
+    g.executed = a.executed;
+    g.success = a.success;
+    g.touch_after_close = a.touch_after_close;
+    g.n_candidates = a.n_candidates;
+    g.skip_reasons = a.skip_reasons;
+    for (const auto& [k, v] : a.timings_ms) g.timings_ms[k + "_ms"] = v;
+    t.attempts.push_back(std::move(g));
   }
   return t;
 }
 
 GraspTrials ReadGraspTrials(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw Error(file.string() + ": cannot read");
+  const bench::EpisodesFile f = bench::ReadEpisodesJsonl(file);
   GraspTrials out;
   out.path = file;
-  std::vector<std::string> lines;
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(line);
-  std::map<std::string, GraspTrialRecord> by_id;
-  std::map<std::string, int> line_of;
-  for (size_t i = 0; i < lines.size(); ++i) {
-    if (lines[i].find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = file.string() + ":" + std::to_string(i + 1);
-    json j;
-    try {
-      j = json::parse(lines[i]);
-    } catch (const json::exception&) {
-      bool last = true;
-      for (size_t k = i + 1; k < lines.size(); ++k)
-        last = last && lines[k].find_first_not_of(" \t\r") == std::string::npos;
-      if (last) {
-        out.warnings.push_back(where + ": not valid JSON (a write cut short?): skipped");
-        continue;
-      }
-      throw Error(where + ": not valid JSON");
-    }
-    GraspTrialRecord t = ParseGraspRecord(j, where);
-    t.line = static_cast<int>(i + 1);
-    if (by_id.count(t.trial_id))
-      out.warnings.push_back("trial '" + t.trial_id + "' appears on lines " +
-                             std::to_string(line_of[t.trial_id]) + " and " + std::to_string(i + 1) +
-                             ": the later is used");
-    line_of[t.trial_id] = t.line;
-    by_id[t.trial_id] = std::move(t);
+  out.warnings = f.warnings;
+  for (const auto& r : f.trials) {
+    GraspTrialRecord t = GraspTrialFromEpisode(r);
+    t.line = r.line;
+    out.trials.push_back(std::move(t));
   }
-  for (auto& [id, t] : by_id) out.trials.push_back(std::move(t));
   std::stable_sort(out.trials.begin(), out.trials.end(), [](const auto& a, const auto& b) {
     return a.item_index != b.item_index ? a.item_index < b.item_index : a.trial < b.trial;
   });

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/episode/episode_record.h"
+
 namespace cb::report {
 
 /// One executed or planned grasp attempt of a record (docs/reports.md, "Grasp trial records").
@@ -39,8 +41,9 @@ struct GraspTrialRecord {
   int line = 0;  ///< 1-based line in trials.jsonl
 };
 
-/// Parses one grasp record; throws cb::Error "<where>: field '<name>': <problem>".
-GraspTrialRecord ParseGraspRecord(const nlohmann::json& j, const std::string& where);
+/// The report's view of one grasp episode (docs/trials_format.md, "Grasping"); throws
+/// cb::Error naming the trial when its result is missing.
+GraspTrialRecord GraspTrialFromEpisode(const bench::EpisodeRecord& record);
 
 /// The records of a run, sorted by (item_index, trial); duplicates keep the later line; a cut
 /// last line is skipped with a warning. Throws cb::Error naming the file for other problems.

@@ -6,5 +6,5 @@ add_library(cb_report
   trials.cpp
 )
 target_include_directories(cb_report PUBLIC ${CB_SOURCE_ROOT})
-target_link_libraries(cb_report PUBLIC cb_stats cb_cell nlohmann_json::nlohmann_json)
+target_link_libraries(cb_report PUBLIC cb_stats cb_cell cb_episode nlohmann_json::nlohmann_json)
 cb_warnings(cb_report)

@@ -1,7 +1,6 @@
 #pragma once
-// Reading flattening trial records (`trials.jsonl`, docs/trials_format.md) and the run's
-// metadata (`run.json`). Only what the reports use is kept; unknown fields are ignored so that
-// the runner may add fields without breaking old readers.
+// The flatten report's view of trial records (`trials.jsonl`, docs/trials_format.md, read by
+// the one record reader of benchmarks/episode/) and the run's metadata (`run.json`).
 
 #include <cstdint>
 #include <filesystem>
@@ -9,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "benchmarks/episode/episode_record.h"
 
 namespace cb::report {
 
@@ -54,15 +55,12 @@ struct TrialsFile {
   std::vector<std::string> warnings;  ///< e.g. a truncated last line that was skipped
 };
 
-/// Parses one trial object; throws cb::Error "<where>: field '<name>': <problem>" when a field
-/// the reports need is missing or has the wrong type, or iterations repeat an `iter`.
-TrialRecord ParseTrialRecord(const nlohmann::json& j, const std::string& where);
+/// The flatten report's view of one episode record (benchmarks/episode/episode_record.h).
+TrialRecord FlattenTrialFromEpisode(const bench::EpisodeRecord& record);
 
-/// Reads a trials.jsonl. Blank lines are skipped. A last line that is not valid JSON is taken
-/// for a write cut short by a crash: it is skipped with a warning. Any other malformed line
-/// throws cb::Error "<file>:<line>: ..." . A trial_id seen twice keeps the later record (a
-/// resumed run may retry a trial) and adds a warning naming both lines. A missing or
-/// unreadable file throws cb::Error naming it.
+/// Reads a trials.jsonl with the one record reader (bench::ReadEpisodesJsonl: torn last line
+/// skipped with a warning, a repeated trial keeps the later record, anything else malformed
+/// throws cb::Error "<file>:<line>: ...") and gives the flatten report's view of each.
 TrialsFile ReadTrialsJsonl(const std::filesystem::path& file);
 
 /// Reads run.json as a JSON object. Returns an empty object when the file does not exist;

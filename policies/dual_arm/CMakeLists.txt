@@ -10,7 +10,7 @@ add_library(cb_policy_dual_arm
 target_include_directories(cb_policy_dual_arm PUBLIC ${CB_SOURCE_ROOT})
 target_link_libraries(cb_policy_dual_arm PUBLIC cb_cell cb_policies Eigen3::Eigen opencv_imgproc)
 if(TARGET cb_robot)
-  target_sources(cb_policy_dual_arm PRIVATE dual_arm_policy.cpp)
+  target_sources(cb_policy_dual_arm PRIVATE dual_arm_policy.cpp dual_arm_flattening_policy.cpp)
   target_link_libraries(cb_policy_dual_arm PUBLIC cb_robot)
   target_compile_definitions(cb_policy_dual_arm PUBLIC CB_WITH_DUAL_ARM_PLANNER=1)
 endif()

@@ -1,0 +1,50 @@
+#pragma once
+// The one suite harness (DESIGN.md 2): a suite is a trial list, the options to record and a
+// report; RunSuite writes run.json (how the run was made), runs the trials with the trial runner
+// (threads, --resume, one record per line of trials.jsonl), completes run.json with the wall time
+// and counts, and writes the report. Adding a suite is one file (docs/architecture.md).
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "benchmarks/episode/episode_record.h"
+#include "benchmarks/runner/trial_runner.h"
+
+namespace cb::bench {
+
+/// One trial of a suite.
+struct SuiteTrial {
+  /// suite, trial_id, config, config_index, seed, method, policy and trial are copied into the
+  /// record `run` returns (and into the failed record when `run` throws).
+  EpisodeRecord identity;
+  /// Runs the trial on its own cell; must be self-contained (own cell, own seed).
+  std::function<EpisodeRecord()> run;
+};
+
+/// A suite run.
+struct SuiteRun {
+  std::string suite;   ///< "flatten8", "grasp", "benchmark8", ...
+  std::string kind;    ///< the report that reads it: "flatten", "grasp", "dual_arm"
+  nlohmann::json options = nlohmann::json::object();  ///< recorded in run.json
+  nlohmann::json extra = nlohmann::json::object();    ///< more run.json members (seeds, ...)
+  std::vector<SuiteTrial> trials;
+  /// Writes tables and plots from the run folder (empty: none).
+  std::function<void(const std::string& run_dir)> report;
+};
+
+/// Runs the suite into `run_dir` (created). Failed trials are recorded and the run goes on;
+/// throws cb::Error only for an unwritable folder or duplicate trial ids.
+RunnerSummary RunSuite(const SuiteRun& run, const std::string& run_dir,
+                       const RunnerOptions& runner, const std::string& command_line,
+                       bool write_report);
+
+/// The git revision of the build (CB_GIT_REVISION at configure time) or "unknown".
+std::string SourceRevision();
+/// A one-line description of this machine (CPU model, cores, memory, OS).
+std::string MachineDescription();
+/// Now, as "YYYY-MM-DDTHH:MM:SSZ".
+std::string UtcNow();
+
+}  // namespace cb::bench

@@ -1,0 +1,24 @@
+#include "cell/cell_spec.h"
+
+#include <cmath>
+
+namespace cb {
+
+bool CellSpec::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (backend != "sim") return fail("backend must be 'sim', got '" + backend + "'");
+  if (state.snapshot.empty() == state.material.empty())
+    return fail("state: give exactly one of snapshot and material");
+  if (state.drops < 0 || state.drops > 100) return fail("state.drops must be in [0, 100]");
+  if (freeze_speed && !(std::isfinite(*freeze_speed) && *freeze_speed >= 0))
+    return fail("freeze_speed must be >= 0");
+  if (solver_iterations && (*solver_iterations < 1 || *solver_iterations > 1000))
+    return fail("solver_iterations must be in [1, 1000]");
+  if (camera && !camera->IsValid(why)) return false;
+  return true;
+}
+
+}  // namespace cb

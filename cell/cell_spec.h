@@ -1,0 +1,38 @@
+#pragma once
+// CellSpec: what cell to make (data only; MakeCell in cell_factory/ builds it). The suites
+// describe their cells with it and never name a backend type; a cell YAML
+// (cell/io/cell_yaml.h, docs/formats.md "Cell YAML") fills the backend part.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "cell/camera_model.h"
+
+namespace cb {
+
+/// The initial cloth state of a simulated cell.
+struct SimStateSpec {
+  std::string snapshot;  ///< continue this snapshot (sim/snapshot.h) bit for bit, or ...
+  std::string material;  ///< ... a flat cloth of this material YAML at rest on the table
+  /// Then this many random grasp-lift-drops (sim/crumple.h defaults) from `drop_seed`.
+  int drops = 0;
+  std::uint64_t drop_seed = 0;
+  /// Then a seeded rigid perturbation in the table plane (sim/perturb.h) of the snapshot.
+  std::optional<std::uint64_t> perturb_seed;
+};
+
+struct CellSpec {
+  std::string backend = "sim";  ///< "sim" (the hardware backend is not part of this build)
+  std::string urdf;             ///< the arms' URDF; "" = no arms (the pull-only cell)
+  std::optional<CameraModel> camera;  ///< the depth camera; empty = the backend's default
+  bool render_rgb = true;       ///< sim: render colour too (perception reads depth and mask)
+  /// sim: [m/s] a resting cloth is not stepped while arms move through free space and no node
+  /// is faster than this (SimRobotOptions::freeze_speed); empty = the backend's default.
+  std::optional<double> freeze_speed;
+  std::optional<int> solver_iterations;  ///< sim: position iterations; empty = default
+  SimStateSpec state;
+  bool IsValid(std::string* why) const;
+};
+
+}  // namespace cb

@@ -1,0 +1,77 @@
+#include "cell_factory/make_cell.h"
+
+#include <chrono>
+
+#include "cell/error.h"
+#include "sim/cloth_material.h"
+#include "sim/crumple.h"
+#include "sim/perturb.h"
+#include "sim/sim_cell.h"
+#include "sim/snapshot.h"
+
+namespace cb {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+sim::SimCellOptions SimOptions(const CellSpec& spec) {
+  sim::SimCellOptions o;
+  o.urdf = spec.urdf;
+  if (spec.camera) o.camera = *spec.camera;
+  o.render.render_rgb = spec.render_rgb;
+  if (spec.freeze_speed) o.robot.freeze_speed = *spec.freeze_speed;
+  if (spec.solver_iterations) o.world.solver_iterations = *spec.solver_iterations;
+  return o;
+}
+
+MadeCell MakeSimCell(const CellSpec& spec) {
+  const sim::SimCellOptions options = SimOptions(spec);
+  const SimStateSpec& st = spec.state;
+  MadeCell made;
+  std::unique_ptr<sim::SimCell> cell;
+  if (!st.snapshot.empty()) {
+    sim::Snapshot snap = sim::LoadSnapshot(st.snapshot);
+    if (st.perturb_seed) {
+      sim::Perturbation p;
+      p.seed = *st.perturb_seed;
+      sim::PerturbState(&snap.state, &p);
+      made.preparation["perturbation"] = {{"seed", p.seed},
+                                          {"rotation_deg", p.rotation * kRadToDeg},
+                                          {"shift", {p.shift.x(), p.shift.y()}}};
+    }
+    cell = std::make_unique<sim::SimCell>(snap, options);
+  } else {
+    cell = std::make_unique<sim::SimCell>(sim::LoadMaterialYaml(st.material), options);
+  }
+  if (st.drops > 0) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sim::CrumpleOptions drop;
+    drop.drops = st.drops;
+    drop.seed = st.drop_seed;
+    const sim::CrumpleResult r = sim::Crumple(&cell->world(), drop);
+    if (!r.ok) throw Error("sim cell: preparing the state: drop: " + r.reason);
+    nlohmann::json drops = nlohmann::json::array();
+    for (const auto& d : r.drops)
+      drops.push_back({{"grasp_point", {d.grasp_point.x(), d.grasp_point.y(), d.grasp_point.z()}},
+                       {"lift_height", d.lift_height},
+                       {"sideways", {d.sideways.x(), d.sideways.y()}}});
+    made.preparation["drop"] = {
+        {"drops", drops},
+        {"sim_time_s", r.sim_time},
+        {"timings",
+         {{"wall_ms", std::chrono::duration<double, std::milli>(
+                          std::chrono::steady_clock::now() - t0).count()}}}};
+  }
+  made.cell = std::move(cell);
+  return made;
+}
+
+}  // namespace
+
+MadeCell MakeCell(const CellSpec& spec) {
+  std::string why;
+  if (!spec.IsValid(&why)) throw Error("cell spec: " + why);
+  return MakeSimCell(spec);
+}
+
+}  // namespace cb
