@@ -335,7 +335,7 @@ EpisodeRecord EpisodeFromJson(const json& j, const std::string& where) {
 
 EpisodesFile ReadEpisodesJsonl(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw Error(file.string() + ": cannot open trial records");
+  if (!in) throw Error(file.string() + ": cannot open trials file");
   EpisodesFile out;
   out.path = file;
   std::vector<std::string> lines;
@@ -350,10 +350,10 @@ EpisodesFile ReadEpisodesJsonl(const std::filesystem::path& file) {
     json j = json::parse(line, nullptr, false);
     if (j.is_discarded()) {
       if (i + 1 == last) {
-        out.warnings.push_back(where + ": not valid JSON (a write cut short?): skipped");
+        out.warnings.push_back(where + ": last line is not valid JSON (a write cut short?), skipped");
         continue;
       }
-      throw Error(where + ": not valid JSON");
+      throw Error(where + ": malformed trial record (not valid JSON)");
     }
     EpisodeRecord r = EpisodeFromJson(j, where);
     r.line = static_cast<int>(i + 1);

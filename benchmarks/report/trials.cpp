@@ -45,6 +45,7 @@ TrialRecord FlattenTrialFromEpisode(const bench::EpisodeRecord& r) {
                     {"decide", it.timings.decide_ms},
                     {"act", it.timings.act_ms}};
     i.stage_timings_ms = it.timings.stages_ms;
+    i.stage_timings_ms.erase("flatness");  // a column of its own
     t.iterations.push_back(std::move(i));
   }
   return t;

@@ -22,46 +22,57 @@ using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-// One trial line in the format of docs/trials_format.md; flatness lists give iter 0, 1, ...
+// One trial line as the flatten suite writes it (the one writer, docs/trials_format.md);
+// flatness lists give iter 0, 1, ...
 std::string TrialLine(const std::string& config, int index, const std::string& method,
                       const std::vector<double>& global, const std::vector<double>& local,
                       const std::string& halt, int max_iterations = 5,
                       const std::string& failure = "") {
-  json its = json::array();
+  bench::EpisodeRecord t;
+  t.suite = "flatten8";
+  t.trial_id = config + "/" + method;
+  t.config = config;
+  t.config_index = index;
+  t.seed = 1000 + index;
+  t.method = method;
+  t.policy = "single-arm-pull";
+  t.cell = "sim";
+  t.status = failure.empty() ? "ok" : "failed";
+  t.failure = failure;
+  t.halt = policies::HaltFromName(halt);
+  t.max_iterations = max_iterations;
+  t.trial = {{"flatness_target", 100.0}};
+  t.wall_time_s = 12.5;
   for (size_t i = 0; i < global.size(); ++i) {
     const bool last = i + 1 == global.size();
-    json timings = {{"capture", 4.0 + i},
-                    {"parse", 20.0},
-                    {"flatness", 2.0},
-                    {"decide", last ? 0.0 : 0.5 + 0.1 * i},
-                    {"stages", {{"fit", 8.0}, {"ridges", 5.0}}}};
-    // as the runner: act = 0 where the loop halted without acting
-    timings["act"] = last ? 0.0 : 3000.0 + 100.0 * i;
-    its.push_back({{"iter", static_cast<int>(i)},
-                   {"global_flatness_raw", 3.0 - 0.02 * global[i]},
-                   {"global_flatness", global[i]},
-                   {"local_flatness_raw", 10.0 - 0.05 * local[i]},
-                   {"local_flatness", local[i]},
-                   {"coverage", 0.5 + 0.004 * global[i]},
-                   {"wrinkle_count", last ? 0 : 3},
-                   {"action", last ? json(nullptr) : json{{"kind", "pull"}}},
-                   {"outcome", last ? json(nullptr) : json{{"status", "ok"}}},
-                   {"timings_ms", timings}});
+    bench::IterationRecord it;
+    it.iter = static_cast<int>(i);
+    bench::PerceptionRecord p;
+    p.global_flatness_raw = 3.0 - 0.02 * global[i];
+    p.global_flatness = global[i];
+    p.local_flatness_raw = 10.0 - 0.05 * local[i];
+    p.local_flatness = local[i];
+    p.coverage = 0.5 + 0.004 * global[i];
+    p.wrinkle_count = last ? 0 : 3;
+    it.perception = p;
+    it.timings.capture_ms = 4.0 + i;
+    it.timings.parse_ms = 22.0;  // 20 ms without the 2 ms flatness stage
+    it.timings.stages_ms = {{"fit", 8.0}, {"ridges", 5.0}, {"flatness", 2.0}};
+    // as the loop: act = 0 where it halted without acting
+    it.timings.decide_ms = last ? 0.0 : 0.5 + 0.1 * i;
+    it.timings.act_ms = last ? 0.0 : 3000.0 + 100.0 * i;
+    if (!last) {
+      it.decision.kind = "pull";
+      bench::ActionRecord a;
+      a.kind = "pull";
+      a.label = "pull";
+      it.actions.push_back(a);
+    } else {
+      it.decision.halt = t.halt;
+    }
+    t.iterations.push_back(it);
   }
-  json t = {{"suite", "flatten8"},
-            {"trial_id", config + "/" + method},
-            {"config", config},
-            {"config_index", index},
-            {"config_seed", 1000 + index},
-            {"method", method},
-            {"status", failure.empty() ? "ok" : "failed"},
-            {"failure", failure},
-            {"halt", halt},
-            {"max_iterations", max_iterations},
-            {"flatness_target", 100.0},
-            {"iterations", its},
-            {"wall_time_s", 12.5}};
-  return t.dump();
+  return bench::ToJson(t).dump();
 }
 
 // A fresh folder per test under the system temp dir.
@@ -200,19 +211,19 @@ TEST(TrialsReaderTest, MalformedLineNamesFileAndLine) {
     FAIL() << "expected cb::Error";
   } catch (const cb::Error& e) {
     EXPECT_EQ(std::string(e.what()),
-              file.string() + ":2: field 'method': missing (expected a string)");
+              file.string() + ":2: field 'method': missing");
   }
   // a wrong type deep inside; being the last line does not excuse a complete, wrong record
   json wrong = json::parse(ok);
-  wrong["iterations"][1]["global_flatness"] = "high";
+  wrong["iterations"][1]["perception"]["global_flatness"] = "high";
   Write(file, wrong.dump() + "\n");
   try {
     ReadTrialsJsonl(file);
     FAIL() << "expected cb::Error";
   } catch (const cb::Error& e) {
     EXPECT_EQ(std::string(e.what()), file.string() +
-                                         ":1: field 'iterations[1].global_flatness': expected a "
-                                         "number, got \"high\"");
+                                         ":1: iteration 1: perception: field 'global_flatness': "
+                                         "expected a number or null, got \"high\"");
   }
   // a repeated iteration number
   json twice = json::parse(ok);
@@ -226,17 +237,17 @@ TEST(TrialsReaderTest, MalformedLineNamesFileAndLine) {
   EXPECT_THROW(ReadTrialsJsonl(file), cb::Error);
   // seeds are unsigned 64-bit: the largest one survives, a negative one is refused
   json seed = json::parse(ok);
-  seed["config_seed"] = 18446744073709551615ull;
+  seed["seed"] = 18446744073709551615ull;
   Write(file, seed.dump() + "\n");
   EXPECT_EQ(ReadTrialsJsonl(file).trials[0].config_seed, 18446744073709551615ull);
-  seed["config_seed"] = -3;
+  seed["seed"] = -3;
   Write(file, seed.dump() + "\n");
   try {
     ReadTrialsJsonl(file);
     FAIL() << "expected cb::Error";
   } catch (const cb::Error& e) {
     EXPECT_EQ(std::string(e.what()),
-              file.string() + ":1: field 'config_seed': expected a non-negative integer, got -3");
+              file.string() + ":1: field 'seed': expected a non-negative integer, got -3");
   }
   // no file at all
   try {
@@ -267,7 +278,7 @@ TEST(TrialsReaderTest, RepeatedTrialKeepsTheLaterRecordWithAWarning) {
   EXPECT_EQ(file.trials[0].status, "ok");
   EXPECT_EQ(file.trials[0].line, 2);
   ASSERT_EQ(file.warnings.size(), 1u);
-  EXPECT_THAT(file.warnings[0], HasSubstr(":2: trial 'exp1/geometry' repeats line 1"));
+  EXPECT_THAT(file.warnings[0], HasSubstr("trial 'exp1/geometry' on lines 1 and 2: the later one is used"));
 }
 
 TEST(FlattenReportTest, WritesEveryFileWithTheExpectedNumbers) {

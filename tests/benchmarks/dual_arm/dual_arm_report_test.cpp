@@ -10,38 +10,68 @@ namespace {
 namespace fs = std::filesystem;
 
 // Two benchmark8 trials of exp1: r1 flattened by one dual-arm action whose grasps both held;
-// r2 refused by the planner in the first decision (censored, no_plan).
-nlohmann::json Trial1() {
-  nlohmann::json it0 = {{"iter", 0},
-                        {"wrinkle_count", 1},
-                        {"global_flatness", 40.0},
-                        {"decision", {{"kind", "dual"}, {"dual_planned", true}, {"arms", {0, 1}},
-                                      {"offsets_deg", {0.0, 10.0}}}},
-                        {"motions", {{{"label", "dual_grasp"}, {"status", "ok"}},
-                                     {{"label", "dual_pull_release"}, {"status", "ok"}}}},
-                        {"grasp_success", true},
-                        {"timings_ms", {{"capture", 10}, {"parse", 40}, {"decide", 50}, {"act", 900}}}};
-  nlohmann::json it1 = {{"iter", 1}, {"wrinkle_count", 0}, {"global_flatness", 90.0}};
-  return {{"suite", "benchmark8"}, {"trial_id", "exp1/dual/r1"}, {"config", "exp1"},
-          {"config_index", 1},     {"group", "benchmark8"},     {"policy", "dual"},
-          {"repeat", 1},           {"angle_deg", -45.0},        {"status", "ok"},
-          {"failure", ""},         {"halt", "no_wrinkle"},      {"iterations", {it0, it1}},
-          {"wall_time_s", 2.0}};
+// r2 refused by the planner in the first decision (censored, no_plan). Built as the episode loop
+// builds them and written by the one writer.
+using policies::HaltReason;
+
+EpisodeRecord Trial(const std::string& id, int repeat, HaltReason halt) {
+  EpisodeRecord r;
+  r.suite = "benchmark8";
+  r.trial_id = id;
+  r.config = "exp1";
+  r.config_index = 1;
+  r.policy = "dual-arm";
+  r.halt = halt;
+  r.trial = {{"group", "benchmark8"}, {"mode", "dual"}, {"repeat", repeat}, {"angle_deg", -45.0}};
+  r.wall_time_s = 2.0;
+  return r;
 }
-nlohmann::json Trial2() {
-  nlohmann::json it0 = {{"iter", 0},
-                        {"wrinkle_count", 1},
-                        {"decision", {{"kind", "halt"}, {"halt", "no_plan"},
-                                      {"dual_planned", false}}}};
-  return {{"suite", "benchmark8"}, {"trial_id", "exp1/dual/r2"}, {"config", "exp1"},
-          {"config_index", 1},     {"group", "benchmark8"},     {"policy", "dual"},
-          {"repeat", 2},           {"angle_deg", -45.0},        {"status", "ok"},
-          {"failure", ""},         {"halt", "no_plan"},         {"iterations", {it0}},
-          {"wall_time_s", 1.0}};
+
+IterationRecord Seen(int iter, int wrinkles, double global) {
+  IterationRecord it;
+  it.iter = iter;
+  PerceptionRecord p;
+  p.wrinkle_count = wrinkles;
+  p.global_flatness = global;
+  it.perception = p;
+  return it;
+}
+
+EpisodeRecord Trial1() {
+  EpisodeRecord r = Trial("exp1/dual/r1", 1, HaltReason::kNoWrinkle);
+  IterationRecord it0 = Seen(0, 1, 40.0);
+  it0.decision = {"dual", HaltReason::kNone, "",
+                  {{"kind", "dual"}, {"dual_planned", true}, {"arms", {0, 1}},
+                   {"offsets_deg", {0.0, 10.0}}}};
+  for (const char* label : {"dual_grasp", "dual_pull_release"}) {
+    ActionRecord a;
+    a.kind = "robot_motion";
+    a.label = label;
+    it0.actions.push_back(a);
+  }
+  it0.judgement = {{"grasp_success", true}};
+  it0.timings.capture_ms = 10;
+  it0.timings.parse_ms = 40;
+  it0.timings.decide_ms = 50;
+  it0.timings.act_ms = 900;
+  IterationRecord it1 = Seen(1, 0, 90.0);
+  it1.decision.halt = HaltReason::kNoWrinkle;
+  r.iterations = {it0, it1};
+  r.actions = 1;
+  return r;
+}
+
+EpisodeRecord Trial2() {
+  EpisodeRecord r = Trial("exp1/dual/r2", 2, HaltReason::kNoPlan);
+  IterationRecord it0 = Seen(0, 1, 40.0);
+  it0.decision = {"halt", HaltReason::kNoPlan, "nothing planable",
+                  {{"kind", "halt"}, {"halt", "no_plan"}, {"dual_planned", false}}};
+  r.iterations = {it0};
+  return r;
 }
 
 TEST(DualArmReport, FiguresOfATrial) {
-  const DualArmTrialFigures f = ComputeDualArmFigures(Trial1(), "t");
+  const DualArmTrialFigures f = ComputeDualArmFigures(Trial1());
   EXPECT_TRUE(f.flattened);
   EXPECT_EQ(f.actions, 1);
   EXPECT_EQ(f.decisions, 1);
@@ -50,25 +80,13 @@ TEST(DualArmReport, FiguresOfATrial) {
   ASSERT_EQ(f.dual_iteration_ms.size(), 1u);
   EXPECT_DOUBLE_EQ(f.dual_iteration_ms[0], 1000.0);
   EXPECT_DOUBLE_EQ(f.final_global_flatness, 90.0);
-  const DualArmTrialFigures g = ComputeDualArmFigures(Trial2(), "t");
+  const DualArmTrialFigures g = ComputeDualArmFigures(Trial2());
   EXPECT_FALSE(g.flattened);
   EXPECT_EQ(g.no_plan, 1);
   EXPECT_EQ(g.actions, 0);
-  nlohmann::json bad = Trial1();
-  bad.erase("status");
-  EXPECT_THROW(
-      {
-        try {
-          ComputeDualArmFigures(bad, "f.jsonl:3");
-        } catch (const std::exception& e) {
-          EXPECT_STREQ(e.what(), "f.jsonl:3: field 'status': missing or not a string");
-          throw;
-        }
-      },
-      std::exception);
 }
 
-// Written as the loop writes them, read back by the report alone: RNI 1 over the flattened
+// Written by the one writer, read back by the report alone: RNI 1 over the flattened
 // trial, one censored, dual-arm success 1 of 2 decisions, grasp success 1 of 1.
 TEST(DualArmReport, RoundTripThroughTrialsJsonl) {
   const fs::path dir = fs::temp_directory_path() / "cb_dual_arm_report_test";
@@ -76,7 +94,7 @@ TEST(DualArmReport, RoundTripThroughTrialsJsonl) {
   fs::create_directories(dir);
   {
     std::ofstream out(dir / "trials.jsonl");
-    out << Trial1().dump() << "\n" << Trial2().dump() << "\n" << R"({"trial_id": "exp2/du)";
+    out << ToJson(Trial1()).dump() << "\n" << ToJson(Trial2()).dump() << "\n" << R"({"trial_id": "exp2/du)";
   }
   std::ofstream(dir / "run.json") << R"({"suite": "benchmark8", "kind": "dual_arm"})";
   EXPECT_TRUE(IsDualArmRun(dir));
@@ -105,12 +123,13 @@ TEST(DualArmReport, MalformedLineNamesFileAndLine) {
   const fs::path dir = fs::temp_directory_path() / "cb_dual_arm_report_bad";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::ofstream(dir / "trials.jsonl") << "{oops\n" << Trial1().dump() << "\n";
+  std::ofstream(dir / "trials.jsonl") << "{oops\n" << ToJson(Trial1()).dump() << "\n";
   try {
-    ReadDualArmTrials(dir / "trials.jsonl");
+    WriteDualArmReport(dir);
     FAIL() << "no error";
   } catch (const std::exception& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "trials.jsonl").string() + ":1: not valid JSON");
+    EXPECT_EQ(std::string(e.what()),
+              (dir / "trials.jsonl").string() + ":1: malformed trial record (not valid JSON)");
   }
   fs::remove_all(dir);
 }

@@ -1,6 +1,3 @@
-cb_add_test(flatten_loop_test flatten_loop_test.cpp)
-target_link_libraries(flatten_loop_test PRIVATE cb_flatten)
-
 cb_add_test(flatten_suite_test regression_test.cpp)
 target_link_libraries(flatten_suite_test PRIVATE cb_flatten_suite)
 

@@ -13,25 +13,33 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A trial whose global flatness follows `curve` (one value per iteration).
+// A trial whose global flatness follows `curve` (one value per iteration), as the one writer
+// writes it.
 nlohmann::json Trial(const std::string& config, const std::vector<double>& curve) {
-  nlohmann::json its = nlohmann::json::array();
-  for (size_t i = 0; i < curve.size(); ++i)
-    its.push_back({{"iter", i},
-                   {"global_flatness_raw", 1.0},
-                   {"global_flatness", curve[i]},
-                   {"local_flatness_raw", 5.0},
-                   {"local_flatness", 50.0},
-                   {"coverage", 0.9},
-                   {"wrinkle_count", 1},
-                   {"action", nullptr},
-                   {"outcome", nullptr},
-                   {"timings_ms", {{"capture", 1.0}}}});
-  return {{"suite", "flatten8"},   {"trial_id", config + "/geometry"}, {"config", config},
-          {"config_index", 1},     {"config_seed", 1},                 {"method", "geometry"},
-          {"status", "ok"},        {"failure", ""},                    {"halt", "max_iterations"},
-          {"max_iterations", 8},   {"flatness_target", 100.0},         {"iterations", its},
-          {"wall_time_s", 1.0}};
+  EpisodeRecord r;
+  r.suite = "flatten8";
+  r.trial_id = config + "/geometry";
+  r.config = config;
+  r.config_index = 1;
+  r.seed = 1;
+  r.method = "geometry";
+  r.halt = policies::HaltReason::kMaxIterations;
+  r.max_iterations = 8;
+  r.trial = {{"flatness_target", 100.0}};
+  for (size_t i = 0; i < curve.size(); ++i) {
+    IterationRecord it;
+    it.iter = static_cast<int>(i);
+    PerceptionRecord p;
+    p.global_flatness_raw = 1.0;
+    p.global_flatness = curve[i];
+    p.local_flatness_raw = 5.0;
+    p.local_flatness = 50.0;
+    p.coverage = 0.9;
+    p.wrinkle_count = 1;
+    it.perception = p;
+    r.iterations.push_back(it);
+  }
+  return ToJson(r);
 }
 
 class RegressionTest : public ::testing::Test {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "benchmarks/grasp/grasp_record.h"
 #include "benchmarks/runner/trial_runner.h"
 #include "cell/error.h"
 
@@ -25,42 +26,76 @@ fs::path FreshDir(const std::string& name) {
   return d;
 }
 
-// A record as RunGraspTrial writes it (benchmarks/grasp/grasp_trial.cpp), with `success_at`
-// the 1-based successful attempt (0 = none within `max_attempts`).
-json Record(const std::string& item, const std::string& cat, int item_index, int trial,
-            int success_at, int max_attempts = 5) {
-  json attempts = json::array();
-  const int n = success_at ? success_at : max_attempts;
-  for (int a = 1; a <= n; ++a)
-    attempts.push_back(
-        {{"attempt", a},
-         {"strategy", a % 2 ? "flatness" : "height"},
-         {"executed", true},
-         {"n_candidates", 12},
-         {"skips",
-          json::array(
-              {{{"candidate", 3}, {"arm", 1}, {"reason", "before pose: unreachable: 1.52 m"}}})},
-         {"touch_after_close", a == success_at},
-         {"success", a == success_at},
-         {"timings", {{"capture_ms", 4.0 * a}, {"parse_ms", 30.0}, {"plan_ms", 2.0}}}});
+// A record as RunGraspTrial writes it (benchmarks/grasp/grasp_trial.cpp: one episode of the
+// grasping policy, docs/trials_format.md), with `success_at` the 1-based successful attempt
+// (0 = none within `max_attempts`).
+bench::EpisodeRecord Episode(const std::string& item, const std::string& cat, int item_index,
+                             int trial, int success_at, int max_attempts = 5) {
+  using policies::HaltReason;
+  bench::EpisodeRecord r;
   char id[64];
   std::snprintf(id, sizeof(id), "%s/%02d", item.c_str(), trial);
-  return {{"suite", "grasp"},
-          {"trial_id", id},
-          {"item", item},
-          {"category", cat},
-          {"item_index", item_index},
-          {"trial", trial},
-          {"seed", 1000 + trial},
-          {"max_attempts", max_attempts},
-          {"attempts", attempts},
-          {"n_attempts", n},
-          {"success", success_at > 0},
-          {"first_attempt_success", success_at == 1},
-          {"attempts_to_success", success_at ? json(success_at) : json(nullptr)},
-          {"halt", success_at ? "success" : "max_attempts"},
-          {"status", "ok"},
-          {"wall_time_s", 2.0 + trial}};
+  r.suite = "grasp";
+  r.trial_id = id;
+  r.config = item;
+  r.config_index = item_index;
+  r.seed = 1000 + trial;
+  r.policy = "grasping";
+  r.trial = {{"item", item},     {"category", cat},       {"trial", trial},
+             {"max_attempts", max_attempts}, {"success_height", 0.10}};
+  r.wall_time_s = 2.0 + trial;
+  auto step = [&](const std::string& name, int a) {
+    bench::IterationRecord it;
+    it.iter = static_cast<int>(r.iterations.size());
+    it.decision.kind = name;
+    it.decision.details = {{"step", name}, {"attempt", a}};
+    bench::ActionRecord act;
+    act.kind = "robot_motion";
+    act.label = name;
+    act.held = bench::HeldRecord{{a == success_at ? 9 : 0, 0}, {0.15, std::nan("")},
+                                 {0.16, std::nan("")}};
+    it.actions.push_back(act);
+    return it;
+  };
+  const int n = success_at ? success_at : max_attempts;
+  for (int a = 1; a <= n; ++a) {
+    bench::IterationRecord plan = step("plan", a);
+    plan.decision.kind = "approach";
+    plan.decision.details["strategy"] = a % 2 ? "flatness" : "height";
+    plan.decision.details["n_candidates"] = 12;
+    plan.decision.details["planned"] = 2;
+    plan.decision.details["arm"] = 0;
+    plan.decision.details["skips"] = json::array(
+        {{{"candidate", 3}, {"arm", 1}, {"reason", "before pose: unreachable: 1.52 m"}}});
+    plan.perception = bench::PerceptionRecord{};
+    plan.timings.capture_ms = 4.0 * a;
+    plan.timings.parse_ms = 30.0;
+    plan.timings.decide_ms = 2.0;
+    r.iterations.push_back(plan);
+    bench::IterationRecord close = step("close", a);
+    close.judgement = {{"touch_after_close", a == success_at}};
+    r.iterations.push_back(close);
+    if (a == success_at) {
+      bench::IterationRecord lift = step("lift", a);
+      lift.judgement = {{"touch_after_hold", true}};
+      r.iterations.push_back(lift);
+    } else {
+      r.iterations.push_back(step("retreat", a));
+    }
+  }
+  bench::IterationRecord end;
+  end.iter = static_cast<int>(r.iterations.size());
+  end.decision.halt = success_at ? HaltReason::kSuccess : HaltReason::kMaxAttempts;
+  r.iterations.push_back(end);
+  r.halt = end.decision.halt;
+  r.actions = static_cast<int>(r.iterations.size()) - 1;
+  r.result = bench::GraspResult(r, 0.10);
+  return r;
+}
+
+json Record(const std::string& item, const std::string& cat, int item_index, int trial,
+            int success_at, int max_attempts = 5) {
+  return bench::ToJson(Episode(item, cat, item_index, trial, success_at, max_attempts));
 }
 
 // Writes records through the trial runner (the suite's own path to trials.jsonl); one job
@@ -76,8 +111,11 @@ fs::path WriteRun(const std::string& name, const std::vector<json>& records) {
   }
   bench::TrialJob bad;
   bad.trial_id = "jeans-1/09";
-  bad.failure_fields = {{"suite", "grasp"}, {"item", "jeans-1"}, {"category", "jeans"},
-                        {"item_index", 9},  {"trial", 9},        {"seed", 77}};
+  bench::EpisodeRecord failed = Episode("jeans-1", "jeans", 9, 9, 0);
+  failed.iterations.clear();
+  failed.status = "failed";
+  failed.halt = policies::HaltReason::kError;
+  bad.failure_fields = bench::ToJson(failed);
   bad.run = []() -> json { throw Error("drop: simulation failed: nan position"); };
   jobs.push_back(bad);
   bench::RunnerOptions o;
@@ -137,14 +175,14 @@ TEST(GraspRecords, CutLastLineIsSkippedDuplicatesKeepTheLater) {
 TEST(GraspRecords, MissingFieldNamesLineAndField) {
   const fs::path dir = FreshDir("bad");
   json r = Record("tshirt-1", "tshirt", 0, 0, 1);
-  r.erase("n_attempts");
+  r.erase("actions");
   std::ofstream(dir / "trials.jsonl") << r.dump() << "\n" << r.dump() << "\n";
   try {
     ReadGraspTrials(dir / "trials.jsonl");
     FAIL() << "no throw";
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()),
-              (dir / "trials.jsonl").string() + ":1: field 'n_attempts': missing");
+              (dir / "trials.jsonl").string() + ":1: field 'actions': missing");
   }
 }
 

@@ -1,7 +1,7 @@
-// A short real grasp trial end to end: simulated cell with the URDF arms, drop, capture, parse,
-// plan, approach, close, lift, hold (benchmarks/grasp/grasp_trial.h). Checks the record's
-// internal consistency and the physical success criterion against the simulator's own state,
-// and that the record reads back through the report's parser.
+// A short real grasp trial end to end: simulated cell with the URDF arms, drop, then one episode
+// of the grasping policy (plan, approach, close, lift, hold). Checks the record's internal
+// consistency, the referee's success criterion against the ground truth recorded after the lift,
+// and that the record reads back through the one record reader and the report's view.
 
 #include "benchmarks/grasp/grasp_trial.h"
 
@@ -19,47 +19,58 @@ TEST(GraspTrial, OneShortTrialEndToEnd) {
   GraspTrialSpec spec{items.at(0), 0, GraspTrialSeed(1, 0, 0)};  // tshirt-1
   GraspTrialOptions o;
   o.cell.urdf = (std::filesystem::path(CB_SOURCE_DIR) / "urdf" / "clopema.urdf").string();
-  o.max_attempts = 2;
-  const nlohmann::json rec = RunGraspTrial(spec, o);
-  ASSERT_EQ(rec["status"], "ok");
-  EXPECT_EQ(rec["trial_id"], "tshirt-1/00");
-  EXPECT_EQ(rec["drop"]["drops"].size(), 1u);
-  const auto& attempts = rec["attempts"];
+  o.policy.max_attempts = 2;
+  EpisodeRecord rec = RunGraspTrial(spec, o);
+  const EpisodeRecord id = GraspTrialIdentity(spec, o);
+  rec.trial_id = id.trial_id;
+  ASSERT_EQ(rec.status, "ok");
+  EXPECT_EQ(rec.policy, "grasping");
+  EXPECT_EQ(rec.trial["preparation"]["drop"]["drops"].size(), 1u);
+  const std::vector<GraspAttempt> attempts = GraspAttempts(rec, o.success_height);
   ASSERT_GE(attempts.size(), 1u);
   ASSERT_LE(attempts.size(), 2u);
-  EXPECT_EQ(attempts[0]["strategy"], "flatness");
+  EXPECT_EQ(attempts[0].strategy, "flatness");
   if (attempts.size() > 1) {
-    EXPECT_EQ(attempts[1]["strategy"], "height");
+    EXPECT_EQ(attempts[1].strategy, "height");
   }
   int executed = 0;
   for (size_t k = 0; k < attempts.size(); ++k) {
-    const auto& a = attempts[k];
-    EXPECT_EQ(a["attempt"], static_cast<int>(k + 1));
-    if (!a["executed"].get<bool>()) continue;
-    ++executed;
-    // the chosen candidate's before pose lies approach_distance above its point along its normal
-    const auto& p = a["candidate"]["point"];
-    const auto& n = a["candidate"]["normal"];
-    const auto& b = a["poses"]["before"]["position"];
+    EXPECT_EQ(attempts[k].attempt, static_cast<int>(k + 1));
+    executed += attempts[k].executed;
+  }
+  ASSERT_GE(executed, 1) << "the trial must execute a grasp (the dropped t-shirt has candidates)";
+  // the chosen candidate's before pose lies approach_distance above its point along its normal
+  for (const IterationRecord& it : rec.iterations) {
+    const nlohmann::json& d = it.decision.details;
+    if (d.value("step", "") != "plan" || it.actions.empty()) continue;
+    const auto& p = d["candidate"]["point"];
+    const auto& n = d["candidate"]["normal"];
+    const auto& b = d["poses"]["before"]["position"];
     for (int i = 0; i < 3; ++i)
       EXPECT_NEAR(b[i].get<double>(),
-                  p[i].get<double>() + o.planner.poses.approach_distance * n[i].get<double>(),
+                  p[i].get<double>() +
+                      o.policy.planner.poses.approach_distance * n[i].get<double>(),
                   1e-9);
-    if (a["success"].get<bool>()) {
-      // success means: held after closing, still held after the hold, held cloth >= 10 cm up
-      EXPECT_TRUE(a["touch_after_close"].get<bool>());
-      EXPECT_TRUE(a["touch_after_hold"].get<bool>());
-      EXPECT_GE(a["held_min_z"].get<double>(), o.success_height);
-      EXPECT_EQ(rec["attempts_to_success"], a["attempt"]);
-      EXPECT_EQ(k + 1, attempts.size());  // the trial stops at the first success
-    }
   }
-  EXPECT_EQ(rec["n_attempts"], executed);
-  EXPECT_EQ(rec["success"].get<bool>(), !rec["attempts_to_success"].is_null());
-  // the record reads back through the report's parser
-  const report::GraspTrialRecord r = report::ParseGraspRecord(rec, "test");
-  EXPECT_EQ(r.success, rec["success"].get<bool>());
+  for (const GraspAttempt& a : attempts)
+    if (a.success) {
+      // success: held after closing, still held after the hold, held cloth >= 10 cm up
+      EXPECT_TRUE(a.touch_after_close);
+      EXPECT_TRUE(a.touch_after_hold);
+      EXPECT_GT(a.held_nodes, 0);
+      EXPECT_GE(a.held_min_z, o.success_height);
+      EXPECT_EQ(rec.result["attempts_to_success"], a.attempt);
+      EXPECT_EQ(rec.halt, policies::HaltReason::kSuccess);
+      EXPECT_EQ(&a, &attempts.back());  // the trial stops at the first success
+    }
+  EXPECT_EQ(rec.result["n_attempts"], executed);
+  EXPECT_EQ(rec.result["success"].get<bool>(), !rec.result["attempts_to_success"].is_null());
+  // the record reads back through the one reader and the report's view
+  const EpisodeRecord back = EpisodeFromJson(ToJson(rec), "test");
+  const report::GraspTrialRecord r = report::GraspTrialFromEpisode(back);
+  EXPECT_EQ(r.success, rec.result["success"].get<bool>());
   EXPECT_EQ(r.n_attempts, executed);
+  EXPECT_EQ(r.attempts.size(), attempts.size());
 }
 
 }  // namespace

@@ -1,0 +1,5 @@
+cb_add_test(episode_test episode_test.cpp)
+target_link_libraries(episode_test PRIVATE cb_episode cb_episode_pictures cb_policies)
+
+cb_add_test(episode_record_test episode_record_test.cpp)
+target_link_libraries(episode_record_test PRIVATE cb_episode)
