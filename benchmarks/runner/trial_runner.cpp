@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "cell/error.h"
@@ -24,6 +25,50 @@ void OnSignal(int sig) {
   }
 }
 
+// A run killed while writing a record leaves that record's line cut short as the file's last
+// line. Appending after it would bury it in the middle of the file, where every reader refuses
+// it, so the file is cut back to the end of its last complete line. Only the last non-blank line
+// is looked at (the readers' rule, benchmarks/report/trials.h): a malformed line before it was
+// not left by a crash of ours, and the readers report it with its line number.
+void RepairTornTail(const std::string& trials_path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(trials_path, ec)) return;
+  std::string text;
+  {
+    std::ifstream in(trials_path, std::ios::binary);
+    if (!in) throw Error(trials_path + ": cannot open for reading");
+    std::ostringstream s;
+    s << in.rdbuf();
+    text = s.str();
+  }
+  // [begin, end) of the last line holding anything but blanks
+  size_t end = text.find_last_not_of(" \t\r\n");
+  if (end == std::string::npos) return;  // empty or blank lines only
+  ++end;
+  const size_t nl = text.rfind('\n', end - 1);
+  const size_t begin = nl == std::string::npos ? 0 : nl + 1;
+  bool complete = false;
+  try {
+    complete = nlohmann::json::parse(text.substr(begin, end - begin)).is_object();
+  } catch (const nlohmann::json::exception&) {
+  }
+  if (complete) {
+    // A whole record whose newline did not make it: end the line, so the next record starts
+    // on its own.
+    if (text.back() != '\n') {
+      std::ofstream out(trials_path, std::ios::binary | std::ios::app);
+      out << "\n";
+      if (!out.flush()) throw Error(trials_path + ": cannot append a newline");
+    }
+    return;
+  }
+  std::filesystem::resize_file(trials_path, begin, ec);
+  if (ec) throw Error(trials_path + ": cannot cut the incomplete last line: " + ec.message());
+  spdlog::warn("{}: last line is not a complete trial record (a write cut short?): dropped {} "
+               "bytes",
+               trials_path, text.size() - begin);
+}
+
 }  // namespace
 
 void InstallStopHandler() {
@@ -32,6 +77,10 @@ void InstallStopHandler() {
 }
 
 bool StopRequested() { return g_stop.load(); }
+
+void RequestStopForTesting() { g_stop.store(true); }
+
+void ResetStop() { g_stop.store(false); }
 
 std::set<std::string> FinishedTrialIds(const std::string& trials_path) {
   std::set<std::string> ids;
@@ -72,14 +121,7 @@ RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& tr
     std::ofstream truncate(trials_path, std::ios::trunc);
     if (!truncate) throw Error(trials_path + ": cannot open for writing");
   } else {
-    // A crash may have left a cut last line: end it so the next record starts on its own line.
-    std::ifstream in(trials_path, std::ios::binary | std::ios::ate);
-    if (in && in.tellg() > 0) {
-      in.seekg(-1, std::ios::end);
-      char last = 0;
-      in.get(last);
-      if (last != '\n') std::ofstream(trials_path, std::ios::app) << "\n";
-    }
+    RepairTornTail(trials_path);
   }
   std::ofstream out(trials_path, std::ios::app);
   if (!out) throw Error(trials_path + ": cannot open for appending");

@@ -39,6 +39,9 @@ std::set<std::string> FinishedTrialIds(const std::string& trials_path);
 
 /// Runs the jobs, appending records to `trials_path` (created if absent). Stops starting new
 /// trials once `StopRequested()` is true (set by SIGINT/SIGTERM through InstallStopHandler()).
+/// On resume, a last line that is not a complete JSON object (a write cut short by a crash) is
+/// cut off the file with a warning naming the file and the bytes dropped, so that new records
+/// do not follow it; malformed lines before the last one are left for the readers to report.
 RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& trials_path,
                         const RunnerOptions& options);
 
@@ -55,7 +58,14 @@ void CreateRunFolder(const std::string& dir);
 /// Makes the first SIGINT/SIGTERM request a stop (finished trials are kept, running ones finish
 /// or are abandoned at exit); a second one terminates at once.
 void InstallStopHandler();
+/// Whether a stop was requested (by a signal after InstallStopHandler, or RequestStopForTesting).
 bool StopRequested();
+/// Requests a stop as the first SIGINT would, without a signal: lets a test stop a run from
+/// inside one of its trials. Not for production code.
+void RequestStopForTesting();
+/// Clears a stop request (the next signal is again the first), so that a later RunTrials in the
+/// same process runs its trials; for tests.
+void ResetStop();
 
 template <class T, class NameOf>
 std::vector<T> PickByName(const std::vector<T>& all, const std::vector<std::string>& names,
