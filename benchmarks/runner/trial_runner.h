@@ -47,7 +47,8 @@ RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& tr
 
 /// The items whose name (`name_of(item)`) is in `names` (`--only`), in the order of `names`,
 /// every match of each; empty `names` = all. Throws cb::Error "no <what> named '<name>' in
-/// <where>" for a name without a match.
+/// <where>" for a name without a match and "'<name>' named twice in --only" for a repeated
+/// name (a repeat would run the same trials twice under one trial id).
 template <class T, class NameOf>
 std::vector<T> PickByName(const std::vector<T>& all, const std::vector<std::string>& names,
                           NameOf name_of, const std::string& what, const std::string& where);
@@ -72,7 +73,10 @@ std::vector<T> PickByName(const std::vector<T>& all, const std::vector<std::stri
                           NameOf name_of, const std::string& what, const std::string& where) {
   if (names.empty()) return all;
   std::vector<T> picked;
-  for (const auto& name : names) {
+  for (size_t k = 0; k < names.size(); ++k) {
+    const std::string& name = names[k];
+    for (size_t i = 0; i < k; ++i)
+      if (names[i] == name) throw Error("'" + name + "' named twice in --only");
     bool found = false;
     for (const auto& item : all)
       if (name_of(item) == name) {

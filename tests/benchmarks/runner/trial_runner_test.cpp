@@ -381,5 +381,39 @@ TEST_F(TrialRunnerResume, FirstSignalRequestsAStop) {
   EXPECT_EQ(ran, (std::vector<std::string>{"s0/geometry", "s1/geometry", "s2/geometry"}));
 }
 
+// --- PickByName (--only) ----------------------------------------------------------------------
+
+std::string Same(const std::string& s) { return s; }
+
+TEST(PickByName, PicksInTheOrderOfTheNames) {
+  const std::vector<std::string> all = {"exp1", "exp2", "exp3"};
+  EXPECT_EQ(PickByName(all, {}, Same, "cloth state", "flatten8"), all);
+  EXPECT_EQ(PickByName(all, {"exp3", "exp1"}, Same, "cloth state", "flatten8"),
+            (std::vector<std::string>{"exp3", "exp1"}));
+}
+
+TEST(PickByName, UnknownNameIsAnError) {
+  try {
+    PickByName(std::vector<std::string>{"exp1"}, {"nosuchstate"}, Same, "cloth state",
+               "flatten8");
+    ADD_FAILURE() << "expected cb::Error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "no cloth state named 'nosuchstate' in flatten8");
+  }
+}
+
+TEST(PickByName, RepeatedNameIsAnError) {
+  const std::vector<std::string> all = {"exp1", "exp2"};
+  using Names = std::vector<std::string>;
+  for (const Names& names : {Names{"exp1", "exp1"}, Names{"exp1", "exp2", "exp1"}}) {
+    try {
+      PickByName(all, names, Same, "cloth state", "flatten8");
+      ADD_FAILURE() << "expected cb::Error";
+    } catch (const Error& e) {
+      EXPECT_STREQ(e.what(), "'exp1' named twice in --only");
+    }
+  }
+}
+
 }  // namespace
 }  // namespace cb::bench
