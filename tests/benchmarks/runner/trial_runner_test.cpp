@@ -36,11 +36,15 @@ std::vector<nlohmann::json> ReadLines(const std::string& path) {
 
 std::vector<TrialJob> SquareJobs(int n, int* calls) {
   std::vector<TrialJob> jobs;
-  for (int i = 0; i < n; ++i)
-    jobs.push_back({"t" + std::to_string(i), [i, calls]() {
+  for (int i = 0; i < n; ++i) {
+    // (appended, not "t" + ...: GCC 12 gives a false -Wrestrict for the latter here)
+    std::string id = "t";
+    id += std::to_string(i);
+    jobs.push_back({id, [i, calls]() {
                       if (calls) ++*calls;  // only used single-threaded
                       return nlohmann::json{{"value", i * i}, {"status", "ok"}};
                     }});
+  }
   return jobs;
 }
 
