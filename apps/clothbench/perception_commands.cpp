@@ -39,6 +39,23 @@ void RunParse(const ParseArgs& a) {
     if (a.camera.empty()) throw Error(a.input + ": --camera CAM.yaml is required for a depth PNG");
     frame = io::LoadFrame(a.input, a.camera, a.mask);
   }
+  // A frame without a pixel to perceive gives an empty parse with undefined (NaN) flatness
+  // (docs/perception.md); it is most often a wrong file, so say which instead of only "nan %".
+  int with_depth = 0, selected = 0;
+  for (int r = 0; r < frame.depth.rows; ++r)
+    for (int c = 0; c < frame.depth.cols; ++c)
+      if (std::isfinite(frame.depth.at<float>(r, c))) {
+        ++with_depth;
+        if (frame.mask.empty() || frame.mask.at<uint8_t>(r, c) != 0) ++selected;
+      }
+  if (with_depth == 0) {
+    spdlog::warn("{}{}; the parse is empty", a.input,
+                 ext == ".snap" ? ": the rendered frame has no pixel with depth"
+                                : ": no valid depth (every pixel is 0 = no data)");
+  } else if (selected == 0) {
+    spdlog::warn("{}: {} selects no pixel with depth; the parse is empty",
+                 a.mask.empty() ? a.input : a.mask, a.mask.empty() ? "the cloth mask" : "the mask");
+  }
   ParseOptions opt;
   opt.method = ParseMethodFromName(a.method);
   if (!a.calibration.empty()) opt.calibration = ReadFlatnessCalibration(a.calibration);
