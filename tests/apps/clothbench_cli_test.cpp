@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/episode/episode_record.h"
 #include "cell/camera_model.h"
 #include "cell/io/camera_yaml.h"
 
@@ -175,9 +176,14 @@ TEST_F(ClothbenchCli, ReportOfAMissingFolder) {
 TEST_F(ClothbenchCli, ReportOfATornMiddleLine) {
   const fs::path run = dir_ / "run";
   fs::create_directories(run);
-  const std::string record =
-      R"({"trial_id":"exp1/geometry","config":"exp1","config_index":1,"method":"geometry",)"
-      R"("status":"ok","halt":"flat","max_iterations":3,"iterations":[]})";
+  bench::EpisodeRecord r;
+  r.suite = "flatten8";
+  r.trial_id = "exp1/geometry";
+  r.config = "exp1";
+  r.config_index = 1;
+  r.method = "geometry";
+  r.halt = policies::HaltReason::kFlat;
+  const std::string record = bench::ToJson(r).dump();
   std::ofstream(run / "trials.jsonl") << record << "\n"
                                       << R"({"trial_id":"exp2/geometry","con)" << "\n"
                                       << record << "\n";

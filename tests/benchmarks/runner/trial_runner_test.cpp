@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 
+#include "benchmarks/episode/episode_record.h"
 #include "benchmarks/report/trials.h"
 #include "cell/error.h"
 
@@ -107,16 +108,17 @@ TEST(TrialRunnerTest, DuplicateIdsAreRejected) {
 
 // --- resume after a torn last line -----------------------------------------------------------
 
-// A record the report reader accepts (benchmarks/report/trials.h: the flattening fields).
+// A record as the one writer writes it (benchmarks/episode/episode_record.h).
 nlohmann::json FlattenRecord(int i) {
-  return {{"trial_id", "s" + std::to_string(i) + "/geometry"},
-          {"config", "s" + std::to_string(i)},
-          {"config_index", i + 1},
-          {"method", "geometry"},
-          {"status", "ok"},
-          {"halt", "flat"},
-          {"max_iterations", 3},
-          {"iterations", nlohmann::json::array()}};
+  EpisodeRecord r;
+  r.suite = "flatten8";
+  r.trial_id = "s" + std::to_string(i) + "/geometry";
+  r.config = "s" + std::to_string(i);
+  r.config_index = i + 1;
+  r.method = "geometry";
+  r.halt = policies::HaltReason::kFlat;
+  r.max_iterations = 3;
+  return ToJson(r);
 }
 
 std::vector<TrialJob> FlattenJobs(int n, std::vector<std::string>* ran) {
