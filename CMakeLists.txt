@@ -10,6 +10,10 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(CB_BUILD_TESTS "Build the GoogleTest suite" ON)
+# OFF: only the core (cell and its file formats, perception, robot, policies, the episode layer,
+# records and reports) without Bullet and OSMesa, for a project that parses its own robot's depth
+# maps; the simulated cell, the suites and the command line need ON.
+option(CLOTHBENCH_WITH_SIM "Build the simulated cell, the suites and the clothbench program" ON)
 option(CB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 # Warnings on for our code only (targets created through cb_warnings).
@@ -50,10 +54,26 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 # Bullet: Debian ships float (bullet.pc) and double builds; we use float, whose define set
 # (none) must match the library.
-pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+if(CLOTHBENCH_WITH_SIM)
+  pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+endif()
 
 set(CB_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+include(GNUInstallDirs)
+# Include folders of every library: the source root in the build tree, include/clothbench when
+# installed.
+set(CB_INCLUDE $<BUILD_INTERFACE:${CB_SOURCE_ROOT}>
+               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clothbench>)
+# The data folder (cell/data_dir.h): programs find <their folder>/../share/clothbench; in the
+# build tree that folder links to the source's scenes/ and urdf/.
+set(CB_BUILD_DATA_DIR ${CMAKE_BINARY_DIR}/share/clothbench)
+file(MAKE_DIRECTORY ${CB_BUILD_DATA_DIR})
+foreach(d scenes urdf)
+  if(NOT EXISTS ${CB_BUILD_DATA_DIR}/${d})
+    file(CREATE_LINK ${CB_SOURCE_ROOT}/${d} ${CB_BUILD_DATA_DIR}/${d} SYMBOLIC)
+  endif()
+endforeach()
 # The shared data folder (real depth maps) beside the clone, used by some tests.
 set(CB_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared CACHE PATH "shared/ folder beside the clone")
 
@@ -63,12 +83,16 @@ endif()
 
 add_subdirectory(cell)
 cb_add_subdirs(robot)
-add_subdirectory(sim)
-add_subdirectory(cell_factory)
+if(CLOTHBENCH_WITH_SIM)
+  add_subdirectory(sim)
+  add_subdirectory(cell_factory)
+endif()
 add_subdirectory(perception)
 cb_add_subdirs(policies)
 add_subdirectory(benchmarks)
-add_subdirectory(apps)
+if(CLOTHBENCH_WITH_SIM)
+  add_subdirectory(apps)
+endif()
 
 if(CB_BUILD_TESTS)
   enable_testing()
@@ -76,3 +100,50 @@ if(CB_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(tests)
 endif()
+
+# Install (cmake --install): the libraries as clothbench::<name> (cb_perception ->
+# clothbench::perception), their headers under include/clothbench, the data folder
+# share/clothbench (scenes/, urdf/), the clothbench program, and the CMake package
+# (find_package(clothbench); examples/downstream/ shows it).
+function(cb_collect_libraries dir out)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  set(libs "")
+  foreach(t ${targets})
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "STATIC_LIBRARY" AND t MATCHES "^cb_")
+      list(APPEND libs ${t})
+    endif()
+  endforeach()
+  foreach(d ${subdirs})
+    cb_collect_libraries(${d} sub)
+    list(APPEND libs ${sub})
+  endforeach()
+  set(${out} ${libs} PARENT_SCOPE)
+endfunction()
+cb_collect_libraries(${CMAKE_CURRENT_SOURCE_DIR} CB_LIBRARIES)
+foreach(t ${CB_LIBRARIES})
+  string(REGEX REPLACE "^cb_" "" name ${t})
+  set_target_properties(${t} PROPERTIES EXPORT_NAME ${name})
+endforeach()
+install(TARGETS ${CB_LIBRARIES} EXPORT clothbenchTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clothbench)
+install(DIRECTORY cell cell_factory perception policies robot sim benchmarks
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clothbench
+        FILES_MATCHING PATTERN "*.h" PATTERN "speed" EXCLUDE)
+install(DIRECTORY scenes urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/clothbench)
+if(TARGET clothbench)
+  install(TARGETS clothbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(EXPORT clothbenchTargets NAMESPACE clothbench::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clothbench)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/clothbenchConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/clothbenchConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clothbench)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/clothbenchConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/clothbenchConfig.cmake
+              ${CMAKE_BINARY_DIR}/clothbenchConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clothbench)

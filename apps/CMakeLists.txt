@@ -23,5 +23,4 @@ if(TARGET cb_grasp_suite)
 endif()
 # dual-arm flattening suites (clothbench run dual-arm / garments, scenes dual-arm)
 target_link_libraries(clothbench PRIVATE cb_dual_arm)
-set_source_files_properties(clothbench/dual_arm_commands.cpp PROPERTIES
-                            COMPILE_DEFINITIONS CB_SOURCE_DIR="${CB_SOURCE_ROOT}")
+

@@ -2,7 +2,7 @@
 # the Google Benchmark speed programs under speed/ (speed targets are met there, never in tests).
 cb_add_subdirs(stats report runner episode states suite flatten grasp dual_arm)
 
-if(CB_BUILD_BENCHMARKS)
+if(CB_BUILD_BENCHMARKS AND CLOTHBENCH_WITH_SIM)
   function(cb_add_benchmark name)
     add_executable(${name} ${ARGN})
     target_link_libraries(${name} PRIVATE benchmark::benchmark)

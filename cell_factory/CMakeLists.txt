@@ -1,6 +1,6 @@
 # cb_cell_factory: MakeCell(CellSpec), above the backends (today the simulated cell).
 add_library(cb_cell_factory make_cell.cpp)
-target_include_directories(cb_cell_factory PUBLIC ${CB_SOURCE_ROOT})
+target_include_directories(cb_cell_factory PUBLIC ${CB_INCLUDE})
 target_link_libraries(cb_cell_factory PUBLIC cb_cell nlohmann_json::nlohmann_json
                       PRIVATE cb_sim_cell)
 cb_warnings(cb_cell_factory)

@@ -6,7 +6,7 @@ add_library(cb_policies
   flattening/single_arm_policy.cpp
   policy.cpp
 )
-target_include_directories(cb_policies PUBLIC ${CB_SOURCE_ROOT})
+target_include_directories(cb_policies PUBLIC ${CB_INCLUDE})
 target_link_libraries(cb_policies PUBLIC cb_cell cb_perception nlohmann_json::nlohmann_json opencv_imgproc)
 cb_warnings(cb_policies)
 

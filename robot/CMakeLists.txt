@@ -8,9 +8,7 @@ add_library(cb_robot
   collision.cpp
   trajectory.cpp
 )
-target_include_directories(cb_robot PUBLIC ${CB_SOURCE_ROOT})
+target_include_directories(cb_robot PUBLIC ${CB_INCLUDE})
 target_link_libraries(cb_robot PUBLIC cb_cell Eigen3::Eigen
                                PRIVATE urdfdom::urdfdom_model assimp::assimp)
-# RobotModel::LoadDefault() reads urdf/clopema.urdf from the source tree.
-target_compile_definitions(cb_robot PRIVATE CB_ROBOT_SOURCE_ROOT="${CB_SOURCE_ROOT}")
 cb_warnings(cb_robot)

@@ -14,6 +14,7 @@
 #include <map>
 #include <sstream>
 
+#include "cell/data_dir.h"
 #include "cell/error.h"
 
 namespace cb::robot {
@@ -422,7 +423,7 @@ RobotModel RobotModel::LoadUrdf(const std::string& path) {
 }
 
 RobotModel RobotModel::LoadDefault() {
-  return LoadUrdf(std::string(CB_ROBOT_SOURCE_ROOT) + "/urdf/clopema.urdf");
+  return LoadUrdf(DataPath("urdf/clopema.urdf"));
 }
 
 namespace {

@@ -66,8 +66,7 @@ class RobotModel {
   /// and the element ("urdf/clopema.urdf: joint 'left_joint_b': missing <limit>") for a
   /// malformed file, a missing mesh or a chain that is not six revolute joints.
   static RobotModel LoadUrdf(const std::string& path);
-  /// The committed cell description, CB_SOURCE_DIR-independent: urdf/clopema.urdf found next to
-  /// the executable's source tree (the path is compiled in).
+  /// The committed cell description: urdf/clopema.urdf of the data folder (cell/data_dir.h).
   static RobotModel LoadDefault();
 
   /// Number of arms (2 for the committed cell; 0 when default-constructed).

@@ -12,7 +12,7 @@ add_library(cb_sim
   cloth_topology.cpp
   perturb.cpp
 )
-target_include_directories(cb_sim PUBLIC ${CB_SOURCE_ROOT})
+target_include_directories(cb_sim PUBLIC ${CB_INCLUDE})
 target_link_libraries(cb_sim PUBLIC cb_cell Eigen3::Eigen PRIVATE PkgConfig::BULLET yaml-cpp
   assimp::assimp)
 cb_warnings(cb_sim)

@@ -5,10 +5,15 @@ function(cb_add_test name)
   target_compile_definitions(${name} PRIVATE
     CB_SOURCE_DIR="${CB_SOURCE_ROOT}" CB_SHARED_DIR="${CB_SHARED_DIR}")
   cb_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "CLOTHBENCH_DATA_DIR=${CB_BUILD_DATA_DIR}")
 endfunction()
 
-cb_add_subdirs(cell robot sim sim/render sim/robot perception perception/surface
-               perception/wrinkles perception/baseline perception/flatness policies
-               policies/grasping policies/dual_arm benchmarks benchmarks/runner benchmarks/episode benchmarks/flatten
-               benchmarks/grasp benchmarks/dual_arm apps results)
+# The core's tests (no Bullet, no OSMesa), then those of the simulated cell, suites and program.
+cb_add_subdirs(cell robot perception perception/surface perception/wrinkles perception/baseline
+               perception/flatness policies policies/grasping policies/dual_arm benchmarks
+               benchmarks/runner benchmarks/episode)
+if(CLOTHBENCH_WITH_SIM)
+  cb_add_subdirs(sim sim/render sim/robot benchmarks/flatten benchmarks/grasp benchmarks/dual_arm
+                 apps results)
+endif()

@@ -14,12 +14,10 @@
 #include "benchmarks/dual_arm/dual_arm_report.h"
 #include "benchmarks/dual_arm/dual_arm_suite.h"
 #include "benchmarks/dual_arm/states.h"
+#include "cell/data_dir.h"
 #include "cell/error.h"
 #include "sim/cloth_material.h"
 
-#ifndef CB_SOURCE_DIR
-#error "CB_SOURCE_DIR must be defined (the source tree, for the committed scenes)"
-#endif
 
 namespace cb::app {
 namespace fs = std::filesystem;
@@ -140,7 +138,7 @@ void RegisterDualArmCommands(CLI::App& app, int argc, char** argv) {
   AddCommonOptions(g, ga.get());
   g->callback([ga, command] {
     std::string why;
-    const std::string gdir = (fs::path(CB_SOURCE_DIR) / "scenes" / "garments").string();
+    const std::string gdir = DataPath("scenes/garments");
     if (!bench::GarmentPresetsAvailable(gdir, &why))
       throw Error("run garments: the garment flat patterns are not in yet (" + why +
                   "); this suite needs towel, t-shirt and shorts presets in scenes/garments/");
@@ -159,15 +157,15 @@ void RegisterDualArmCommands(CLI::App& app, int argc, char** argv) {
   s->add_option("-o,--out", sa->second, "folder (default: the source tree's scenes/dual_arm)");
   s->callback([sa] {
     const std::string root =
-        sa->second.empty() ? (fs::path(CB_SOURCE_DIR) / "scenes" / "dual_arm").string()
+        sa->second.empty() ? DataPath("scenes/dual_arm")
                            : sa->second;
     for (const std::string suite : {"benchmark8", "towels"}) {
       if (sa->first != "all" && sa->first != suite) continue;
       const sim::ClothMaterial material =
           suite == "benchmark8"
               ? sim::LoadMaterialYaml(
-                    (fs::path(CB_SOURCE_DIR) / "scenes" / "materials" / "cotton.yaml").string())
-              : sim::LoadMaterialYaml((fs::path(CB_SOURCE_DIR) / "scenes" / "dual_arm" /
+                    DataPath("scenes/materials/cotton.yaml"))
+              : sim::LoadMaterialYaml((DataDir() / "scenes" / "dual_arm" /
                                        "towel.yaml")
                                           .string());
       const auto m = bench::WriteDualArmStates(suite, (fs::path(root) / suite).string(), material);

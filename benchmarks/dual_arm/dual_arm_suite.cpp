@@ -16,12 +16,9 @@
 #include "benchmarks/episode/pictures.h"
 #include "benchmarks/states/state_files.h"
 #include "benchmarks/suite/suite.h"
+#include "cell/data_dir.h"
 #include "cell/error.h"
 #include "cell_factory/make_cell.h"
-
-#ifndef CB_SOURCE_DIR
-#error "CB_SOURCE_DIR must be defined (the source tree, for the committed scenes and URDF)"
-#endif
 
 namespace cb::bench {
 namespace fs = std::filesystem;
@@ -31,11 +28,11 @@ namespace {
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 std::string ScenesDir(const DualArmSuiteOptions& o) {
-  return o.scenes_dir.empty() ? (fs::path(CB_SOURCE_DIR) / "scenes" / "dual_arm").string()
+  return o.scenes_dir.empty() ? DataPath("scenes/dual_arm")
                               : o.scenes_dir;
 }
 std::string GarmentsDir(const DualArmSuiteOptions& o) {
-  return o.garments_dir.empty() ? (fs::path(CB_SOURCE_DIR) / "scenes" / "garments").string()
+  return o.garments_dir.empty() ? DataPath("scenes/garments")
                                 : o.garments_dir;
 }
 
@@ -154,7 +151,7 @@ std::vector<DualArmTrialConfig> ResolveDualArmTrials(const DualArmSuiteOptions& 
 EpisodeRecord RunDualArmTrial(const DualArmTrialConfig& c, const DualArmSuiteOptions& o,
                               const std::string& run_dir) {
   CellSpec spec = o.cell;
-  if (spec.urdf.empty()) spec.urdf = (fs::path(CB_SOURCE_DIR) / "urdf" / "clopema.urdf").string();
+  if (spec.urdf.empty()) spec.urdf = DataPath("urdf/clopema.urdf");
   spec.render_rgb = false;  // perception reads depth and mask only
   spec.state.snapshot = c.snapshot;
   // repeats differ by a seeded rigid perturbation (the simulation is deterministic)

@@ -11,13 +11,10 @@
 #include "benchmarks/report/flatten_report.h"
 #include "benchmarks/states/state_files.h"
 #include "benchmarks/suite/suite.h"
+#include "cell/data_dir.h"
 #include "cell/error.h"
 #include "cell_factory/make_cell.h"
 #include "sim/crumple.h"
-
-#ifndef CB_SOURCE_DIR
-#error "CB_SOURCE_DIR must be defined (the source tree, for the committed scenes)"
-#endif
 
 namespace cb::bench {
 namespace fs = std::filesystem;
@@ -44,7 +41,7 @@ std::vector<FlattenConfig> ResolveFlattenConfigs(const FlattenSuiteOptions& opti
   std::vector<FlattenConfig> all;
   if (options.configs == "flatten8") {
     const std::string dir = options.scenes_dir.empty()
-                                ? (fs::path(CB_SOURCE_DIR) / "scenes" / "flatten8").string()
+                                ? DataPath("scenes/flatten8")
                                 : options.scenes_dir;
     int k = 0;
     for (const auto& e : sim::Flatten8Plan()) {
@@ -138,7 +135,7 @@ RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::str
 
   const std::string material =
       options.material.empty()
-          ? (fs::path(CB_SOURCE_DIR) / "scenes" / "materials" / "cotton.yaml").string()
+          ? DataPath("scenes/materials/cotton.yaml")
           : options.material;
   auto states = std::make_shared<StateFiles>();
   for (const auto& c : configs) {

@@ -6,17 +6,14 @@
 #include <set>
 #include <sstream>
 
+#include "cell/data_dir.h"
 #include "cell/error.h"
-
-#ifndef CB_SOURCE_DIR
-#error "CB_SOURCE_DIR must be defined (the source tree, for the committed materials)"
-#endif
 
 namespace cb::bench {
 namespace fs = std::filesystem;
 
 std::string DefaultGraspIndexPath() {
-  return (fs::path(CB_SOURCE_DIR) / "scenes" / "materials" / "grasp" / "index.yaml").string();
+  return DataPath("scenes/materials/grasp/index.yaml");
 }
 
 std::vector<GraspItem> LoadGraspItems(const std::string& index_path) {

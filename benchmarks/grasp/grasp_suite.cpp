@@ -9,18 +9,15 @@
 
 #include "benchmarks/grasp/grasp_report.h"
 #include "benchmarks/suite/suite.h"
+#include "cell/data_dir.h"
 #include "cell/error.h"
-
-#ifndef CB_SOURCE_DIR
-#error "CB_SOURCE_DIR must be defined (the source tree, for the committed URDF and materials)"
-#endif
 
 namespace cb::bench {
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string DefaultUrdf() { return (fs::path(CB_SOURCE_DIR) / "urdf" / "clopema.urdf").string(); }
+std::string DefaultUrdf() { return DataPath("urdf/clopema.urdf"); }
 
 nlohmann::json OptionsJson(const GraspSuiteOptions& o, const std::string& urdf) {
   const auto& p = o.trial.policy.planner;

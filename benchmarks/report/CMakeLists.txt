@@ -5,6 +5,6 @@ add_library(cb_report
   svg.cpp
   trials.cpp
 )
-target_include_directories(cb_report PUBLIC ${CB_SOURCE_ROOT})
+target_include_directories(cb_report PUBLIC ${CB_INCLUDE})
 target_link_libraries(cb_report PUBLIC cb_stats cb_cell cb_episode nlohmann_json::nlohmann_json)
 cb_warnings(cb_report)

@@ -11,6 +11,6 @@ add_library(cb_perception_surface
   surface.cpp
   thinning.cpp
 )
-target_include_directories(cb_perception_surface PUBLIC ${CB_SOURCE_ROOT})
+target_include_directories(cb_perception_surface PUBLIC ${CB_INCLUDE})
 target_link_libraries(cb_perception_surface PUBLIC cb_cell opencv_core opencv_imgproc Eigen3::Eigen)
 cb_warnings(cb_perception_surface)

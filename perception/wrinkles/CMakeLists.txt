@@ -7,7 +7,7 @@ add_library(cb_perception_wrinkles
   ridge_tracking.cpp
   wrinkles.cpp
 )
-target_include_directories(cb_perception_wrinkles PUBLIC ${CB_SOURCE_ROOT})
+target_include_directories(cb_perception_wrinkles PUBLIC ${CB_INCLUDE})
 target_link_libraries(cb_perception_wrinkles PUBLIC cb_cell Eigen3::Eigen opencv_core
                       PRIVATE opencv_imgproc)
 cb_warnings(cb_perception_wrinkles)

@@ -7,7 +7,7 @@ add_library(cb_policy_dual_arm
   pose_exploration.cpp
   flattening_poses.cpp
 )
-target_include_directories(cb_policy_dual_arm PUBLIC ${CB_SOURCE_ROOT})
+target_include_directories(cb_policy_dual_arm PUBLIC ${CB_INCLUDE})
 target_link_libraries(cb_policy_dual_arm PUBLIC cb_cell cb_policies Eigen3::Eigen opencv_imgproc)
 if(TARGET cb_robot)
   target_sources(cb_policy_dual_arm PRIVATE dual_arm_policy.cpp dual_arm_flattening_policy.cpp)
