@@ -1,5 +1,5 @@
 #pragma once
-// MakeCell: a Cell from a CellSpec. It sits above the backends (DESIGN.md 2): the only place
+// MakeCell: a Cell from a CellSpec. It sits above the backends: the only place
 // that names one, so suites, policies and apps stay backend-free.
 
 #include <memory>

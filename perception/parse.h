@@ -1,5 +1,5 @@
 #pragma once
-// The composed parse of one frame (DESIGN.md 2; thesis Fig. 3.2, 4.3): either method, then
+// The composed parse of one frame (thesis Fig. 3.2, 4.3): either method, then
 // flatness, with per-stage timings and the intermediate maps kept for pictures.
 //
 //   geometry:   ComputeSurfaceMaps -> ExtractWrinkles -> ComputeGraspCandidates -> flatness

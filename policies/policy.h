@@ -1,5 +1,5 @@
 #pragma once
-// One shape for every policy (DESIGN.md 2): the episode loop (benchmarks/episode/) shows the
+// One shape for every policy: the episode loop (benchmarks/episode/) shows the
 // policy an Observation, the policy answers with a Decision: actions to execute in order, or a
 // halt with its reason. Policies see what a real robot can know (frames, the parse, joints,
 // touch signals, the outcomes of their own actions), never simulator state.

@@ -19,17 +19,18 @@ struct ActionOptions {
   bool IsValid(std::string* why) const;
 };
 
-/// Grasp-lift-drop (issue item 5a): grasp the nodes within `grasp_radius` of the grasp point
-/// (top layer), lift by `lift_height` at `speed`, move by `sideways`, release, settle.
+/// Grasp-lift-drop (docs/simulation.md "Actions and settling"): grasp the nodes within
+/// `grasp_radius` of the grasp point (top layer), lift by `lift_height` at `speed`, move by
+/// `sideways`, release, settle.
 /// Refused (state unchanged) when no cloth is under the grasp point.
 Outcome ExecuteGraspLiftDrop(ClothWorld* world, const GraspLiftDropAction& action,
                              const ActionOptions& options = {});
 
-/// In-plane pull (issue item 5b, thesis 3.7.1): grasp at the point, drag by `displacement` in
+/// In-plane pull (thesis 3.7.1): grasp at the point, drag by `displacement` in
 /// the table plane at `speed` keeping the grasped nodes' height, release, settle.
 Outcome ExecutePull(ClothWorld* world, const PullAction& action, const ActionOptions& options = {});
 
-/// Settle (issue item 5c): step until at rest or `max_time`.
+/// Settle (docs/simulation.md "Actions and settling"): step until at rest or `max_time`.
 Outcome ExecuteSettle(ClothWorld* world, const SettleAction& action,
                       const ActionOptions& options = {});
 

@@ -19,7 +19,7 @@ namespace cb::sim {
 /// (1 = as stiff as the position solver can make a link in one iteration).
 struct ClothMaterial {
   std::string name = "cotton";  ///< preset name, stored in snapshots and manifests
-  double size_x = 0.5;          ///< [m] along world x when flat (issue item 3: about 0.5 x 0.4 m)
+  double size_x = 0.5;          ///< [m] along world x when flat (our choice: about 0.5 x 0.4 m)
   double size_y = 0.4;          ///< [m] along world y when flat
   int nodes_x = 54;             ///< nodes along x (thesis Fig. 3.3: 54 x 45 particles)
   int nodes_y = 45;             ///< nodes along y

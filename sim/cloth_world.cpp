@@ -29,7 +29,7 @@ bool Positive(double v) { return std::isfinite(v) && v > 0; }
 constexpr double kTableThickness = 0.1;
 
 // A link's length beyond this multiple of its rest length means the solver blew up (cloth
-// stretches a few per cent in normal use, issue item 3).
+// stretches a few per cent in normal use).
 constexpr double kTornStretch = 3.0;
 
 // A node deeper than this below the table top came from below the edge: not projected up.
@@ -135,7 +135,7 @@ struct ClothWorld::Impl {
     const btVector3 g(0, 0, static_cast<btScalar>(-opt.gravity));
     world->setGravity(g);
     btSoftBodyWorldInfo& wi = world->getWorldInfo();
-    wi.m_gravity = g;  // soft bodies read gravity here (defaults to -10 on y, DESIGN.md 7)
+    wi.m_gravity = g;  // soft bodies read gravity here (defaults to -10 on y in Bullet 3.24)
     wi.air_density = 0;
     wi.water_density = 0;
     wi.m_dispatcher = dispatcher.get();
@@ -169,7 +169,7 @@ struct ClothWorld::Impl {
     cloth = new btSoftBody(&wi, n, x.data(), m.data());
     node_im.resize(n);
     for (int k = 0; k < n; ++k) node_im[k] = cloth->m_nodes[k].m_im;
-    // the default margin is 0.25 m (DESIGN.md 7): the cloth would float 25 cm up
+    // Bullet's default margin is 0.25 m: the cloth would float 25 cm up
     cloth->getCollisionShape()->setMargin(margin);
     btSoftBody::Material* structural = cloth->m_materials[0];
     structural->m_kLST = static_cast<btScalar>(mat.stretch_stiffness);
@@ -210,8 +210,8 @@ struct ClothWorld::Impl {
     world->addSoftBody(cloth);
   }
 
-  // Our own layer separation (issue item 4; Bullet 3.24's classic CL_SELF had no effect,
-  // DESIGN.md 7). Once per step, candidate pairs are collected: nodes more than two grid rings
+  // Our own layer separation (docs/simulation.md; Bullet 3.24's classic CL_SELF had no effect).
+  // Once per step, candidate pairs are collected: nodes more than two grid rings
   // apart (not neighbours in the cloth) closer than the self-collision distance plus a slack.
   // Each position iteration then pushes pairs closer than the distance apart, inside Bullet's
   // iteration loop (ClothSolver below), so that links, table contacts and layer separation

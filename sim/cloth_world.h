@@ -18,24 +18,24 @@ namespace cb::sim {
 
 /// Numerical and scene options of the world (not properties of the cloth).
 struct ClothWorldOptions {
-  double time_step = 1.0 / 240.0;  ///< [s] fixed step (DESIGN.md 7: 240 Hz classic world)
+  double time_step = 1.0 / 240.0;  ///< [s] fixed step (240 Hz classic world, docs/simulation.md)
   /// Bullet position-solver iterations. Position-based links pass a pull's tension only a few
   /// nodes per iteration: with table friction, 4 iterations let a pulled corner stretch and
   /// snap back ~6 cm after release, 10 iterations ~2.5 cm, 20 ~1.4 cm (docs/simulation.md).
   int solver_iterations = 10;
   /// Keep fold layers apart (our node-node pass inside the position iterations; Bullet 3.24's
-  /// classic CL_SELF had no effect, DESIGN.md 7). Off by default: it removes interpenetration
+  /// classic CL_SELF had no effect). Off by default: it removes interpenetration
   /// but piles of layers then creep across the table and do not settle (docs/simulation.md).
   bool self_collision = false;
   /// Bullet kKHR, contact hardness against static bodies; 1.0 jitters +-0.5 mm forever,
-  /// ~0.1 rests cleanly (DESIGN.md 7).
+  /// ~0.1 rests cleanly (measured on a prototype).
   double contact_hardness = 0.1;
-  /// [m] sparse SDF cell; Bullet's 0.25 m default lets nodes sink ~2 cm (DESIGN.md 7).
+  /// [m] sparse SDF cell; Bullet's 0.25 m default lets nodes sink ~2 cm (measured on a prototype).
   double sdf_cell = 0.05;
   double gravity = 9.81;      ///< [m/s^2] along -z
   double table_size_x = 1.6;  ///< [m] table top, centred at the origin (camera sees 1.15 m)
   double table_size_y = 1.2;  ///< [m]
-  /// Health limits (issue item 9): any node faster than this means the solver exploded.
+  /// Health limits (docs/simulation.md): any node faster than this means the solver exploded.
   double max_node_speed = 30.0;  ///< [m/s]; a dropped cloth reaches ~2.5 m/s from 0.3 m
   /// Nodes this far below the table top have left the table (fell over its edge or through it).
   double below_table = 0.05;  ///< [m]
@@ -43,7 +43,7 @@ struct ClothWorldOptions {
   bool IsValid(std::string* why) const;
 };
 
-/// Health of the cloth after a step (issue item 9).
+/// Health of the cloth after a step (docs/simulation.md "Health checks").
 struct ClothHealth {
   bool ok = true;
   std::string reason;  ///< "nan position", "exploding velocity ...", "cloth left the table ..."
@@ -52,7 +52,7 @@ struct ClothHealth {
 /// Rest criterion (docs/simulation.md): every node's displacement over a window of `hold`
 /// seconds, divided by `hold`, is below `speed`; at most `max_time` of simulated time.
 struct SettleOptions {
-  double speed = 0.005;   ///< [m/s] issue item 3: "every node slower than 5 mm/s"
+  double speed = 0.005;   ///< [m/s] our rest criterion: every node slower than 5 mm/s
   double hold = 0.1;      ///< [s] window over which node speed is averaged
   double max_time = 3.0;  ///< [s] time cap
   bool IsValid(std::string* why) const;
@@ -147,7 +147,7 @@ struct ClothTopology;
 
 /// Fraction of nodes that have a node of another layer (more than 3 rings away in the cloth:
 /// grid distance, or link hops on a pattern mesh, ClothTopology::Near) closer than `distance`
-/// [m]: the interpenetration measure of issue item 4.
+/// [m]: the interpenetration measure of docs/simulation.md "Self-collision".
 double LayerPenetration(const ClothMaterial& material,
                         const std::vector<Eigen::Vector3f>& positions, double distance);
 /// As above, for a topology made once (MakeTopology; cheaper when called often).

@@ -22,7 +22,7 @@ struct CrumpleOptions {
   double sideways_min = 0.08;  ///< [m] random sideways move while lifted: folds the cloth
   double sideways_max = 0.20;  ///< [m] over itself rather than dropping it in a heap
   /// Fraction of the cloth centroid's offset from the table centre undone by each sideways
-  /// move, so that crumpled states stay in the camera's view (issue item 6).
+  /// move, so that crumpled states stay in the camera's view (docs/simulation.md "Crumpling").
   double recentre = 0.7;
   double grasp_radius = 0.015;  ///< [m] a small pinch, as a gripper
   double speed = 0.5;           ///< [m/s] gripper speed

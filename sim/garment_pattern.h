@@ -29,7 +29,7 @@ struct GarmentPattern {
 
 /// Limits of the pattern checks. Constants are sanity limits, not physical truths.
 struct PatternCheckOptions {
-  /// [m] every vertex's z within this band of the others (issue: "all z equal within 1 mm").
+  /// [m] every vertex's z within this band of the others (docs/formats.md: within 1 mm).
   double planar_tolerance = 0.001;
   /// [m^2] a triangle smaller than this is degenerate: 1e-8 m^2 = 0.01 mm^2, ~1e-4 of a
   /// triangle at the ~1 cm node spacing of the committed patterns.
@@ -63,7 +63,7 @@ double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);
 
 /// Options of the outline mesher.
 struct MeshOutlineOptions {
-  /// [m] node spacing: ~1 cm, comparable to the 54 x 45 grid cloth's 9.4 mm (issue 5 item 6).
+  /// [m] node spacing: ~1 cm, comparable to the 54 x 45 grid cloth's 9.4 mm (docs/simulation.md).
   double spacing = 0.01;
   /// Interior lattice nodes closer than this fraction of the spacing to the outline are
   /// dropped (the outline has its own nodes): keeps triangles near the border well shaped.
@@ -86,7 +86,7 @@ struct GarmentOutline {
   std::vector<Eigen::Vector2d> polygon;  ///< [m] counter-clockwise, seen from +z
 };
 
-/// The three outlines of issue 5 item 6 (thesis 4.6.2, Table 4.5: towel, t-shirt, shorts).
+/// The three garment outlines (thesis 4.6.2, Table 4.5: towel, t-shirt, shorts).
 std::vector<GarmentOutline> GarmentOutlines();
 
 }  // namespace cb::sim

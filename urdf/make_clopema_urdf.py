@@ -5,7 +5,7 @@ Run from anywhere: `python3 urdf/make_clopema_urdf.py` rewrites the URDF next to
 (`--output PATH` writes it elsewhere; tests/robot checks that the committed file is current).
 Only the Python standard library is used. docs/robot.md explains every number; in short:
 
-- Two Yaskawa Motoman MA1400 arms, standard DH (DESIGN.md section 6):
+- Two Yaskawa Motoman MA1400 arms, standard DH (docs/robot.md):
   a = {150, 614, 200, 0, 30, 0} mm, d = {450, 0, 0, -640, 0, 200} mm,
   alpha = {-pi/2, pi, -pi/2, pi/2, pi/2, 0}. DH step i is Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)
   with theta_i = sign_i * q_i + offset_i; offsets {0, -pi/2, 0, 0, 0, 0} make q = 0 the Yaskawa
@@ -25,13 +25,13 @@ import math
 import os
 
 PI = math.pi
-DH_A = [0.150, 0.614, 0.200, 0.0, 0.030, 0.0]       # [m] DESIGN.md section 6
+DH_A = [0.150, 0.614, 0.200, 0.0, 0.030, 0.0]       # [m] docs/robot.md
 DH_D = [0.450, 0.0, 0.0, -0.640, 0.0, 0.200]        # [m]
 DH_ALPHA = [-PI / 2, PI, -PI / 2, PI / 2, PI / 2, 0.0]
 OFFSET = [0.0, -PI / 2, 0.0, 0.0, 0.0, 0.0]         # q = 0 is the Yaskawa zero pose
 SIGN = [1, 1, 1, 1, -1, 1]                          # B > 0 bends the tool down
 NAMES = ["s", "l", "u", "r", "b", "t"]
-# Limits [deg] and max speeds [deg/s] (DESIGN.md section 6, MA1400 data sheet).
+# Limits [deg] and max speeds [deg/s] (MA1400 data sheet, docs/robot.md).
 LOWER = [-170, -90, -83, -150, -45, -200]
 UPPER = [170, 155, 92, 150, 180, 200]
 SPEED = [220, 200, 220, 185, 164, 610]

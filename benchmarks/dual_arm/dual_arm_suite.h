@@ -6,7 +6,7 @@
 // - "garments": ten dual-arm trials each of towel, t-shirt and shorts (Table 4.5), on the
 //   garment presets of scenes/garments/ (crumpled per trial from a seed).
 // Each trial is one episode (benchmarks/episode/) of the dual-arm policy on its own cell (MakeCell);
-// results go to a run folder through the suite harness (DESIGN.md 5).
+// results go to a run folder through the suite harness (docs/trials_format.md).
 
 #include <cstdint>
 #include <string>

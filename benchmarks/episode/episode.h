@@ -1,5 +1,5 @@
 #pragma once
-// The one episode loop (DESIGN.md 2; thesis Fig. 3.2, 4.3): capture -> perceive -> decide ->
+// The one episode loop (thesis Fig. 3.2, 4.3): capture -> perceive -> decide ->
 // act -> record, for every suite and every cell. The loop owns what no policy should decide:
 // the action budget, the camera-border check, refused and failed actions, the records and
 // their timings; the policy owns the task (when it is done, what to do next).

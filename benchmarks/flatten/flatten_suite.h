@@ -1,7 +1,7 @@
 #pragma once
 // The flattening benchmark suite (thesis 3.7): cloth states x perception methods, each trial one
 // episode (benchmarks/episode/) of the single-arm pull policy on its own cell, results in a run
-// folder (DESIGN.md section 5) through the suite harness (benchmarks/suite/).
+// folder (docs/trials_format.md) through the suite harness (benchmarks/suite/).
 
 #include <cstdint>
 #include <string>

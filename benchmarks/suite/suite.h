@@ -1,5 +1,5 @@
 #pragma once
-// The one suite harness (DESIGN.md 2): a suite is a trial list, the options to record and a
+// The one suite harness: a suite is a trial list, the options to record and a
 // report; RunSuite writes run.json (how the run was made), runs the trials with the trial runner
 // (threads, --resume, one record per line of trials.jsonl), completes run.json with the wall time
 // and counts, and writes the report. Adding a suite is one file (docs/architecture.md).

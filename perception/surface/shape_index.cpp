@@ -27,7 +27,7 @@ bool ShapeIndexOptions::IsValid(std::string* why) const {
 }
 
 ShapeType ShapeTypeOf(double s) {
-  // Nine intervals of width 0.25, the outer two of width 0.125 (author's code, DESIGN.md 6).
+  // Nine intervals of width 0.25, the outer two of width 0.125 (thesis author's code).
   static constexpr std::array<double, 8> kEdges = {-0.875, -0.625, -0.375, -0.125,
                                                    0.125,  0.375,  0.625,  0.875};
   int k = 0;

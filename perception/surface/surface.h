@@ -91,7 +91,8 @@ struct BSplineFitOptions {
   /// Number of shifted tilings averaged (appendix A: "multiple spline fittings with different
   /// patches divisions ... merged"); tiling k is offset by k * patch_size / shifts px in u and v.
   /// The author's code averages patch_size tilings (every 1 px shift); 4 keeps the fit within
-  /// the 10 ms budget (item 9) at 640 x 480 and already makes the result nearly shift-invariant.
+  /// our 10 ms budget at 640 x 480 (docs/perception.md "Speed") and already makes the result
+  /// nearly shift-invariant.
   int shifts = 4;
   /// Apply the C1 blending (twist averaging, then boundary midpoints; Eq. A.6-A.7, Fig. A.1-c)
   /// after the C0 blending (shared boundary control points). False stops after C0.

@@ -60,7 +60,7 @@ struct SurfaceMaps {
 };
 
 /// The nine shape-index types (Koenderink & van Doorn), in order of increasing shape index.
-/// Class edges at +-0.125, +-0.375, +-0.625, +-0.875 (the thesis author's code; DESIGN.md 6).
+/// Class edges at +-0.125, +-0.375, +-0.625, +-0.875 (the thesis author's code).
 enum class ShapeType : uint8_t {
   kCup = 0,
   kTrough,

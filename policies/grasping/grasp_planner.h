@@ -32,7 +32,7 @@ struct GraspPlannerOptions {
   /// defaults (0.2 m/s at the tool, half the joint speed limits).
   robot::TrajectoryOptions trajectory;
   /// Free-space legs (current -> before pose, back home): the arm is away from the cloth, so
-  /// the full URDF joint speeds (MA1400 data sheet, DESIGN.md 6) and 1 m/s at the tool, about
+  /// the full URDF joint speeds (MA1400 data sheet, docs/robot.md) and 1 m/s at the tool, about
   /// what an industrial arm's planned transfer moves at. Each simulated second costs wall time.
   robot::TrajectoryOptions transfer = [] {
     robot::TrajectoryOptions t;
@@ -40,10 +40,10 @@ struct GraspPlannerOptions {
     t.velocity_scale = 1.0;
     return t;
   }();
-  /// [m] lift of the held cloth after closing (issue 5 item 8: lift 10 cm).
+  /// [m] lift of the held cloth after closing (grasp protocol, docs/reports.md: lift 10 cm).
   double lift_height = 0.10;
   /// [s] hold still after the lift before judging the grasp (thesis 4.6.1 uses the tactile
-  /// signal; issue 5 item 8: hold 1 s).
+  /// signal; grasp protocol, docs/reports.md: hold 1 s).
   double hold_time = 1.0;
   /// [s] the gripper closes (or opens) in place over this time: a small electric or pneumatic
   /// two-finger gripper's 0.2-0.5 s full stroke.

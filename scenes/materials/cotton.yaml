@@ -1,6 +1,6 @@
 # Default cloth of the flattening benchmark (docs/simulation.md explains each value's origin).
 name: cotton
-size_x: 0.5                   # m (issue: about 0.5 x 0.4 m)
+size_x: 0.5                   # m (our choice: about 0.5 x 0.4 m)
 size_y: 0.4                   # m
 nodes_x: 54                   # thesis Fig. 3.3: 54 x 45 particles
 nodes_y: 45

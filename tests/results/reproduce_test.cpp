@@ -1,8 +1,8 @@
-// Committed results reproduce at HEAD (DESIGN.md 5): every committed trials.jsonl reads with the
-// one record reader, and a few trials of every committed suite, rerun here with the options of
-// their run, equal the committed records field for field (timings excluded). A failure names the
-// trial and the first field that differs: code that changes an outcome needs new committed
-// results (regenerate them at one revision and say so in the commit).
+// Committed results reproduce at HEAD (docs/trials_format.md): every committed trials.jsonl
+// reads with the one record reader, and a few trials of every committed suite, rerun here with
+// the options of their run, equal the committed records field for field (timings excluded). A
+// failure names the trial and the first field that differs: code that changes an outcome needs
+// new committed results (regenerate them at one revision and say so in the commit).
 
 #include <gtest/gtest.h>
 

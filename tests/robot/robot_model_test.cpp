@@ -1,5 +1,5 @@
 // RobotModel: the URDF loads, FK agrees with an independent DH computation of the MA1400
-// (DESIGN.md section 6) plus our base mounting, and bad URDFs give errors naming the element.
+// (docs/robot.md) plus our base mounting, and bad URDFs give errors naming the element.
 
 #include "robot/robot_model.h"
 
@@ -23,7 +23,7 @@ const std::string kUrdf = std::string(CB_SOURCE_DIR) + "/urdf/clopema.urdf";
 
 double Deg(double d) { return d * kPi / 180.0; }
 
-/// Standard DH of the MA1400 (DESIGN.md section 6), written from the table, not from the URDF:
+/// Standard DH of the MA1400 (docs/robot.md), written from the table, not from the URDF:
 /// theta_i = sign_i q_i + offset_i (offsets make q = 0 the Yaskawa zero, B's sign bends the tool
 /// down), mounted at (x, -0.85, -0.10) facing world +y, then the gripper's 0.12 m to tool0.
 Eigen::Isometry3d DhTool(double base_x, const ArmJoints& q) {

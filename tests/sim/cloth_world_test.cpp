@@ -16,7 +16,7 @@ float MinZ(const std::vector<Eigen::Vector3f>& p) {
   return z;
 }
 
-// Issue item 3: a flat cloth dropped from 5 cm rests (every node slower than 5 mm/s) within
+// A flat cloth dropped from 5 cm rests (every node slower than 5 mm/s) within
 // 2 s of simulated time and stays there; no node is ever more than 1 mm inside the table.
 TEST(ClothWorldTest, FlatDropComesToRestAndStays) {
   ClothMaterial m;
@@ -50,7 +50,7 @@ TEST(ClothWorldTest, FlatDropComesToRestAndStays) {
   for (const auto& p : w.NodePositions()) EXPECT_NEAR(p.z(), contact, 0.001);
 }
 
-// Issue item 3: held by one corner, the cloth stretches under its own weight by < 10 % on
+// Held by one corner, the cloth stretches under its own weight by < 10 % on
 // average (over structural links).
 TEST(ClothWorldTest, CornerHangStretchIsSmall) {
   ClothMaterial m;

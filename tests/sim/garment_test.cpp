@@ -1,4 +1,4 @@
-// Garments (issue 5 item 6): flat-pattern meshes, their loader, topology, simulation and
+// Garments (thesis 4.6.2): flat-pattern meshes, their loader, topology, simulation and
 // snapshots. The committed patterns are scenes/garments/{towel,tshirt,shorts}.{obj,yaml}.
 
 #include <gtest/gtest.h>
@@ -134,7 +134,7 @@ TEST(GarmentTest, CommittedPatternsMatchTheGenerator) {
   }
 }
 
-// Issue item 3 for garments: a flat garment dropped 5 cm comes to rest within the settle cap,
+// As for the grid cloth: a flat garment dropped 5 cm comes to rest within the settle cap,
 // every node above the table and back at its contact height, and stays at rest.
 TEST(GarmentTest, FlatGarmentDropComesToRestOnTheTable) {
   for (const char* name : {"towel", "tshirt", "shorts"}) {

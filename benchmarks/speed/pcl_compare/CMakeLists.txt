@@ -1,6 +1,6 @@
 # Side-by-side comparison of our normal + curvature estimation (cb_perception_surface, stopped
 # after the curvature stage) with PCL's NormalEstimation + PrincipalCurvaturesEstimation on the
-# same organised cloud of a synthetic sphere cap (issue "Perception core", item 9).
+# same organised cloud of a synthetic sphere cap (docs/perception.md "PCL comparison").
 # PCL is heavy: it stays out of the default set-up and out of CI. Configure with
 # -DCB_WITH_PCL=ON on a machine with libpcl-dev installed by hand.
 option(CB_WITH_PCL "Build the PCL comparison benchmark (needs libpcl-dev)" OFF)

@@ -1,5 +1,5 @@
 // Our normal + curvature estimation against PCL's on the same organised cloud of a sphere cap
-// (issue "Perception core", item 9, last part). One thread each.
+// (docs/perception.md "PCL comparison"). One thread each.
 //
 //   BM_Ours: cb::perception::ComputeSurfaceMaps stopped after the curvature stage (B-spline fit
 //            of the depth map, exact metric chain rule, Eq. 3.2-3.4) -> k_max [1/m].

@@ -1,4 +1,4 @@
-// Speed of the OSMesa depth camera (issue "Simulated cell" item 11): a 54 x 45-node cloth
+// Speed of the OSMesa depth camera (docs/rendering.md "Speed"): a 54 x 45-node cloth
 // (thesis 3.3; 4664 triangles) on a table box, at 640 x 480, 1280 x 960 and 2048 x 1536.
 //   render_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>

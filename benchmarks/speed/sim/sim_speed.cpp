@@ -1,4 +1,4 @@
-// Speed of the simulated cell (issue item 11): step time of the default cloth, settle time,
+// Speed of the simulated cell (docs/simulation.md): step time of the default cloth, settle time,
 // one grasp-lift-drop cycle and one pull (+ settle) from a crumpled benchmark state; step time
 // of the garments (scenes/garments/) against the grid.
 // Targets: pull + settle <= 1.5 s wall median; grasp-lift-drop cycle <= 2 s wall median.
