@@ -10,5 +10,6 @@ endfunction()
 
 cb_add_subdirs(cell robot sim sim/render sim/robot perception perception/surface
                perception/wrinkles perception/baseline perception/flatness policies
-               policies/grasping policies/dual_arm benchmarks benchmarks/runner benchmarks/episode benchmarks/flatten
-               benchmarks/grasp benchmarks/dual_arm apps results)
+               policies/grasping policies/dual_arm benchmarks benchmarks/runner benchmarks/episode
+               benchmarks/flatten benchmarks/grasp benchmarks/dual_arm benchmarks/stats
+               benchmarks/report apps results)
