@@ -6,10 +6,11 @@ add_library(cb_cell
   data_dir.cpp
   frame.cpp
   io/camera_yaml.cpp
+  io/cell_yaml.cpp
   io/depth_png.cpp
   io/frame_io.cpp
   io/ply.cpp
 )
 target_include_directories(cb_cell PUBLIC ${CB_INCLUDE})
-target_link_libraries(cb_cell PUBLIC Eigen3::Eigen opencv_core opencv_imgcodecs)
+target_link_libraries(cb_cell PUBLIC Eigen3::Eigen opencv_core opencv_imgcodecs PRIVATE yaml-cpp)
 cb_warnings(cb_cell)

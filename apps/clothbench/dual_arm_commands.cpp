@@ -16,6 +16,7 @@
 #include "benchmarks/dual_arm/states.h"
 #include "cell/data_dir.h"
 #include "cell/error.h"
+#include "cell/io/cell_yaml.h"
 #include "sim/cloth_material.h"
 
 
@@ -40,6 +41,7 @@ struct DualArmArgs {
   double lean_deg = policies::FlatteningPoseOptions().lean * 180.0 / 3.14159265358979323846;
   int solver_iterations = sim::ClothWorldOptions{}.solver_iterations;
   bool no_report = false;
+  std::string cell;  ///< cell YAML
 };
 
 void AddCommonOptions(CLI::App* c, DualArmArgs* a) {
@@ -77,6 +79,8 @@ void AddCommonOptions(CLI::App* c, DualArmArgs* a) {
                  "Bullet position-solver iterations of the cloth (more: less snap-back of pulls)")
       ->check(CLI::Range(1, 200))
       ->capture_default_str();
+  c->add_option("--cell", a->cell,
+                 "cell YAML (docs/formats.md \"Cell YAML\"; its fields override the options above)");
   c->add_flag("--no-report", a->no_report, "do not write tables and plots at the end");
 }
 
@@ -92,6 +96,7 @@ void RunSuite(const DualArmArgs& a, const std::string& suite, const std::string&
   o.policy.poses.pull_gain = a.pull_gain;
   o.policy.poses.lean = a.lean_deg * 3.14159265358979323846 / 180.0;
   o.cell.solver_iterations = a.solver_iterations;
+  if (!a.cell.empty()) io::ReadCellYaml(a.cell, &o.cell);
   o.pictures = a.pictures;
   o.runner.jobs = a.jobs;
   o.write_report = !a.no_report;

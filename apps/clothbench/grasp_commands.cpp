@@ -11,6 +11,7 @@
 #include "apps/clothbench/run_folder.h"
 #include "benchmarks/grasp/grasp_report.h"
 #include "cell/error.h"
+#include "cell/io/cell_yaml.h"
 #ifdef CB_WITH_GRASP_SUITE
 #include "benchmarks/grasp/grasp_suite.h"
 #endif
@@ -42,6 +43,7 @@ void RegisterGraspCommands(CLI::App& app, int argc, char** argv) {
     int max_attempts = policies::GraspingPolicyOptions{}.max_attempts;
     std::string first = "flatness";
     std::string urdf;
+    std::string cell;
     bool no_report = false;
   };
   static Args a;
@@ -68,6 +70,8 @@ void RegisterGraspCommands(CLI::App& app, int argc, char** argv) {
   g->add_option("--first-strategy", a.first, "strategy of the first attempt: flatness or height")
       ->capture_default_str();
   g->add_option("--urdf", a.urdf, "arms' URDF (default: urdf/clopema.urdf of the source tree)");
+  g->add_option("--cell", a.cell,
+                "cell YAML (docs/formats.md \"Cell YAML\"; its fields override the defaults)");
   g->add_flag("--no-report", a.no_report, "do not write tables and plots at the end");
   const std::string cmd = command;
   g->callback([cmd]() {
@@ -78,6 +82,7 @@ void RegisterGraspCommands(CLI::App& app, int argc, char** argv) {
     o.urdf = a.urdf;
     o.trial.policy.max_attempts = a.max_attempts;
     o.trial.policy.first_strategy = policies::GraspStrategyFromName(a.first);
+    if (!a.cell.empty()) io::ReadCellYaml(a.cell, &o.trial.cell);
     o.runner.jobs = a.jobs;
     o.write_report = !a.no_report;
     o.command_line = cmd;

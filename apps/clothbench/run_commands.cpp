@@ -13,6 +13,7 @@
 #include "benchmarks/flatten/flatten_suite.h"
 #include "benchmarks/flatten/regression.h"
 #include "cell/error.h"
+#include "cell/io/cell_yaml.h"
 
 namespace cb::app {
 namespace fs = std::filesystem;
@@ -33,6 +34,7 @@ struct FlattenArgs {
   double camera_height = 1.0;
   bool no_strips = false;
   bool no_report = false;
+  std::string cell;  ///< cell YAML
 };
 
 void AddFlattenOptions(CLI::App* c, FlattenArgs* a) {
@@ -61,6 +63,8 @@ void AddFlattenOptions(CLI::App* c, FlattenArgs* a) {
                 "1.0 sees 1.15 x 0.87 m of table, 1.4 the whole 1.6 x 1.2 m table")
       ->check(CLI::Range(0.3, 5.0))
       ->capture_default_str();
+  c->add_option("--cell", a->cell,
+                 "cell YAML (docs/formats.md \"Cell YAML\"; default: the simulated cell)");
   c->add_flag("--no-strips", a->no_strips, "do not write depth picture strips");
   c->add_flag("--no-report", a->no_report, "do not write tables and plots at the end");
 }
@@ -79,6 +83,7 @@ bench::FlattenSuiteOptions SuiteOptions(const FlattenArgs& a, const std::string&
   const CameraModel d = CameraModel::DefaultOverhead();
   o.cell.camera = CameraModel::LookAt(d.width, d.height, 2.0 * std::atan(0.5 * d.width / d.fx),
                                       {0, 0, a.camera_height}, {0, 0, 0}, {0, 1, 0});
+  if (!a.cell.empty()) io::ReadCellYaml(a.cell, &o.cell);
   o.write_strips = !a.no_strips;
   o.write_report = !a.no_report;
   o.command_line = command;

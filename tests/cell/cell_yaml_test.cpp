@@ -1,0 +1,91 @@
+// The cell YAML: the committed file reads, fields override, relative paths resolve against the
+// file's folder, and every mistake names the file, the line and the field.
+
+#include "cell/io/cell_yaml.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cell/error.h"
+#include "cell/io/camera_yaml.h"
+
+namespace cb::io {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+fs::path Dir() {
+  const fs::path d = fs::temp_directory_path() / "cb_cell_yaml_test" /
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string Write(const fs::path& file, const std::string& text) {
+  std::ofstream(file) << text;
+  return file.string();
+}
+
+std::string ErrorOf(const std::string& path) {
+  CellSpec s;
+  try {
+    ReadCellYaml(path, &s);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CellYaml, TheCommittedCellReads) {
+  CellSpec s;
+  s.urdf = "keep.urdf";
+  ReadCellYaml(std::string(CB_SOURCE_DIR) + "/scenes/cells/sim.yaml", &s);
+  EXPECT_EQ(s.backend, "sim");
+  EXPECT_FALSE(s.render_rgb);
+  ASSERT_TRUE(s.freeze_speed.has_value());
+  EXPECT_DOUBLE_EQ(*s.freeze_speed, 0.001);
+  EXPECT_EQ(s.urdf, "keep.urdf");  // not in the file: kept
+  EXPECT_FALSE(s.solver_iterations.has_value());
+}
+
+TEST(CellYaml, RelativePathsAreTakenFromTheFilesFolder) {
+  const fs::path d = Dir();
+  fs::create_directories(d / "cam");
+  WriteCameraYaml((d / "cam" / "c.yaml").string(), CameraModel::DefaultOverhead(320, 240));
+  const std::string f = Write(d / "cell.yaml",
+                              "urdf: arms/robot.urdf\ncamera: cam/c.yaml\n"
+                              "sim: {solver_iterations: 12}\n");
+  CellSpec s;
+  ReadCellYaml(f, &s);
+  EXPECT_EQ(s.urdf, (d / "arms" / "robot.urdf").string());
+  ASSERT_TRUE(s.camera.has_value());
+  EXPECT_EQ(s.camera->width, 320);
+  EXPECT_EQ(s.solver_iterations, 12);
+}
+
+TEST(CellYaml, MistakesNameTheFileLineAndField) {
+  const fs::path d = Dir();
+  std::string f = Write(d / "a.yaml", "backend: sim\ncolour: red\n");
+  EXPECT_EQ(ErrorOf(f), f + ":2: unknown field 'colour' (expected one of: backend, camera, "
+                            "render_rgb, sim, urdf)");
+  f = Write(d / "b.yaml", "sim:\n  freeze_speed: fast\n");
+  EXPECT_EQ(ErrorOf(f), f + ":2: field 'sim.freeze_speed': expected a speed [m/s]");
+  f = Write(d / "c.yaml", "backend: hardware\n");
+  EXPECT_EQ(ErrorOf(f), f + ": backend must be 'sim', got 'hardware'");
+  f = Write(d / "d.yaml", "sim:\n  solver_iterations: 0\n");
+  EXPECT_EQ(ErrorOf(f), f + ": solver_iterations must be in [1, 1000]");
+  f = Write(d / "e.yaml", "backend: [sim\n");
+  EXPECT_THAT(ErrorOf(f), HasSubstr(f + ":"));
+  EXPECT_THAT(ErrorOf(f), HasSubstr("malformed YAML"));
+  EXPECT_EQ(ErrorOf((d / "absent.yaml").string()), (d / "absent.yaml").string() + ": no such file");
+  f = Write(d / "g.yaml", "camera: nowhere.yaml\n");
+  EXPECT_THAT(ErrorOf(f), HasSubstr("nowhere.yaml"));
+}
+
+}  // namespace
+}  // namespace cb::io
