@@ -11,6 +11,18 @@ endif()
 
 option(CB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# libFuzzer targets of the file readers (fuzz/, docs/fuzzing.md). Needs clang; every target of
+# the build is then compiled with coverage, ASan and UBSan, so that UB inside our readers is
+# caught and not only in the fuzz drivers. Use a separate build folder (scripts/fuzz.sh).
+option(CB_BUILD_FUZZERS "Build the libFuzzer targets (clang, sanitizers on everything)" OFF)
+if(CB_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CB_BUILD_FUZZERS needs clang (configure with CC=clang CXX=clang++)")
+  endif()
+  set(CB_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  add_compile_options(${CB_SANITIZE} -fsanitize=fuzzer-no-link -fno-omit-frame-pointer)
+  add_link_options(${CB_SANITIZE})
+endif()
 
 # Warnings on for our code only (targets created through cb_warnings).
 function(cb_warnings target)
@@ -68,6 +80,9 @@ add_subdirectory(perception)
 cb_add_subdirs(policies)
 add_subdirectory(benchmarks)
 add_subdirectory(apps)
+if(CB_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 if(CB_BUILD_TESTS)
   enable_testing()

@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   librsvg2-bin                       # rsvg-convert: PNG copies of the report's SVG plots
   python3                            # urdf/make_clopema_urdf.py (a test checks the URDF is its output)
+  clang libclang-rt-14-dev           # scripts/fuzz.sh: libFuzzer, ASan and UBSan runtimes
 )
 
 sudo_cmd=()

@@ -127,6 +127,10 @@ Snapshot LoadSnapshot(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("snapshot " + path + ": cannot open file");
   const std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return ParseSnapshot(b, path);
+}
+
+Snapshot ParseSnapshot(const std::string& b, const std::string& path) {
   const std::string pre = "snapshot " + path + ": ";
   if (b.size() < 8 || std::memcmp(b.data(), kMagic, 8) != 0)
     throw Error(pre + "not a clothbench snapshot (bad magic)");

@@ -30,6 +30,9 @@ void SaveSnapshot(const std::string& path, const ClothWorld& world);
 /// Reads a snapshot. Throws cb::Error "snapshot FILE: problem" for a missing, truncated,
 /// corrupt (checksum), wrong-version or inconsistent file.
 Snapshot LoadSnapshot(const std::string& path);
+/// LoadSnapshot for the bytes of a snapshot file held in memory; `source` stands for FILE in
+/// the messages (LoadSnapshot reads the file and calls this).
+Snapshot ParseSnapshot(const std::string& bytes, const std::string& source);
 
 /// Reads a snapshot made with `expected` material; a different material throws cb::Error
 /// "snapshot FILE: made with material 'A' (fingerprint ...), expected 'B' (...)"; with
