@@ -9,5 +9,5 @@ add_library(cb_cell
   io/ply.cpp
 )
 target_include_directories(cb_cell PUBLIC ${CB_SOURCE_ROOT})
-target_link_libraries(cb_cell PUBLIC Eigen3::Eigen opencv_core opencv_imgcodecs)
+target_link_libraries(cb_cell PUBLIC Eigen3::Eigen opencv_core opencv_imgcodecs PRIVATE yaml-cpp)
 cb_warnings(cb_cell)

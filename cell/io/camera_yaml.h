@@ -1,6 +1,6 @@
 #pragma once
 // Camera files: OpenCV FileStorage YAML with K (3x3), D (1x5), width, height, world_T_camera
-// (4x4, metres).
+// (4x4, metres). Written with cv::FileStorage, read with yaml-cpp (YAML only, no XML or JSON).
 
 #include <string>
 

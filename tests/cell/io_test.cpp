@@ -71,6 +71,52 @@ TEST_F(IoTest, CameraYamlMissingFieldIsNamed) {
   }
 }
 
+// Inputs found by fuzz/camera_yaml_fuzz.cpp (docs/fuzzing.md) on which the OpenCV FileStorage
+// parser asked for tens of GB (a bad `cols`), threw std::length_error, or never returned.
+TEST_F(IoTest, CameraYamlFuzzFindingsAreErrors) {
+  const std::string good = R"(%YAML:1.0
+---
+width: 640
+height: 480
+K: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 554.25, 0., 319.5, 0., 554.25, 239.5, 0., 0., 1. ]
+)";
+  auto error_of = [&](const std::string& name, const std::string& text) {
+    std::ofstream(Path(name), std::ios::binary) << text;
+    try {
+      ReadCameraYaml(Path(name));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error_of("good.yaml", good), "(no error)");
+  std::string cols = good;
+  cols.replace(cols.find("cols: 3"), 7, "cols: )");
+  EXPECT_EQ(error_of("cols.yaml", cols),
+            Path("cols.yaml") + ": field 'K': 'rows' and 'cols' must be integers");
+  std::string big = good;
+  big.replace(big.find("cols: 3"), 7, "cols: 300000000");
+  EXPECT_EQ(error_of("big.yaml", big),
+            Path("big.yaml") + ": field 'K' must have 9 elements (3x3), got 9");
+  // the std::length_error input, as found
+  const std::string length_error =
+      "%YAML:1.0\n---\nwdtih: 604\nheight: 480\nK: !!openc-matrix\n   ro w:s36\n   cols: 3\n"
+      "   dt: d\n   data: [ 5.2712812921102039e+02, 0., 3.1950000000000000e+02, 0.,\n"
+      "       0.5425625842204079e+02, 2.39500000800000000e+02, 0., 0., 1. ]\nD: !!opencv-matrix\n"
+      "   rows: 1\n   cols: 5\n   : tdd\n   data: [ 0., 0., 0.,.0 , 0. ]\n"
+      "wo'ld_T_camera: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n"
+      "   data: [ 1., 0., 0., 0., 0., -1.,  5.,\n       1. ]\n";
+  EXPECT_EQ(error_of("length.yaml", length_error),
+            Path("length.yaml") + ": not an OpenCV FileStorage YAML file: line 7: illegal map value");
+  // the smallest input found on which cv::FileStorage loops forever
+  EXPECT_EQ(error_of("loop.yaml", "%YAML:1.0\n a: 3\n!---\n"),
+            Path("loop.yaml") + ": missing field 'width'");
+}
+
 TEST_F(IoTest, MissingFileIsNamed) {
   EXPECT_THROW(
       {
