@@ -1,6 +1,7 @@
 #include "benchmarks/report/trials.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -35,20 +36,31 @@ std::string GetString(const json& j, const std::string& key, const std::string& 
   return v->get<std::string>();
 }
 
-long long GetInt(const json& j, const std::string& key, const std::string& where,
-                 const std::string& prefix, bool required, long long fallback = 0) {
+// Every integer field is an int; a value outside its range is an error, not a wrapped number.
+int GetInt(const json& j, const std::string& key, const std::string& where,
+           const std::string& prefix, bool required, int fallback = 0) {
   const json* v = Find(j, key);
   if (v == nullptr || (!required && v->is_null())) {
     if (required) Fail(where, prefix + key, "missing (expected an integer)");
     return fallback;
   }
-  if (v->is_number_integer()) return v->get<long long>();
-  // 3.0 written by a float formatter is still an integer
-  if (v->is_number_float()) {
-    const double d = v->get<double>();
-    if (d == static_cast<double>(static_cast<long long>(d))) return static_cast<long long>(d);
+  constexpr double kLo = std::numeric_limits<int>::min(), kHi = std::numeric_limits<int>::max();
+  double d = 0;
+  if (v->is_number_unsigned()) {
+    d = static_cast<double>(v->get<std::uint64_t>());
+  } else if (v->is_number_integer()) {
+    d = static_cast<double>(v->get<std::int64_t>());
+  } else if (v->is_number_float()) {
+    // 3.0 written by a float formatter is still an integer
+    d = v->get<double>();
+    if (d != std::trunc(d)) Fail(where, prefix + key, "expected an integer, got " + v->dump());
+  } else {
+    Fail(where, prefix + key, "expected an integer, got " + v->dump());
   }
-  Fail(where, prefix + key, "expected an integer, got " + v->dump());
+  // the range check also keeps the cast below defined (a double beyond int is UB to convert)
+  if (!(d >= kLo && d <= kHi))
+    Fail(where, prefix + key, "integer " + v->dump() + " is out of range");
+  return static_cast<int>(d);
 }
 
 // Numbers may be null: the runner's JSON writer turns NaN (no measurement) into null.
@@ -96,7 +108,7 @@ TrialRecord ParseTrialRecord(const json& j, const std::string& where) {
   t.suite = GetString(j, "suite", where, "", false);
   t.trial_id = GetString(j, "trial_id", where, "", true);
   t.config = GetString(j, "config", where, "", true);
-  t.config_index = static_cast<int>(GetInt(j, "config_index", where, "", true));
+  t.config_index = GetInt(j, "config_index", where, "", true);
   // seeds are unsigned 64-bit (std::mt19937_64): read them without a signed detour
   if (const json* seed = Find(j, "config_seed"); seed != nullptr && !seed->is_null()) {
     if (!seed->is_number_unsigned()) {
@@ -111,7 +123,7 @@ TrialRecord ParseTrialRecord(const json& j, const std::string& where) {
   }
   t.failure = GetString(j, "failure", where, "", false);
   t.halt = GetString(j, "halt", where, "", true);
-  t.max_iterations = static_cast<int>(GetInt(j, "max_iterations", where, "", true));
+  t.max_iterations = GetInt(j, "max_iterations", where, "", true);
   if (t.max_iterations < 0) Fail(where, "max_iterations", "must be >= 0");
   t.flatness_target = GetNumber(j, "flatness_target", where, "", false, 100.0);
   t.wall_time_s = GetNumber(j, "wall_time_s", where, "", false);
@@ -124,14 +136,14 @@ TrialRecord ParseTrialRecord(const json& j, const std::string& where) {
     const std::string prefix = "iterations[" + std::to_string(k) + "].";
     if (!ij.is_object()) Fail(where, "iterations[" + std::to_string(k) + "]", "expected an object");
     IterationRecord it;
-    it.iter = static_cast<int>(GetInt(ij, "iter", where, prefix, true));
+    it.iter = GetInt(ij, "iter", where, prefix, true);
     if (it.iter < 0) Fail(where, prefix + "iter", "must be >= 0");
     it.global_flatness = GetNumber(ij, "global_flatness", where, prefix, true);
     it.local_flatness = GetNumber(ij, "local_flatness", where, prefix, true);
     it.global_flatness_raw = GetNumber(ij, "global_flatness_raw", where, prefix, false);
     it.local_flatness_raw = GetNumber(ij, "local_flatness_raw", where, prefix, false);
     it.coverage = GetNumber(ij, "coverage", where, prefix, false);
-    it.wrinkle_count = static_cast<int>(GetInt(ij, "wrinkle_count", where, prefix, false, -1));
+    it.wrinkle_count = GetInt(ij, "wrinkle_count", where, prefix, false, -1);
     const json* action = Find(ij, "action");
     it.has_action = action != nullptr && !action->is_null();
     const json* outcome = Find(ij, "outcome");
@@ -184,6 +196,9 @@ TrialsFile ReadTrialsJsonl(const std::filesystem::path& file) {
         break;
       }
       throw cb::Error(where + ": malformed trial record (not valid JSON): " + e.what());
+    } catch (const json::exception& e) {
+      // valid syntax the library cannot hold (a number beyond double): not a write cut short
+      throw cb::Error(where + ": malformed trial record: " + e.what());
     }
     TrialRecord t = ParseTrialRecord(j, where);
     t.line = i + 1;

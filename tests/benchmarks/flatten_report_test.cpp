@@ -270,6 +270,52 @@ TEST(TrialsReaderTest, RepeatedTrialKeepsTheLaterRecordWithAWarning) {
   EXPECT_THAT(file.warnings[0], HasSubstr(":2: trial 'exp1/geometry' repeats line 1"));
 }
 
+// Inputs of fuzz/trials_reader_fuzz.cpp (docs/fuzzing.md): a float integer beyond long long was
+// converted anyway (undefined behaviour), a number beyond double escaped as nlohmann's
+// out_of_range instead of cb::Error, and an integer beyond int wrapped around silently.
+TEST(TrialsReaderTest, OutOfRangeNumbersAreErrors) {
+  const fs::path dir = TestDir();
+  const fs::path file = dir / "trials.jsonl";
+  const std::string ok = TrialLine("exp1", 1, "geometry", {20, 60}, {10, 100}, "no_wrinkle");
+  auto error_of = [&](const std::string& text) {
+    Write(file, text);
+    try {
+      ReadTrialsJsonl(file);
+    } catch (const cb::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  json j = json::parse(ok);
+  j["config_index"] = 1e300;
+  EXPECT_EQ(error_of(j.dump() + "\n"),
+            file.string() + ":1: field 'config_index': integer 1e+300 is out of range");
+  j = json::parse(ok);
+  j["iterations"][0]["iter"] = 3000000000ull;
+  EXPECT_EQ(error_of(j.dump() + "\n"),
+            file.string() + ":1: field 'iterations[0].iter': integer 3000000000 is out of range");
+  j = json::parse(ok);
+  j["max_iterations"] = -2147483649ll;
+  EXPECT_EQ(error_of(j.dump() + "\n"),
+            file.string() + ":1: field 'max_iterations': integer -2147483649 is out of range");
+  // 1e400 is valid JSON syntax but no double: an error even on the last line
+  std::string big = ok;
+  big.replace(big.find("\"config_index\":1"), 16, "\"config_index\":1e400");
+  EXPECT_EQ(error_of(ok + "\n" + big + "\n"),
+            file.string() +
+                ":2: malformed trial record: [json.exception.out_of_range.406] number overflow "
+                "parsing '1e400'");
+  // the largest int still reads, and 7.0 is an integer
+  j = json::parse(ok);
+  j["config_index"] = 2147483647;
+  j["max_iterations"] = 7.0;
+  Write(file, j.dump() + "\n");
+  const TrialsFile back = ReadTrialsJsonl(file);
+  ASSERT_EQ(back.trials.size(), 1u);
+  EXPECT_EQ(back.trials[0].config_index, 2147483647);
+  EXPECT_EQ(back.trials[0].max_iterations, 7);
+}
+
 TEST(FlattenReportTest, WritesEveryFileWithTheExpectedNumbers) {
   const fs::path dir = TestDir();
   Write(dir / "trials.jsonl", SmallRun());
