@@ -106,12 +106,13 @@ K: !!opencv-matrix
   const std::string length_error =
       "%YAML:1.0\n---\nwdtih: 604\nheight: 480\nK: !!openc-matrix\n   ro w:s36\n   cols: 3\n"
       "   dt: d\n   data: [ 5.2712812921102039e+02, 0., 3.1950000000000000e+02, 0.,\n"
-      "       0.5425625842204079e+02, 2.39500000800000000e+02, 0., 0., 1. ]\nD: !!opencv-matrix\n"
+      "       0.5425625842204079e+02, 2.3950000080000000e+02, 0., 0., 1. ]\nD: !!opencv-matrix\n"
       "   rows: 1\n   cols: 5\n   : tdd\n   data: [ 0., 0., 0.,.0 , 0. ]\n"
       "wo'ld_T_camera: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n"
       "   data: [ 1., 0., 0., 0., 0., -1.,  5.,\n       1. ]\n";
   EXPECT_EQ(error_of("length.yaml", length_error),
-            Path("length.yaml") + ": not an OpenCV FileStorage YAML file: line 7: illegal map value");
+            Path("length.yaml") +
+                ": not an OpenCV FileStorage YAML file: line 7: illegal map value");
   // the smallest input found on which cv::FileStorage loops forever
   EXPECT_EQ(error_of("loop.yaml", "%YAML:1.0\n a: 3\n!---\n"),
             Path("loop.yaml") + ": missing field 'width'");
