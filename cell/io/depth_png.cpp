@@ -1,7 +1,9 @@
 #include "cell/io/depth_png.h"
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
 #include "cell/error.h"
@@ -21,6 +23,12 @@ void WritePng(const std::string& path, const cv::Mat& img) {
 
 cv::Mat ReadImage(const std::string& path) {
   if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
+  // imread hands a file to whichever decoder claims its first bytes: without the PNG check a
+  // fuzzed file went to the DICOM decoder, which aborted the process (docs/fuzzing.md)
+  char head[8] = {};
+  std::ifstream(path, std::ios::binary).read(head, sizeof(head));
+  if (std::memcmp(head, "\x89PNG\r\n\x1a\n", sizeof(head)) != 0)
+    throw Error(path + ": not a PNG file (no PNG signature)");
   cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
   if (img.empty()) throw Error(path + ": not a readable image");
   return img;

@@ -118,6 +118,31 @@ K: !!opencv-matrix
             Path("loop.yaml") + ": missing field 'width'");
 }
 
+// The input of fuzz/depth_png_fuzz.cpp (docs/fuzzing.md) that cv::imread handed to its DICOM
+// decoder ("DICM" at byte 128), which failed an assertion and aborted the process.
+TEST_F(IoTest, NonPngBytesAreRefusedBeforeDecoding) {
+  const std::string dicom(
+      "\x89\x50\x4e\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3"
+      "\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3"
+      "\xb3\xb3\xb3\xb3\xb3\xb3\xb3\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d"
+      "\x49\x48\x44\x52\x00\x00\x00\x28\x00\x00\x00\x1e\x10\x00\x00\x00"
+      "\x00\x2b\x26\xdf\x42\x00\x00\x02\x92\x49\x44\x41\x54\x48\x0d\x4d"
+      "\xc1\xa1\x8e\x5d\xd7\x19\x80\xd1\x75\x34\xdf\x96\xcf\x95\x5d\x35"
+      "\x52\x5f\x2e\xac\xdc\xb0\x2c\xc0\x8f\x50\x18\x10\x50\x50\x50\x10"
+      "\x50\x12\x50\x98\xa7\xaa\xe4\xb1\xce\x6f\xa9\xb3\x7b\x74\x35\x59"
+      "\x44\x49\x43\x4d\xeb\x0f\x83",
+      135);
+  std::ofstream(Path("dicom.png"), std::ios::binary) << dicom;
+  for (const auto& read : {ReadDepthPng16, ReadMaskPng}) {
+    try {
+      read(Path("dicom.png"));
+      FAIL() << "expected cb::Error";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), Path("dicom.png") + ": not a PNG file (no PNG signature)");
+    }
+  }
+}
+
 TEST_F(IoTest, MissingFileIsNamed) {
   EXPECT_THROW(
       {
