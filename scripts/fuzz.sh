@@ -2,7 +2,9 @@
 # Builds the libFuzzer targets of fuzz/ into ./build-fuzz (clang, ASan + UBSan) and runs each
 # for N executions from a copy of its committed corpus fuzz/corpus/<name>/ (docs/fuzzing.md).
 # Usage: scripts/fuzz.sh [N] [TARGET...]   N defaults to 1000000; no TARGET: all of them.
-# Environment: FUZZ_TIMEOUT (seconds per input, default 10), FUZZ_JOBS (build jobs, default 1).
+# Environment: FUZZ_TIMEOUT (seconds per input, default 10), FUZZ_MAX_TIME (seconds per target,
+# default none: a slow target stops there with fewer than N executions), FUZZ_JOBS (build jobs,
+# default 1).
 # Prints one row per target and exits non-zero on any crash, hang or sanitizer report; the
 # input that caused it is kept in build-fuzz/fuzz-findings/<target>/, the log in
 # build-fuzz/fuzz-logs/<target>.log.
@@ -16,6 +18,7 @@ all_targets=(snapshot_fuzz material_yaml_fuzz garment_pattern_fuzz camera_yaml_f
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 timeout_s=${FUZZ_TIMEOUT:-10}
+max_time=${FUZZ_MAX_TIME:-0}
 build=build-fuzz
 
 if [ ! -f "$build/build.ninja" ]; then
@@ -44,8 +47,9 @@ for t in "${targets[@]}"; do
   start=$(date +%s.%N)
   set +e
   # stdin from /dev/null: a reader led to open /dev/stdin must not wait for a terminal
-  "$build/fuzz/$t" -runs="$runs" -timeout="$timeout_s" -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" </dev/null >"$log" 2>&1
+  "$build/fuzz/$t" -runs="$runs" -timeout="$timeout_s" -max_total_time="$max_time" \
+    -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" \
+    </dev/null >"$log" 2>&1
   rc=$?
   set -e
   end=$(date +%s.%N)
@@ -65,7 +69,8 @@ for t in "${targets[@]}"; do
     "$sanitizer" "$wall")")
   if [ "$rc" -ne 0 ]; then
     echo "fuzz: $t found a problem (exit $rc); log $log, input in $findings/" >&2
-    grep -m3 -E 'ERROR|runtime error|terminate called|what\(\)' "$log" >&2 || true
+    grep -m3 -E '^==[0-9]+== ?ERROR|runtime error|terminate called|what\(\)|Assertion' "$log" \
+      >&2 || true
   fi
 done
 

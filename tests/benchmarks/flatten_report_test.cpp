@@ -298,13 +298,15 @@ TEST(TrialsReaderTest, OutOfRangeNumbersAreErrors) {
   j["max_iterations"] = -2147483649ll;
   EXPECT_EQ(error_of(j.dump() + "\n"),
             file.string() + ":1: field 'max_iterations': integer -2147483649 is out of range");
-  // 1e400 is valid JSON syntax but no double: an error even on the last line
+  // valid JSON syntax but no double (the number as the fuzzer wrote it): an error even on the
+  // last line, where a parse error would be taken for a write cut short
+  const std::string number = "0.001500e104904174805";
   std::string big = ok;
-  big.replace(big.find("\"config_index\":1"), 16, "\"config_index\":1e400");
+  big.replace(big.find("\"config_index\":1"), 16, "\"config_index\":" + number);
   EXPECT_EQ(error_of(ok + "\n" + big + "\n"),
             file.string() +
                 ":2: malformed trial record: [json.exception.out_of_range.406] number overflow "
-                "parsing '1e400'");
+                "parsing '" + number + "'");
   // the largest int still reads, and 7.0 is an integer
   j = json::parse(ok);
   j["config_index"] = 2147483647;
