@@ -4,9 +4,10 @@
 // loads a mesh. Only cb::Error may leave LoadMaterialYaml; CheckMaterialYamlText, as the
 // snapshot reader calls it, must not throw at all.
 //
-// Loading a pattern costs ~30 ms (assimp), the YAML alone well under 1 ms: inputs that name a
-// pattern go through LoadMaterialYaml only when their hash picks them (1 in 16, the same
-// input always the same way), all inputs through CheckMaterialYamlText without loading.
+// Loading a pattern costs tens of ms (assimp fills a 16 MB buffer per OBJ), the YAML alone well
+// under 1 ms: inputs that name a pattern go through LoadMaterialYaml only when their hash picks
+// them (1 in 16, the same input always the same way), all inputs through CheckMaterialYamlText
+// without loading.
 
 #include <cstdint>
 #include <functional>

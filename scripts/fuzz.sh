@@ -33,6 +33,8 @@ trap 'rm -rf "$work"' EXIT
 # stop at the first UB report (with a stack), keep leak checks on
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
+# leaks inside system libraries we cannot fix (fuzz/lsan.supp says which and why)
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp}
 
 rows=()
 failed=0

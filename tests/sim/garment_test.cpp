@@ -291,6 +291,15 @@ TEST(GarmentTest, MalformedPatternsGiveExactErrors) {
   }
 }
 
+// The smallest form of an input of fuzz/garment_pattern_fuzz.cpp (docs/fuzzing.md): a face
+// index out of range after a second group. assimp 5.2 leaks the mesh it was building there
+// (fuzz/lsan.supp); what the reader owes is a cb::Error naming the file.
+TEST(GarmentTest, OutOfRangeFaceIndexIsAnError) {
+  const std::string obj =
+      Write("cb_bad_index.obj", "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nf 1 2 3\ng x\nf 1 2 9\n");
+  EXPECT_EQ(LoadError(obj), "pattern " + obj + ": cannot read: OBJ: vertex index out of range");
+}
+
 TEST(GarmentTest, PatternChecks) {
   EXPECT_EQ(CheckPattern(Square()), "");
   GarmentPattern p = Square();
