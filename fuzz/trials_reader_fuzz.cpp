@@ -5,13 +5,13 @@
 #include <cstdint>
 #include <string>
 
-#include "benchmarks/report/trials.h"
+#include "benchmarks/episode/episode_record.h"
 #include "cell/error.h"
 #include "fuzz/fuzz_support.h"
 
 namespace {
 
-void Read(const std::string& path) { cb::report::ReadTrialsJsonl(path); }
+void Read(const std::string& path) { cb::bench::ReadEpisodesJsonl(path); }
 
 }  // namespace
 

@@ -14,12 +14,10 @@
 #include "benchmarks/dual_arm/dual_arm_report.h"
 #include "benchmarks/dual_arm/dual_arm_suite.h"
 #include "benchmarks/dual_arm/states.h"
+#include "cell/data_dir.h"
 #include "cell/error.h"
 #include "sim/cloth_material.h"
 
-#ifndef CB_SOURCE_DIR
-#error "CB_SOURCE_DIR must be defined (the source tree, for the committed scenes)"
-#endif
 
 namespace cb::app {
 namespace fs = std::filesystem;
@@ -32,7 +30,7 @@ struct DualArmArgs {
   std::string resume;
   int jobs = 2;
   int repeats = 0;
-  int max_iterations = bench::DualArmLoopOptions{}.max_iterations;
+  int max_iterations = bench::DualArmSuiteOptions{}.episode.max_iterations;
   std::vector<std::string> policies;
   std::vector<std::string> only;
   std::string pictures = "first";
@@ -88,12 +86,12 @@ void RunSuite(const DualArmArgs& a, const std::string& suite, const std::string&
   o.repeats = a.repeats;
   o.only = a.only;
   for (const auto& p : a.policies) o.modes.push_back(policies::DualArmModeFromName(p));
-  o.loop.max_iterations = a.max_iterations;
-  o.loop.policy.exploration.interval = a.interval_deg * 3.14159265358979323846 / 180.0;
-  o.loop.policy.exploration.max_explorations = a.explorations;
-  o.loop.policy.poses.pull_gain = a.pull_gain;
-  o.loop.policy.poses.lean = a.lean_deg * 3.14159265358979323846 / 180.0;
-  o.cell.world.solver_iterations = a.solver_iterations;
+  o.episode.max_iterations = a.max_iterations;
+  o.policy.exploration.interval = a.interval_deg * 3.14159265358979323846 / 180.0;
+  o.policy.exploration.max_explorations = a.explorations;
+  o.policy.poses.pull_gain = a.pull_gain;
+  o.policy.poses.lean = a.lean_deg * 3.14159265358979323846 / 180.0;
+  o.cell.solver_iterations = a.solver_iterations;
   o.pictures = a.pictures;
   o.runner.jobs = a.jobs;
   o.write_report = !a.no_report;
@@ -140,7 +138,7 @@ void RegisterDualArmCommands(CLI::App& app, int argc, char** argv) {
   AddCommonOptions(g, ga.get());
   g->callback([ga, command] {
     std::string why;
-    const std::string gdir = (fs::path(CB_SOURCE_DIR) / "scenes" / "garments").string();
+    const std::string gdir = DataPath("scenes/garments");
     if (!bench::GarmentPresetsAvailable(gdir, &why))
       throw Error("run garments: the garment flat patterns are not in yet (" + why +
                   "); this suite needs towel, t-shirt and shorts presets in scenes/garments/");
@@ -159,15 +157,15 @@ void RegisterDualArmCommands(CLI::App& app, int argc, char** argv) {
   s->add_option("-o,--out", sa->second, "folder (default: the source tree's scenes/dual_arm)");
   s->callback([sa] {
     const std::string root =
-        sa->second.empty() ? (fs::path(CB_SOURCE_DIR) / "scenes" / "dual_arm").string()
+        sa->second.empty() ? DataPath("scenes/dual_arm")
                            : sa->second;
     for (const std::string suite : {"benchmark8", "towels"}) {
       if (sa->first != "all" && sa->first != suite) continue;
       const sim::ClothMaterial material =
           suite == "benchmark8"
               ? sim::LoadMaterialYaml(
-                    (fs::path(CB_SOURCE_DIR) / "scenes" / "materials" / "cotton.yaml").string())
-              : sim::LoadMaterialYaml((fs::path(CB_SOURCE_DIR) / "scenes" / "dual_arm" /
+                    DataPath("scenes/materials/cotton.yaml"))
+              : sim::LoadMaterialYaml((DataDir() / "scenes" / "dual_arm" /
                                        "towel.yaml")
                                           .string());
       const auto m = bench::WriteDualArmStates(suite, (fs::path(root) / suite).string(), material);

@@ -39,12 +39,16 @@ std::set<std::string> FinishedTrialIds(const std::string& trials_path);
 
 /// Runs the jobs, appending records to `trials_path` (created if absent). Stops starting new
 /// trials once `StopRequested()` is true (set by SIGINT/SIGTERM through InstallStopHandler()).
+/// On resume, a last line that is not a complete JSON object (a write cut short by a crash) is
+/// cut off the file with a warning naming the file and the bytes dropped, so that new records
+/// do not follow it; malformed lines before the last one are left for the readers to report.
 RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& trials_path,
                         const RunnerOptions& options);
 
 /// The items whose name (`name_of(item)`) is in `names` (`--only`), in the order of `names`,
 /// every match of each; empty `names` = all. Throws cb::Error "no <what> named '<name>' in
-/// <where>" for a name without a match.
+/// <where>" for a name without a match and "'<name>' named twice in --only" for a repeated
+/// name (a repeat would run the same trials twice under one trial id).
 template <class T, class NameOf>
 std::vector<T> PickByName(const std::vector<T>& all, const std::vector<std::string>& names,
                           NameOf name_of, const std::string& what, const std::string& where);
@@ -55,14 +59,24 @@ void CreateRunFolder(const std::string& dir);
 /// Makes the first SIGINT/SIGTERM request a stop (finished trials are kept, running ones finish
 /// or are abandoned at exit); a second one terminates at once.
 void InstallStopHandler();
+/// Whether a stop was requested (by a signal after InstallStopHandler, or RequestStopForTesting).
 bool StopRequested();
+/// Requests a stop as the first SIGINT would, without a signal: lets a test stop a run from
+/// inside one of its trials. Not for production code.
+void RequestStopForTesting();
+/// Clears a stop request (the next signal is again the first), so that a later RunTrials in the
+/// same process runs its trials; for tests.
+void ResetStop();
 
 template <class T, class NameOf>
 std::vector<T> PickByName(const std::vector<T>& all, const std::vector<std::string>& names,
                           NameOf name_of, const std::string& what, const std::string& where) {
   if (names.empty()) return all;
   std::vector<T> picked;
-  for (const auto& name : names) {
+  for (size_t k = 0; k < names.size(); ++k) {
+    const std::string& name = names[k];
+    for (size_t i = 0; i < k; ++i)
+      if (names[i] == name) throw Error("'" + name + "' named twice in --only");
     bool found = false;
     for (const auto& item : all)
       if (name_of(item) == name) {
