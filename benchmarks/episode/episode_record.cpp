@@ -49,9 +49,11 @@ double Dbl(const json& j, const std::string& name, const std::string& where) {
 int Int(const json& j, const std::string& name, const std::string& where) {
   const json& v = Field(j, name, where);
   if (!v.is_number_integer()) Bad(where, name, "expected an integer, got " + v.dump());
+  if (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t{std::numeric_limits<int>::max()})
+    Bad(where, name, "integer " + v.dump() + " is out of range");
   const auto x = v.get<int64_t>();
   if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max())
-    Bad(where, name, "out of range");
+    Bad(where, name, "integer " + v.dump() + " is out of range");
   return static_cast<int>(x);
 }
 
@@ -347,13 +349,18 @@ EpisodesFile ReadEpisodesJsonl(const std::filesystem::path& file) {
     const std::string& line = lines[i];
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string where = file.string() + ":" + std::to_string(i + 1);
-    json j = json::parse(line, nullptr, false);
-    if (j.is_discarded()) {
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::parse_error&) {
       if (i + 1 == last) {
         out.warnings.push_back(where + ": last line is not valid JSON (a write cut short?), skipped");
         continue;
       }
       throw Error(where + ": malformed trial record (not valid JSON)");
+    } catch (const json::exception& e) {
+      // valid syntax that is no record (a number beyond a double): not a cut write
+      throw Error(where + ": malformed trial record: " + e.what());
     }
     EpisodeRecord r = EpisodeFromJson(j, where);
     r.line = static_cast<int>(i + 1);

@@ -71,6 +71,78 @@ TEST_F(IoTest, CameraYamlMissingFieldIsNamed) {
   }
 }
 
+// Inputs found by fuzz/camera_yaml_fuzz.cpp (docs/fuzzing.md) on which the OpenCV FileStorage
+// parser asked for tens of GB (a bad `cols`), threw std::length_error, or never returned.
+TEST_F(IoTest, CameraYamlFuzzFindingsAreErrors) {
+  const std::string good = R"(%YAML:1.0
+---
+width: 640
+height: 480
+K: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 554.25, 0., 319.5, 0., 554.25, 239.5, 0., 0., 1. ]
+)";
+  auto error_of = [&](const std::string& name, const std::string& text) {
+    std::ofstream(Path(name), std::ios::binary) << text;
+    try {
+      ReadCameraYaml(Path(name));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error_of("good.yaml", good), "(no error)");
+  std::string cols = good;
+  cols.replace(cols.find("cols: 3"), 7, "cols: )");
+  EXPECT_EQ(error_of("cols.yaml", cols),
+            Path("cols.yaml") + ": field 'K': 'rows' and 'cols' must be integers");
+  std::string big = good;
+  big.replace(big.find("cols: 3"), 7, "cols: 300000000");
+  EXPECT_EQ(error_of("big.yaml", big),
+            Path("big.yaml") + ": field 'K' must have 9 elements (3x3), got 9");
+  // the std::length_error input, as found
+  const std::string length_error =
+      "%YAML:1.0\n---\nwdtih: 604\nheight: 480\nK: !!openc-matrix\n   ro w:s36\n   cols: 3\n"
+      "   dt: d\n   data: [ 5.2712812921102039e+02, 0., 3.1950000000000000e+02, 0.,\n"
+      "       0.5425625842204079e+02, 2.3950000080000000e+02, 0., 0., 1. ]\nD: !!opencv-matrix\n"
+      "   rows: 1\n   cols: 5\n   : tdd\n   data: [ 0., 0., 0.,.0 , 0. ]\n"
+      "wo'ld_T_camera: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n"
+      "   data: [ 1., 0., 0., 0., 0., -1.,  5.,\n       1. ]\n";
+  EXPECT_EQ(error_of("length.yaml", length_error),
+            Path("length.yaml") +
+                ": not an OpenCV FileStorage YAML file: line 7: illegal map value");
+  // the smallest input found on which cv::FileStorage loops forever
+  EXPECT_EQ(error_of("loop.yaml", "%YAML:1.0\n a: 3\n!---\n"),
+            Path("loop.yaml") + ": missing field 'width'");
+}
+
+// The input of fuzz/depth_png_fuzz.cpp (docs/fuzzing.md) that cv::imread handed to its DICOM
+// decoder ("DICM" at byte 128), which failed an assertion and aborted the process.
+TEST_F(IoTest, NonPngBytesAreRefusedBeforeDecoding) {
+  const std::string dicom(
+      "\x89\x50\x4e\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3"
+      "\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3\xb3"
+      "\xb3\xb3\xb3\xb3\xb3\xb3\xb3\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d"
+      "\x49\x48\x44\x52\x00\x00\x00\x28\x00\x00\x00\x1e\x10\x00\x00\x00"
+      "\x00\x2b\x26\xdf\x42\x00\x00\x02\x92\x49\x44\x41\x54\x48\x0d\x4d"
+      "\xc1\xa1\x8e\x5d\xd7\x19\x80\xd1\x75\x34\xdf\x96\xcf\x95\x5d\x35"
+      "\x52\x5f\x2e\xac\xdc\xb0\x2c\xc0\x8f\x50\x18\x10\x50\x50\x50\x10"
+      "\x50\x12\x50\x98\xa7\xaa\xe4\xb1\xce\x6f\xa9\xb3\x7b\x74\x35\x59"
+      "\x44\x49\x43\x4d\xeb\x0f\x83",
+      135);
+  std::ofstream(Path("dicom.png"), std::ios::binary) << dicom;
+  for (const auto& read : {ReadDepthPng16, ReadMaskPng}) {
+    try {
+      read(Path("dicom.png"));
+      FAIL() << "expected cb::Error";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), Path("dicom.png") + ": not a PNG file (no PNG signature)");
+    }
+  }
+}
+
 TEST_F(IoTest, MissingFileIsNamed) {
   EXPECT_THROW(
       {
