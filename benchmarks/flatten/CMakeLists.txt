@@ -7,6 +7,5 @@ add_library(cb_flatten_suite flatten_suite.cpp regression.cpp)
 target_include_directories(cb_flatten_suite PUBLIC ${CB_INCLUDE})
 target_link_libraries(cb_flatten_suite PUBLIC cb_suite cb_episode cb_runner cb_report cb_perception
                       cb_policies cb_cell_factory cb_state_files cb_episode_pictures spdlog::spdlog
-                      opencv_imgcodecs
-                      PRIVATE cb_sim)
+                      opencv_imgcodecs)
 cb_warnings(cb_flatten_suite)

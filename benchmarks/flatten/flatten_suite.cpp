@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
@@ -14,7 +15,6 @@
 #include "cell/data_dir.h"
 #include "cell/error.h"
 #include "cell_factory/make_cell.h"
-#include "sim/crumple.h"
 
 namespace cb::bench {
 namespace fs = std::filesystem;
@@ -43,10 +43,23 @@ std::vector<FlattenConfig> ResolveFlattenConfigs(const FlattenSuiteOptions& opti
     const std::string dir = options.scenes_dir.empty()
                                 ? DataPath("scenes/flatten8")
                                 : options.scenes_dir;
+    // the committed states' manifest (docs/formats.md, "flatten8 manifest")
+    const fs::path manifest = fs::path(dir) / "manifest.json";
+    std::ifstream in(manifest);
+    if (!in) throw Error(manifest.string() + ": missing (make it with: clothbench scenes flatten8)");
+    const nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
+    if (!m.is_object() || !m.contains("states") || !m["states"].is_array())
+      throw Error(manifest.string() + ": not a flatten8 manifest (no 'states' array)");
     int k = 0;
-    for (const auto& e : sim::Flatten8Plan()) {
+    for (const auto& e : m["states"]) {
       ++k;
-      all.push_back({"exp" + std::to_string(k), k, e.seed, e.drops, (fs::path(dir) / e.file).string()});
+      if (!e.is_object() || !e.contains("file") || !e["file"].is_string() ||
+          !e.value("seed", nlohmann::json()).is_number_unsigned() ||
+          !e.value("drops", nlohmann::json()).is_number_integer())
+        throw Error(manifest.string() + ": state " + std::to_string(k) +
+                    ": needs 'file', 'seed' and 'drops'");
+      all.push_back({"exp" + std::to_string(k), k, e["seed"].get<uint64_t>(),
+                     e["drops"].get<int>(), (fs::path(dir) / e["file"].get<std::string>()).string()});
     }
   } else {
     const std::string n_text = options.configs.substr(7);
