@@ -42,7 +42,7 @@ Decision SingleArmPullPolicy::Decide(const Observation& obs) {
     return d;
   }
   d.kind = "pull";
-  d.actions.push_back(*last_.pull);
+  d.actions.emplace_back(std::in_place_type<PullAction>, *last_.pull);
   d.details = {{"wrinkle_index", last_.wrinkle_index},
                {"wrinkle_score", last_.wrinkle_score},
                {"grasp_px", {last_.border_px.x(), last_.border_px.y()}},
