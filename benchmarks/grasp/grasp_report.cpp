@@ -31,19 +31,6 @@ std::string Pct(double rate01, int digits = 1) {
   return std::isfinite(rate01) ? Fmt(100.0 * rate01, digits) + "%" : "n/a";
 }
 
-template <typename T>
-T Field(const json& j, const char* name, const std::string& where, T fallback, bool required) {
-  if (!j.contains(name) || j[name].is_null()) {
-    if (required) throw Error(where + ": field '" + name + "': missing");
-    return fallback;
-  }
-  try {
-    return j[name].get<T>();
-  } catch (const json::exception& e) {
-    throw Error(where + ": field '" + name + "': wrong type (" + e.what() + ")");
-  }
-}
-
 std::string CsvQuote(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string q = "\"";
