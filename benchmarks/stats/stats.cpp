@@ -119,6 +119,30 @@ double StudentTQuantile(double p, double dof) {
 
 double NormalCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 
+double NormalQuantile(double p) {
+  if (!(p > 0.0) || !(p < 1.0)) return kNaN;
+  if (p == 0.5) return 0.0;
+  // solve in the lower tail, where erfc keeps the relative precision of small p
+  if (p > 0.5) return -NormalQuantile(1.0 - p);
+  // bracket [lo, 0] with Phi(lo) <= p, then halve it; Phi is monotone
+  double lo = -1.0;
+  double hi = 0.0;
+  while (NormalCdf(lo) > p) {
+    hi = lo;
+    lo *= 2.0;
+    if (lo < -1e3) return -std::numeric_limits<double>::infinity();
+  }
+  for (int i = 0; i < 200 && hi - lo > 1e-15 * -lo; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (NormalCdf(mid) > p) {
+      hi = mid;
+    } else {
+      lo = mid;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
 Summary Summarize(std::span<const double> values, double ci_level) {
   Summary s;
   s.n = static_cast<int>(values.size());
@@ -226,6 +250,141 @@ WilcoxonResult WilcoxonSignedRank(std::span<const double> x, std::span<const dou
   if (options.continuity_correction && diff != 0.0) diff -= diff > 0 ? 0.5 : -0.5;
   r.z = diff / std::sqrt(var);
   r.p_value = std::min(1.0, 2.0 * NormalCdf(-std::fabs(r.z)));
+  return r;
+}
+
+ProportionInterval WilsonInterval(int successes, int n, double level) {
+  ProportionInterval r;
+  r.successes = successes;
+  r.n = n;
+  r.level = level;
+  r.rate = r.low = r.high = kNaN;
+  if (n <= 0 || successes < 0 || successes > n || !(level > 0.0) || !(level < 1.0)) return r;
+  const double nn = n;
+  const double p = successes / nn;
+  const double z = NormalQuantile(0.5 * (1.0 + level));
+  const double z2 = z * z;
+  const double denom = 1.0 + z2 / nn;
+  const double centre = (p + z2 / (2.0 * nn)) / denom;
+  const double half = z / denom * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn));
+  r.rate = p;
+  // the bounds are exactly 0 and 1 at the ends; the formula only reaches them up to rounding
+  r.low = successes == 0 ? 0.0 : std::max(0.0, centre - half);
+  r.high = successes == n ? 1.0 : std::min(1.0, centre + half);
+  return r;
+}
+
+std::string McNemarResult::Describe() const {
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), "b = %d (A only), c = %d (B only), p = %.4g (exact)", a_only,
+                b_only, p_value);
+  return buf;
+}
+
+McNemarResult McNemarExact(int a_only, int b_only) {
+  McNemarResult r;
+  r.a_only = a_only;
+  r.b_only = b_only;
+  r.n_pairs = a_only + b_only;
+  r.p_value = kNaN;
+  if (a_only < 0 || b_only < 0) return r;
+  const int m = a_only + b_only;
+  if (m == 0) {
+    r.p_value = 1.0;  // no discordant pair: nothing against H0
+    return r;
+  }
+  const int k = std::min(a_only, b_only);
+  // P(X <= k) for X ~ Bin(m, 1/2) is I_{1/2}(m - k, k + 1); m - k >= 1 since k <= m / 2
+  const double below = RegularizedIncompleteBeta(m - k, k + 1.0, 0.5);
+  r.p_value = std::min(1.0, 2.0 * below);
+  return r;
+}
+
+McNemarResult McNemarExact(const std::vector<bool>& a_reached, const std::vector<bool>& b_reached) {
+  if (a_reached.size() != b_reached.size()) {
+    McNemarResult r;
+    r.p_value = kNaN;
+    return r;
+  }
+  int both = 0, a_only = 0, b_only = 0, neither = 0;
+  for (size_t i = 0; i < a_reached.size(); ++i) {
+    if (a_reached[i] && b_reached[i]) {
+      ++both;
+    } else if (a_reached[i]) {
+      ++a_only;
+    } else if (b_reached[i]) {
+      ++b_only;
+    } else {
+      ++neither;
+    }
+  }
+  McNemarResult r = McNemarExact(a_only, b_only);
+  r.both = both;
+  r.neither = neither;
+  r.n_pairs = static_cast<int>(a_reached.size());
+  return r;
+}
+
+std::uint64_t UniformIndex(std::mt19937_64& engine, std::uint64_t n) {
+  if (n <= 1) return 0;
+  // 2^64 mod n, computed in 64 bits as (2^64 - n) mod n; drawing again below it leaves
+  // a range whose size is a multiple of n
+  const std::uint64_t threshold = (std::uint64_t{0} - n) % n;
+  std::uint64_t r = engine();
+  while (r < threshold) r = engine();
+  return r % n;
+}
+
+bool BootstrapOptions::IsValid(std::string* why) const {
+  if (resamples < 1) {
+    if (why) *why = "resamples must be >= 1, got " + std::to_string(resamples);
+    return false;
+  }
+  if (!(level > 0.0) || !(level < 1.0)) {
+    if (why) *why = "level must be in (0, 1), got " + std::to_string(level);
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+// Quantile q of sorted values by linear interpolation between order statistics (Hyndman &
+// Fan 1996 type 7).
+double SortedQuantileType7(const std::vector<double>& sorted, double q) {
+  const double h = (static_cast<double>(sorted.size()) - 1.0) * q;
+  const size_t lo = static_cast<size_t>(std::floor(h));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
+}
+
+}  // namespace
+
+BootstrapInterval BootstrapMeanInterval(std::span<const double> values,
+                                        const BootstrapOptions& options) {
+  BootstrapInterval r;
+  r.n = static_cast<int>(values.size());
+  r.resamples = options.resamples;
+  r.seed = options.seed;
+  r.level = options.level;
+  r.mean = Mean(values);
+  r.low = r.high = kNaN;
+  if (values.size() < 2 || !options.IsValid(nullptr)) return r;
+  // a NaN would also break the strict weak order std::sort needs
+  for (double v : values) {
+    if (!std::isfinite(v)) return r;
+  }
+  std::mt19937_64 engine(options.seed);
+  const std::uint64_t n = values.size();
+  std::vector<double> means(static_cast<size_t>(options.resamples));
+  for (double& m : means) {
+    double sum = 0.0;
+    for (std::uint64_t i = 0; i < n; ++i) sum += values[UniformIndex(engine, n)];
+    m = sum / static_cast<double>(n);
+  }
+  std::sort(means.begin(), means.end());
+  r.low = SortedQuantileType7(means, 0.5 * (1.0 - options.level));
+  r.high = SortedQuantileType7(means, 0.5 * (1.0 + options.level));
   return r;
 }
 

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <random>
 #include <vector>
 
 namespace cb::stats {
@@ -179,6 +181,201 @@ TEST(StatsTest, WilcoxonDegenerateInputs) {
   std::string why;
   EXPECT_FALSE(bad.IsValid(&why));
   EXPECT_EQ(why, "max_exact_n must be in [0, 62], got 100");
+}
+
+TEST(StatsTest, NormalQuantileMatchesTables) {
+  // Phi^-1 to 15 digits (Abramowitz & Stegun 26.2 tables; 1.959963984540054 is the 97.5 % point)
+  EXPECT_NEAR(NormalQuantile(0.975), 1.959963984540054, 1e-14);
+  EXPECT_NEAR(NormalQuantile(0.95), 1.6448536269514722, 1e-14);
+  EXPECT_NEAR(NormalQuantile(0.025), -1.959963984540054, 1e-14);
+  EXPECT_NEAR(NormalQuantile(0.995), 2.5758293035489004, 1e-14);
+  EXPECT_DOUBLE_EQ(NormalQuantile(0.5), 0.0);
+  // the far lower tail keeps its relative precision: Phi^-1(1e-10) = -6.361340902404056
+  EXPECT_NEAR(NormalQuantile(1e-10), -6.361340902404056, 1e-12);
+  for (double p : {1e-300, 1e-12, 0.001, 0.3, 0.7, 0.999}) {
+    EXPECT_NEAR(NormalCdf(NormalQuantile(p)) / p, 1.0, 1e-12) << p;
+  }
+  EXPECT_TRUE(std::isnan(NormalQuantile(0.0)));
+  EXPECT_TRUE(std::isnan(NormalQuantile(1.0)));
+  EXPECT_TRUE(std::isnan(NormalQuantile(NAN)));
+}
+
+TEST(StatsTest, WilsonIntervalWorkedExamples) {
+  // 8 / 10 at 95 %: z = 1.959964, z^2 = 3.841459, denom = 1 + z^2/10 = 1.3841459,
+  // centre = (0.8 + 0.1920729) / 1.3841459 = 0.716740,
+  // half = 1.959964 / 1.3841459 * sqrt(0.8 * 0.2 / 10 + 3.841459 / 400)
+  //      = 1.416011 * sqrt(0.0256036) = 0.226577 -> [0.490163, 0.943317]
+  const ProportionInterval w = WilsonInterval(8, 10);
+  EXPECT_DOUBLE_EQ(w.rate, 0.8);
+  EXPECT_NEAR(w.low, 0.4902, 5e-5);
+  EXPECT_NEAR(w.high, 0.9433, 5e-5);
+  EXPECT_NEAR(w.low, 0.490163, 1e-6);
+  EXPECT_NEAR(w.high, 0.943317, 1e-6);
+  // 0 / 10: centre = 0.1920729 / 1.3841459 = 0.138767 = half, so [0, 2 * 0.138767 = 0.277533]
+  const ProportionInterval none = WilsonInterval(0, 10);
+  EXPECT_EQ(none.low, 0.0);
+  EXPECT_NEAR(none.high, 0.277533, 1e-6);
+  // x = n mirrors x = 0: [1 - 0.277533, 1]
+  const ProportionInterval all = WilsonInterval(10, 10);
+  EXPECT_NEAR(all.low, 1.0 - 0.277533, 1e-6);
+  EXPECT_EQ(all.high, 1.0);
+  // 90 %: z = 1.644854, z^2 = 2.705543, denom = 1.2705543, centre = (0.8 + 0.1352771) /
+  // 1.2705543 = 0.736117, half = 1.644854 / 1.2705543 * sqrt(0.016 + 0.0067639) = 0.195325
+  const ProportionInterval w90 = WilsonInterval(8, 10, 0.90);
+  EXPECT_NEAR(w90.low, 0.736117 - 0.195325, 2e-6);
+  EXPECT_NEAR(w90.high, 0.736117 + 0.195325, 2e-6);
+  // invalid input
+  EXPECT_TRUE(std::isnan(WilsonInterval(0, 0).rate));
+  EXPECT_TRUE(std::isnan(WilsonInterval(0, 0).low));
+  EXPECT_TRUE(std::isnan(WilsonInterval(11, 10).high));
+  EXPECT_TRUE(std::isnan(WilsonInterval(-1, 10).low));
+  EXPECT_TRUE(std::isnan(WilsonInterval(5, 10, 1.0).low));
+}
+
+TEST(StatsTest, McNemarExactWorkedExamples) {
+  // b = 1, c = 9: X ~ Bin(10, 1/2), P(X <= 1) = (C(10,0) + C(10,1)) / 2^10 = 11 / 1024,
+  // p = 22 / 1024 = 0.021484375
+  const McNemarResult r = McNemarExact(1, 9);
+  EXPECT_NEAR(r.p_value, 22.0 / 1024.0, 1e-15);
+  EXPECT_EQ(r.Describe(), "b = 1 (A only), c = 9 (B only), p = 0.02148 (exact)");
+  EXPECT_NEAR(McNemarExact(9, 1).p_value, 22.0 / 1024.0, 1e-15);  // symmetric
+  // b = 3, c = 0: P(X <= 0) = 1/8, p = 1/4
+  EXPECT_NEAR(McNemarExact(3, 0).p_value, 0.25, 1e-15);
+  // b = c = 5: P(X <= 5) = 638 / 1024 > 1/2, capped at 1
+  EXPECT_DOUBLE_EQ(McNemarExact(5, 5).p_value, 1.0);
+  // b = 2, c = 8: P(X <= 2) = (1 + 10 + 45) / 1024 = 56 / 1024, p = 0.109375
+  EXPECT_NEAR(McNemarExact(2, 8).p_value, 112.0 / 1024.0, 1e-15);
+  // no discordant pair: p = 1; negative counts: NaN
+  EXPECT_DOUBLE_EQ(McNemarExact(0, 0).p_value, 1.0);
+  EXPECT_TRUE(std::isnan(McNemarExact(-1, 3).p_value));
+  // large m through I_x, no overflow of C(m, k): b = 0, c = 2000 gives 2^-1999, which
+  // underflows to 0; 900 vs 1100 (z ~ -4.45) gives p ~ 1e-5, still > 0
+  EXPECT_EQ(McNemarExact(0, 2000).p_value, 0.0);
+  EXPECT_GT(McNemarExact(900, 1100).p_value, 0.0);
+}
+
+TEST(StatsTest, McNemarExactFromPairedOutcomes) {
+  // states:  1 2 3 4 5 6 7 8 9 10 11 12
+  // A:       y y n n n y n n y n  n  n
+  // B:       y n y y y y y y y y  y  n
+  // both = {1, 6, 9} = 3, A only = {2} = 1, B only = {3,4,5,7,8,10,11} = 7, neither = {12} = 1
+  // P(X <= 1), X ~ Bin(8, 1/2) = 9 / 256, p = 18 / 256 = 0.0703125
+  const std::vector<bool> a = {1, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0};
+  const std::vector<bool> b = {1, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0};
+  const McNemarResult r = McNemarExact(a, b);
+  EXPECT_EQ(r.n_pairs, 12);
+  EXPECT_EQ(r.both, 3);
+  EXPECT_EQ(r.a_only, 1);
+  EXPECT_EQ(r.b_only, 7);
+  EXPECT_EQ(r.neither, 1);
+  EXPECT_NEAR(r.p_value, 18.0 / 256.0, 1e-15);
+  const std::vector<bool> shorter = {1, 0};
+  EXPECT_TRUE(std::isnan(McNemarExact(a, shorter).p_value));
+}
+
+TEST(StatsTest, UniformIndexIsEngineDefinedAndInRange) {
+  // The index sequence is a function of the engine's output only; these were produced by an
+  // independent Python transcription of [rand.eng.mers] (mt19937_64, checked against the
+  // standard's 10000th value 9981545732273789042) and the same rejection rule.
+  std::mt19937_64 e8;
+  const std::vector<std::uint64_t> want8 = {6, 4, 0, 2, 4, 6, 1, 6, 4, 2};
+  for (std::uint64_t w : want8) EXPECT_EQ(UniformIndex(e8, 8), w);
+  std::mt19937_64 e3;
+  const std::vector<std::uint64_t> want3 = {1, 0, 2, 1, 2, 1, 1, 0, 0, 1};
+  for (std::uint64_t w : want3) EXPECT_EQ(UniformIndex(e3, 3), w);
+  // n = 2^63 + 1: nearly half the draws are rejected (2^64 mod n = 2^63 - 1); with seed 42 the
+  // engine's 4th and 6th outputs are, so the 4th and 5th indices show the rejection
+  std::mt19937_64 big(42);
+  const std::uint64_t n = (std::uint64_t{1} << 63) + 1;
+  const std::vector<std::uint64_t> want_big = {4706788815403344597u, 2564676540648719015u,
+                                               4651257987612965641u, 7438999416573663572u,
+                                               1375579315383837727u};
+  for (std::uint64_t w : want_big) EXPECT_EQ(UniformIndex(big, n), w);
+  std::mt19937_64 e;
+  EXPECT_EQ(UniformIndex(e, 0), 0u);
+  EXPECT_EQ(UniformIndex(e, 1), 0u);
+  // all of [0, 7) appear and nothing else
+  std::vector<int> seen(7, 0);
+  for (int i = 0; i < 700; ++i) {
+    const std::uint64_t k = UniformIndex(e, 7);
+    ASSERT_LT(k, 7u);
+    ++seen[k];
+  }
+  for (int c : seen) EXPECT_GT(c, 60);  // expected 100 each; 60 is > 4 SD below
+}
+
+TEST(StatsTest, BootstrapTinyCaseByHand) {
+  // values {1, 2, 4}, seed 5489: the first 15 indices in [0, 3) are (UniformIndex test)
+  // 1 0 2 | 1 2 1 | 1 0 0 | 1 0 0 | 1 1 2, so the B = 5 resample means are
+  // 7/3, 8/3, 4/3, 4/3, 8/3; sorted 4/3 4/3 7/3 8/3 8/3. level 0.4 -> q = 0.3, 0.7:
+  // h = 4 * 0.3 = 1.2 -> 4/3 + 0.2 (7/3 - 4/3) = 1.5333; h = 2.8 -> 7/3 + 0.8 (1/3) = 2.6
+  const std::vector<double> x = {1, 2, 4};
+  BootstrapOptions o;
+  o.resamples = 5;
+  o.level = 0.4;
+  const BootstrapInterval r = BootstrapMeanInterval(x, o);
+  EXPECT_EQ(r.n, 3);
+  EXPECT_EQ(r.resamples, 5);
+  EXPECT_EQ(r.seed, 5489u);
+  EXPECT_DOUBLE_EQ(r.mean, 7.0 / 3.0);
+  EXPECT_NEAR(r.low, 4.0 / 3.0 + 0.2, 1e-12);
+  EXPECT_NEAR(r.high, 7.0 / 3.0 + 0.8 / 3.0, 1e-12);
+}
+
+TEST(StatsTest, BootstrapIsBitForBitReproducible) {
+  // Golden values from the independent Python transcription (see UniformIndex test) of the
+  // documented procedure, B = 10000; exact equality: the arithmetic is the same IEEE sequence.
+  const std::vector<double> x = {1.3, 2.9, 4.1, 7.7, 0.2, 5.5, 3.3};
+  const BootstrapInterval r = BootstrapMeanInterval(x);
+  EXPECT_EQ(r.resamples, 10000);
+  EXPECT_EQ(r.low, 1.9142857142857141);
+  EXPECT_EQ(r.high, 5.371428571428572);
+  BootstrapOptions o;
+  o.seed = 2024;
+  const BootstrapInterval s = BootstrapMeanInterval(x, o);
+  EXPECT_EQ(s.low, 1.9000000000000001);
+  EXPECT_EQ(s.high, 5.357499999999995);
+  // the same call twice gives the same bits
+  const BootstrapInterval again = BootstrapMeanInterval(x, o);
+  EXPECT_EQ(again.low, s.low);
+  EXPECT_EQ(again.high, s.high);
+}
+
+TEST(StatsTest, BootstrapOfZeroOneSampleFollowsTheBinomial) {
+  // 10 zeros and 10 ones: a resample mean is Bin(20, 1/2) / 20. P(X <= 5) = 0.0207 and
+  // P(X <= 6) = 0.0577, so of 10000 means ~207 are <= 0.25 and ~577 <= 0.3 (SD ~14, ~23): the
+  // 2.5 % point (order statistics 249/250) is 0.3, and likewise the 97.5 % point is 0.7.
+  std::vector<double> x(10, 0.0);
+  x.insert(x.end(), 10, 1.0);
+  const BootstrapInterval r = BootstrapMeanInterval(x);
+  EXPECT_DOUBLE_EQ(r.mean, 0.5);
+  EXPECT_DOUBLE_EQ(r.low, 0.3);
+  EXPECT_DOUBLE_EQ(r.high, 0.7);
+}
+
+TEST(StatsTest, BootstrapDegenerateInputs) {
+  const std::vector<double> one = {3.0};
+  const BootstrapInterval r1 = BootstrapMeanInterval(one);
+  EXPECT_DOUBLE_EQ(r1.mean, 3.0);
+  EXPECT_TRUE(std::isnan(r1.low));
+  EXPECT_TRUE(std::isnan(r1.high));
+  const std::vector<double> none;
+  EXPECT_TRUE(std::isnan(BootstrapMeanInterval(none).mean));
+  const std::vector<double> with_nan = {1.0, NAN, 2.0};
+  EXPECT_TRUE(std::isnan(BootstrapMeanInterval(with_nan).low));
+  const std::vector<double> constant(6, 2.5);
+  const BootstrapInterval c = BootstrapMeanInterval(constant);
+  EXPECT_DOUBLE_EQ(c.low, 2.5);
+  EXPECT_DOUBLE_EQ(c.high, 2.5);
+  BootstrapOptions bad;
+  bad.resamples = 0;
+  std::string why;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_EQ(why, "resamples must be >= 1, got 0");
+  EXPECT_TRUE(std::isnan(BootstrapMeanInterval(constant, bad).low));
+  bad.resamples = 10;
+  bad.level = 1.0;
+  EXPECT_FALSE(bad.IsValid(&why));
 }
 
 }  // namespace
