@@ -1,7 +1,9 @@
-# cb_report: reads flattening trial records and writes tables, CSVs, JSON and SVG plots.
+# cb_report: reads flattening trial records and writes tables, CSVs, JSON and SVG plots
+# (among them Kaplan-Meier curves of censored time-to-event figures, km_plot.h).
 add_library(cb_report
   flatten_report.cpp
   flatten_report_plots.cpp
+  km_plot.cpp
   svg.cpp
   trials.cpp
 )
