@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "cell/error.h"
+
 namespace cb {
 
 CameraModel CameraModel::LookAt(int width, int height, double hfov, const Eigen::Vector3d& eye,
@@ -63,6 +65,16 @@ bool CameraModel::IsValid(std::string* why) const {
       std::abs(r.determinant() - 1.0) > 1e-6)
     return fail("world_T_camera rotation must be orthonormal with determinant +1");
   return true;
+}
+
+const char* CameraFramingName(CameraFraming framing) {
+  return framing == CameraFraming::kFollowCloth ? "follow_cloth" : "fixed";
+}
+
+CameraFraming CameraFramingFromName(std::string_view name) {
+  if (name == "fixed") return CameraFraming::kFixed;
+  if (name == "follow_cloth") return CameraFraming::kFollowCloth;
+  throw Error("camera framing '" + std::string(name) + "': expected fixed or follow_cloth");
 }
 
 }  // namespace cb

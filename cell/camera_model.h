@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <string>
+#include <string_view>
 
 namespace cb {
 
@@ -43,5 +44,18 @@ struct CameraModel {
   /// True when sizes are positive, focal lengths positive and finite, the pose is rigid.
   bool IsValid(std::string* why) const;
 };
+
+/// Where a cell's depth camera stands at each capture.
+enum class CameraFraming {
+  kFixed,        ///< where the camera model says (the real cell's head)
+  kFollowCloth,  ///< moved sideways over the centre of the cloth's bounding box before each
+                 ///< capture, height, orientation and intrinsics kept (metric scale stays):
+                 ///< the thesis's range map is made from all the cloth's particles (3.3), so
+                 ///< its cloth never leaves the view. Needs a cell that knows where the cloth is.
+};
+/// "fixed" / "follow_cloth".
+const char* CameraFramingName(CameraFraming framing);
+/// Parses "fixed" / "follow_cloth"; throws cb::Error naming the accepted names otherwise.
+CameraFraming CameraFramingFromName(std::string_view name);
 
 }  // namespace cb

@@ -26,6 +26,8 @@ struct CellSpec {
   std::string backend = "sim";  ///< "sim" (the hardware backend is not part of this build)
   std::string urdf;             ///< the arms' URDF; "" = no arms (the pull-only cell)
   std::optional<CameraModel> camera;  ///< the depth camera; empty = the backend's default
+  /// Fixed where `camera` says, or moved over the cloth before each capture (sim only).
+  CameraFraming camera_framing = CameraFraming::kFixed;
   bool render_rgb = true;       ///< sim: render colour too (perception reads depth and mask)
   /// sim: [m/s] a resting cloth is not stepped while arms move through free space and no node
   /// is faster than this (SimRobotOptions::freeze_speed); empty = the backend's default.

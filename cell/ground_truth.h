@@ -5,6 +5,9 @@
 // do (they see what a real robot can know: frames, robot state, touch signals).
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace cb {
@@ -20,6 +23,12 @@ class GroundTruth {
   virtual double FlatArea() const = 0;
   /// [s] simulated time since the cell was made.
   virtual double SimTime() const = 0;
+  /// The cloth's triangles (indices into NodePositions(); constant topology). Empty when the
+  /// cell cannot say: the referee (benchmarks/referee/) then has nothing to judge.
+  virtual std::vector<std::array<uint32_t, 3>> Triangles() const { return {}; }
+  /// [m] thickness of the simulated sheet: a layer resting on the table has its nodes at half
+  /// of it, and layers resting on each other are this far apart. NaN when unknown.
+  virtual double Thickness() const { return std::numeric_limits<double>::quiet_NaN(); }
 };
 
 }  // namespace cb

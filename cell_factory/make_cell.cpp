@@ -18,6 +18,7 @@ sim::SimCellOptions SimOptions(const CellSpec& spec) {
   sim::SimCellOptions o;
   o.urdf = spec.urdf;
   if (spec.camera) o.camera = *spec.camera;
+  o.framing = spec.camera_framing;
   o.render.render_rgb = spec.render_rgb;
   if (spec.freeze_speed) o.robot.freeze_speed = *spec.freeze_speed;
   if (spec.solver_iterations) o.world.solver_iterations = *spec.solver_iterations;

@@ -2,6 +2,8 @@
 
 #include "cell/error.h"
 
+#include <limits>
+
 namespace cb::sim {
 
 bool SimCellOptions::IsValid(std::string* why) const {
@@ -19,12 +21,14 @@ class SimCell::Sensor_ : public DepthSensor {
  public:
   Sensor_(const ClothWorld* world, const SimArms* arms, const SimCellOptions* options)
       : world_(world), arms_(arms), options_(options) {}
-  CameraModel Camera() const override { return options_->camera; }
+  /// The camera of the last capture (before the first: `options.camera`).
+  CameraModel Camera() const override { return renderer_ ? renderer_->camera() : options_->camera; }
 
  protected:
   Frame DoCapture() override {
     if (!renderer_) renderer_ = std::make_unique<DepthRenderer>(options_->camera, options_->render);
     const TriangleMesh cloth = world_->ClothMesh();
+    if (options_->framing == CameraFraming::kFollowCloth) renderer_->SetCameraPose(OverCloth(cloth));
     const TriangleMesh table = world_->TableMesh();
     std::vector<const TriangleMesh*> meshes = {&table, &cloth};
 #ifdef CB_WITH_SIM_ROBOT
@@ -32,11 +36,28 @@ class SimCell::Sensor_ : public DepthSensor {
     if (arms_ && options_->robot.render) {
       // shapes within the near clip of the camera centre are its own housing (the URDF head)
       robot =
-          arms_->Mesh(options_->camera.world_T_camera.translation(), options_->render.near_clip);
+          arms_->Mesh(renderer_->camera().world_T_camera.translation(), options_->render.near_clip);
       meshes.push_back(&robot);
     }
 #endif
     return renderer_->Render(meshes, world_->Time());
+  }
+
+ private:
+  // The configured pose moved in x, y to the centre of the cloth's bounding box.
+  Eigen::Isometry3d OverCloth(const TriangleMesh& cloth) const {
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+    Eigen::Vector3f hi = -lo;
+    for (const auto& v : cloth.vertices) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    Eigen::Isometry3d pose = options_->camera.world_T_camera;
+    if (!(lo.allFinite() && hi.allFinite())) return pose;  // an exploded cloth: stay put
+    const Eigen::Vector3d centre = (0.5f * (lo + hi)).cast<double>();
+    pose.translation().x() = centre.x();
+    pose.translation().y() = centre.y();
+    return pose;
   }
 
  private:
@@ -62,6 +83,8 @@ class SimCell::GroundTruth_ : public GroundTruth {
   }
   double FlatArea() const override { return world_->material().FlatArea(); }
   double SimTime() const override { return world_->Time(); }
+  std::vector<std::array<uint32_t, 3>> Triangles() const override { return world_->Triangles(); }
+  double Thickness() const override { return world_->material().TotalThickness(); }
 
  private:
   const ClothWorld* world_;

@@ -19,6 +19,9 @@ struct SimCellOptions {
   ClothWorldOptions world;
   ActionOptions action;
   CameraModel camera = CameraModel::DefaultOverhead();  ///< thesis 3.3: perpendicular to table
+  /// kFollowCloth: before each capture the camera moves sideways over the cloth's bounding-box
+  /// centre (height, orientation, intrinsics of `camera` kept; cell/camera_model.h).
+  CameraFraming framing = CameraFraming::kFixed;
   DepthRendererOptions render;
   /// URDF of the cell's arms (e.g. urdf/clopema.urdf, docs/robot.md). Empty: no arms, the
   /// pull-only cell of the flattening benchmark (bit for bit as before the arms existed).

@@ -32,6 +32,7 @@ struct FlattenArgs {
   double target = 100.0;
   double metres_per_score = policies::SingleArmOptions{}.metres_per_score;
   double camera_height = 1.0;
+  std::string camera_framing = "follow_cloth";
   bool no_strips = false;
   bool no_report = false;
   std::string cell;  ///< cell YAML
@@ -63,6 +64,11 @@ void AddFlattenOptions(CLI::App* c, FlattenArgs* a) {
                 "1.0 sees 1.15 x 0.87 m of table, 1.4 the whole 1.6 x 1.2 m table")
       ->check(CLI::Range(0.3, 5.0))
       ->capture_default_str();
+  c->add_option("--camera-framing", a->camera_framing,
+                "follow_cloth: the camera moves over the cloth before each capture (the thesis's "
+                "range map holds the whole cloth); fixed: it stays over the table centre")
+      ->check(CLI::IsMember({"follow_cloth", "fixed"}))
+      ->capture_default_str();
   c->add_option("--cell", a->cell,
                  "cell YAML (docs/formats.md \"Cell YAML\"; default: the simulated cell)");
   c->add_flag("--no-strips", a->no_strips, "do not write depth picture strips");
@@ -83,6 +89,7 @@ bench::FlattenSuiteOptions SuiteOptions(const FlattenArgs& a, const std::string&
   const CameraModel d = CameraModel::DefaultOverhead();
   o.cell.camera = CameraModel::LookAt(d.width, d.height, 2.0 * std::atan(0.5 * d.width / d.fx),
                                       {0, 0, a.camera_height}, {0, 0, 0}, {0, 1, 0});
+  o.cell.camera_framing = CameraFramingFromName(a.camera_framing);
   if (!a.cell.empty()) io::ReadCellYaml(a.cell, &o.cell);
   o.write_strips = !a.no_strips;
   o.write_report = !a.no_report;

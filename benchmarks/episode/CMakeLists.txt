@@ -2,7 +2,7 @@
 # and reader (episode_record.h). No simulator: any Cell.
 add_library(cb_episode episode.cpp episode_record.cpp)
 target_include_directories(cb_episode PUBLIC ${CB_INCLUDE})
-target_link_libraries(cb_episode PUBLIC cb_cell cb_policies cb_perception
+target_link_libraries(cb_episode PUBLIC cb_cell cb_policies cb_perception cb_referee
                       nlohmann_json::nlohmann_json)
 cb_warnings(cb_episode)
 

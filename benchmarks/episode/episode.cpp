@@ -84,7 +84,7 @@ bool EpisodeOptions::IsValid(std::string* why) const {
     if (why) *why = "max_iterations must be >= 0";
     return false;
   }
-  return true;
+  return !referee || referee->IsValid(why);
 }
 
 int ClothPixelsOnImageBorder(const Frame& frame) {
@@ -112,6 +112,7 @@ PerceptionRecord SummarisePerception(const Frame& frame, const perception::Parse
   p.coverage = parse.flatness.coverage;
   p.grasp_candidates = static_cast<int>(parse.grasps.size());
   p.border_pixels = ClothPixelsOnImageBorder(frame);
+  p.camera_position = frame.camera.world_T_camera.translation();
   return p;
 }
 
@@ -137,6 +138,11 @@ EpisodeResult RunEpisode(Cell& cell, const Perceiver& perceive, policies::Policy
   for (int iter = 0;; ++iter) {
     IterationRecord it;
     it.iter = iter;
+    if (truth && options.referee) {
+      const auto t = Clock::now();
+      if (const auto cloth = RefereeClothOf(*truth)) it.referee = Judge(*cloth, *options.referee);
+      it.timings.stages_ms["referee"] = MsSince(t);
+    }
     const bool fresh = observe || iter == 0;
     if (fresh) {
       auto t = Clock::now();
@@ -145,10 +151,10 @@ EpisodeResult RunEpisode(Cell& cell, const Perceiver& perceive, policies::Policy
       t = Clock::now();
       parse = perceive(frame);
       it.timings.parse_ms = MsSince(t);
-      it.timings.stages_ms = {{"surface", parse.timings.surface_ms},
-                              {"wrinkles", parse.timings.wrinkles_ms},
-                              {"grasps", parse.timings.grasps_ms},
-                              {"flatness", parse.timings.flatness_ms}};
+      it.timings.stages_ms["surface"] = parse.timings.surface_ms;
+      it.timings.stages_ms["wrinkles"] = parse.timings.wrinkles_ms;
+      it.timings.stages_ms["grasps"] = parse.timings.grasps_ms;
+      it.timings.stages_ms["flatness"] = parse.timings.flatness_ms;
       it.perception = SummarisePerception(frame, parse);
       if (options.max_border_pixels >= 0 &&
           it.perception->border_pixels >= options.max_border_pixels) {

@@ -5,6 +5,7 @@
 // their timings; the policy owns the task (when it is done, what to do next).
 
 #include <functional>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -33,6 +34,8 @@ struct EpisodeOptions {
   /// describes it (20 px ~ 4 cm of edge at 1 m; < 0 = never).
   int max_border_pixels = 20;
   PictureFn picture;  ///< empty: no pictures
+  /// The referee judging the cloth at every iteration (cells with ground truth); empty: none.
+  std::optional<RefereeOptions> referee = RefereeOptions{};
   bool IsValid(std::string* why) const;
 };
 

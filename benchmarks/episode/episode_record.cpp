@@ -110,10 +110,14 @@ json PerceptionJson(const PerceptionRecord& p) {
           {"local_flatness", Num(p.local_flatness)},
           {"coverage", Num(p.coverage)},
           {"grasp_candidates", p.grasp_candidates},
-          {"border_pixels", p.border_pixels}};
+          {"border_pixels", p.border_pixels},
+          {"camera_position", p.camera_position ? json{p.camera_position->x(),
+                                                       p.camera_position->y(),
+                                                       p.camera_position->z()}
+                                                : json(nullptr)}};
 }
 
-PerceptionRecord PerceptionFrom(const json& j, const std::string& w) {
+PerceptionRecord PerceptionFrom(const json& j, const std::string& w, int schema) {
   PerceptionRecord p;
   p.wrinkle_count = Int(j, "wrinkle_count", w);
   p.max_flattening_distance = Dbl(j, "max_flattening_distance", w);
@@ -124,6 +128,12 @@ PerceptionRecord PerceptionFrom(const json& j, const std::string& w) {
   p.coverage = Dbl(j, "coverage", w);
   p.grasp_candidates = Int(j, "grasp_candidates", w);
   p.border_pixels = Int(j, "border_pixels", w);
+  // schema 3 added it: required there, absent before
+  if (schema >= 3 && !Field(j, "camera_position", w).is_null()) {
+    const std::vector<double> c = DblList(j, "camera_position", w);
+    if (c.size() != 3) Bad(w, "camera_position", "expected 3 numbers");
+    p.camera_position = Eigen::Vector3d(c[0], c[1], c[2]);
+  }
   return p;
 }
 
@@ -205,6 +215,7 @@ json IterationJson(const IterationRecord& it) {
   for (const auto& a : it.actions) actions.push_back(ActionJson(a));
   return {{"iter", it.iter},
           {"perception", it.perception ? PerceptionJson(*it.perception) : json(nullptr)},
+          {"referee", it.referee ? RefereeToJson(*it.referee) : json(nullptr)},
           {"decision",
            {{"kind", it.decision.kind},
             {"halt", policies::HaltName(it.decision.halt)},
@@ -215,11 +226,13 @@ json IterationJson(const IterationRecord& it) {
           {"timings", TimingsJson(it.timings)}};
 }
 
-IterationRecord IterationFrom(const json& j, const std::string& w) {
+IterationRecord IterationFrom(const json& j, const std::string& w, int schema) {
   IterationRecord it;
   it.iter = Int(j, "iter", w);
   const json& p = Field(j, "perception", w);
-  if (!p.is_null()) it.perception = PerceptionFrom(p, w + ": perception");
+  if (!p.is_null()) it.perception = PerceptionFrom(p, w + ": perception", schema);
+  if (schema >= 3 && !Field(j, "referee", w).is_null())
+    it.referee = RefereeFromJson(j.at("referee"), w + ": referee");
   const std::string dw = w + ": decision";
   const json& d = Obj(j, "decision", w);
   it.decision.kind = Str(d, "kind", dw);
@@ -299,8 +312,9 @@ json ToJson(const EpisodeRecord& r) {
 EpisodeRecord EpisodeFromJson(const json& j, const std::string& where) {
   EpisodeRecord r;
   r.schema = Int(j, "schema", where);
-  if (r.schema != kEpisodeSchema)
+  if (r.schema < kOldestEpisodeSchema || r.schema > kEpisodeSchema)
     Bad(where, "schema", "version " + std::to_string(r.schema) + ", this reader reads " +
+                             std::to_string(kOldestEpisodeSchema) + " to " +
                              std::to_string(kEpisodeSchema) + " (docs/trials_format.md)");
   r.suite = Str(j, "suite", where);
   r.trial_id = Str(j, "trial_id", where);
@@ -323,7 +337,7 @@ EpisodeRecord EpisodeFromJson(const json& j, const std::string& where) {
   r.actions = Int(j, "actions", where);
   const json& its = Arr(j, "iterations", where);
   for (size_t k = 0; k < its.size(); ++k) {
-    r.iterations.push_back(IterationFrom(its[k], where + ": iteration " + std::to_string(k)));
+    r.iterations.push_back(IterationFrom(its[k], where + ": iteration " + std::to_string(k), r.schema));
     if (r.iterations.back().iter != static_cast<int>(k))
       Bad(where, "iterations", "iteration " + std::to_string(k) + " has iter " +
                                    std::to_string(r.iterations.back().iter));

@@ -13,13 +13,17 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/referee/referee.h"
 #include "cell/outcome.h"
 #include "policies/policy.h"
 
 namespace cb::bench {
 
-/// The version of the record format this code writes and reads.
-inline constexpr int kEpisodeSchema = 2;
+/// The version of the record format this code writes. The reader also reads version 2 (before
+/// the referee and the camera position were recorded: both read back absent).
+inline constexpr int kEpisodeSchema = 3;
+/// The oldest version the reader accepts.
+inline constexpr int kOldestEpisodeSchema = 2;
 
 /// What perception made of the frame captured for a decision.
 struct PerceptionRecord {
@@ -32,6 +36,9 @@ struct PerceptionRecord {
   double coverage = 0;                 ///< visible / flat cloth area
   int grasp_candidates = 0;
   int border_pixels = 0;               ///< cloth pixels on the image border
+  /// [m] world position of the camera that took the frame (a camera framing the cloth moves
+  /// between captures); absent in schema 2 records.
+  std::optional<Eigen::Vector3d> camera_position;
 };
 
 /// The policy's decision.
@@ -79,6 +86,9 @@ struct Timings {
 struct IterationRecord {
   int iter = 0;  ///< decisions made before this one (for flattening: actions applied)
   std::optional<PerceptionRecord> perception;  ///< absent when no frame was captured for it
+  /// The referee's figures of the cloth as the decision found it (benchmarks/referee/); absent
+  /// for a cell without ground truth, and in schema 2 records.
+  std::optional<RefereeFigures> referee;
   DecisionRecord decision;
   std::vector<ActionRecord> actions;
   nlohmann::json judgement = nlohmann::json::object();  ///< Policy::Judge of the outcomes

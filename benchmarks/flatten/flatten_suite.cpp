@@ -122,7 +122,8 @@ nlohmann::json OptionsJson(const FlattenSuiteOptions& o, const CameraModel& came
            {{"width", camera.width},
             {"height", camera.height},
             {"fx", camera.fx},
-            {"elevation", camera.world_T_camera.translation().z()}}},
+            {"elevation", camera.world_T_camera.translation().z()},
+            {"framing", CameraFramingName(o.cell.camera_framing)}}},
           {"calibration", o.parse.calibration.source},
           {"calibration_provisional", o.parse.calibration.provisional}};
 }

@@ -25,7 +25,11 @@ struct FlattenConfig {
 };
 
 struct FlattenSuiteOptions {
-  FlattenSuiteOptions() { episode.max_iterations = 30; }
+  FlattenSuiteOptions() {
+    episode.max_iterations = 30;
+    // the thesis's range map holds the whole cloth (3.3): the camera follows it
+    cell.camera_framing = CameraFraming::kFollowCloth;
+  }
   /// "flatten8" (the committed eight states) or "random:N" (N fresh states from `seed`).
   std::string configs = "flatten8";
   uint64_t seed = 1;  ///< base seed of random states
@@ -37,7 +41,7 @@ struct FlattenSuiteOptions {
   EpisodeOptions episode;
   policies::SingleArmPolicyOptions policy;
   perception::ParseOptions parse;  ///< method is set per trial
-  /// The cell (camera, backend options); its state is set per trial.
+  /// The cell (camera, its framing, backend options); its state is set per trial.
   CellSpec cell;
   std::string scenes_dir;    ///< folder of the flatten8 snapshots (default: the data folder's)
   std::string material;      ///< material YAML for random states (default: cotton preset)

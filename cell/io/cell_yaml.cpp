@@ -53,7 +53,7 @@ void ReadCellYaml(const std::string& path, CellSpec* spec) {
     throw Error(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }
   if (!root.IsMap()) throw Error(path + ": expected a map of cell fields");
-  OnlyKnown(path, root, {"backend", "urdf", "camera", "render_rgb", "sim"});
+  OnlyKnown(path, root, {"backend", "urdf", "camera", "camera_framing", "render_rgb", "sim"});
   CellSpec s = *spec;
   if (root["backend"]) s.backend = As<std::string>(path, root["backend"], "backend", "a string");
   if (root["urdf"])
@@ -61,6 +61,15 @@ void ReadCellYaml(const std::string& path, CellSpec* spec) {
   if (root["camera"])
     s.camera = ReadCameraYaml(Resolve(path, As<std::string>(path, root["camera"], "camera",
                                                              "a camera YAML file name")));
+  if (root["camera_framing"]) {
+    const std::string name = As<std::string>(path, root["camera_framing"], "camera_framing",
+                                             "fixed or follow_cloth");
+    try {
+      s.camera_framing = CameraFramingFromName(name);
+    } catch (const Error& e) {
+      throw Error(Where(path, root["camera_framing"]) + ": field 'camera_framing': " + e.what());
+    }
+  }
   if (root["render_rgb"]) s.render_rgb = As<bool>(path, root["render_rgb"], "render_rgb", "true or false");
   if (const YAML::Node sim = root["sim"]) {
     if (!sim.IsMap()) throw Error(Where(path, sim) + ": field 'sim': expected a map");

@@ -219,6 +219,7 @@ struct DepthRenderer::Impl {
   };
 
   CameraModel camera;
+  bool pose_changed = false;  // SetCameraPose since the last render: uniforms to refresh
   DepthRendererOptions options;
   RenderStats stats;
   std::mutex mutex;  // one Render at a time per renderer
@@ -468,6 +469,10 @@ struct DepthRenderer::Impl {
     const int w = camera.width, h = camera.height;
     gl.glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     gl.glUseProgram(program);
+    if (pose_changed) {
+      SetCameraUniforms();
+      pose_changed = false;
+    }
     const GLfloat zero[4] = {0, 0, 0, 0}, black[4] = {0, 0, 0, 1}, far_depth[1] = {1};
     gl.glClearBufferfv(GL_COLOR, 0, zero);  // z = 0 marks "no surface" (NaN after readback)
     if (options.render_rgb) gl.glClearBufferfv(GL_COLOR, 1, black);
@@ -559,6 +564,16 @@ Frame DepthRenderer::Render(const std::vector<const TriangleMesh*>& meshes, doub
     impl_->Release();
     throw;
   }
+}
+
+void DepthRenderer::SetCameraPose(const Eigen::Isometry3d& world_T_camera) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  CameraModel moved = impl_->camera;
+  moved.world_T_camera = world_T_camera;
+  std::string why;
+  if (!moved.IsValid(&why)) throw Error("DepthRenderer: invalid camera pose: " + why);
+  impl_->camera = moved;
+  impl_->pose_changed = true;
 }
 
 const CameraModel& DepthRenderer::camera() const { return impl_->camera; }

@@ -68,7 +68,10 @@ class DepthRenderer {
   /// Throws cb::Error when a triangle refers to a vertex that does not exist.
   Frame Render(const std::vector<const TriangleMesh*>& meshes, double timestamp = 0.0);
 
-  /// The camera given at construction.
+  /// Moves the camera (intrinsics stay) for the next Render(); frames carry the new pose.
+  /// Throws cb::Error for a pose that is not rigid.
+  void SetCameraPose(const Eigen::Isometry3d& world_T_camera);
+  /// The camera: as given at construction, at the pose of the last SetCameraPose.
   const CameraModel& camera() const;
   /// The options given at construction.
   const DepthRendererOptions& options() const;

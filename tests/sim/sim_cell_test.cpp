@@ -40,5 +40,39 @@ TEST(SimCellTest, ExecutesThroughTheCellInterface) {
   EXPECT_EQ(c.Name(), "sim");
 }
 
+// A cloth moved 0.4 m sideways: the fixed camera still looks at the table centre (the cloth
+// reaches the image border), the following camera stands over the cloth's centre at the same
+// height and sees it whole, at the same depth.
+TEST(SimCellTest, AFollowingCameraFramesTheClothWhereverItLies) {
+  for (const CameraFraming framing : {CameraFraming::kFixed, CameraFraming::kFollowCloth}) {
+    SimCellOptions o;
+    o.framing = framing;
+    SimCell cell(ClothMaterial{}, o);
+    ClothState s = cell.world().State();
+    for (auto& p : s.positions) p += Eigen::Vector3f(0.4f, -0.1f, 0.0f);
+    cell.world().SetState(s);
+    const Frame f = cell.Sensor().Capture();
+    const Eigen::Vector3d eye = f.camera.world_T_camera.translation();
+    EXPECT_DOUBLE_EQ(eye.z(), 1.0);
+    int border = 0;
+    for (int u = 0; u < f.mask.cols; ++u)
+      border += (f.mask.at<uint8_t>(0, u) != 0) + (f.mask.at<uint8_t>(f.mask.rows - 1, u) != 0);
+    for (int v = 0; v < f.mask.rows; ++v)
+      border += (f.mask.at<uint8_t>(v, 0) != 0) + (f.mask.at<uint8_t>(v, f.mask.cols - 1) != 0);
+    if (framing == CameraFraming::kFixed) {
+      EXPECT_DOUBLE_EQ(eye.x(), 0.0);
+      EXPECT_GT(border, 100);
+    } else {
+      EXPECT_NEAR(eye.x(), 0.4, 1e-6);
+      EXPECT_NEAR(eye.y(), -0.1, 1e-6);
+      EXPECT_EQ(border, 0);
+      EXPECT_NEAR(f.depth.at<float>(240, 320), 1.0 - ClothMaterial{}.thickness / 2, 0.001);
+      EXPECT_EQ(f.mask.at<uint8_t>(240, 320), 255);
+      // the sensor reports the camera of the last capture
+      EXPECT_NEAR(cell.Sensor().Camera().world_T_camera.translation().x(), 0.4, 1e-6);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace cb::sim
