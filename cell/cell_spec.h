@@ -3,6 +3,7 @@
 // describe their cells with it and never name a backend type; a cell YAML
 // (cell/io/cell_yaml.h, docs/formats.md "Cell YAML") fills the backend part.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -33,6 +34,8 @@ struct CellSpec {
   /// is faster than this (SimRobotOptions::freeze_speed); empty = the backend's default.
   std::optional<double> freeze_speed;
   std::optional<int> solver_iterations;  ///< sim: position iterations; empty = default
+  /// sim: [m] the table top's size (x, y), centred at the origin; empty = the default 1.6 x 1.2
+  std::optional<std::array<double, 2>> table_size;
   SimStateSpec state;
   bool IsValid(std::string* why) const;
 };

@@ -22,6 +22,10 @@ sim::SimCellOptions SimOptions(const CellSpec& spec) {
   o.render.render_rgb = spec.render_rgb;
   if (spec.freeze_speed) o.robot.freeze_speed = *spec.freeze_speed;
   if (spec.solver_iterations) o.world.solver_iterations = *spec.solver_iterations;
+  if (spec.table_size) {
+    o.world.table_size_x = (*spec.table_size)[0];
+    o.world.table_size_y = (*spec.table_size)[1];
+  }
   return o;
 }
 

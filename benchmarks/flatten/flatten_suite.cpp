@@ -124,6 +124,8 @@ nlohmann::json OptionsJson(const FlattenSuiteOptions& o, const CameraModel& came
             {"fx", camera.fx},
             {"elevation", camera.world_T_camera.translation().z()},
             {"framing", CameraFramingName(o.cell.camera_framing)}}},
+          {"table_size", o.cell.table_size ? nlohmann::json(*o.cell.table_size)
+                                           : nlohmann::json(nullptr)},
           {"calibration", o.parse.calibration.source},
           {"calibration_provisional", o.parse.calibration.provisional}};
 }

@@ -29,6 +29,9 @@ struct FlattenSuiteOptions {
     episode.max_iterations = 30;
     // the thesis's range map holds the whole cloth (3.3): the camera follows it
     cell.camera_framing = CameraFraming::kFollowCloth;
+    // ... on an open plane: the thesis's virtual cloth has no table edge to fall over, and the
+    // pulls move a cloth about 3 cm per action on the committed states (up to 1 m in 30).
+    cell.table_size = std::array<double, 2>{4.0, 4.0};
   }
   /// "flatten8" (the committed eight states) or "random:N" (N fresh states from `seed`).
   std::string configs = "flatten8";

@@ -73,7 +73,14 @@ void ReadCellYaml(const std::string& path, CellSpec* spec) {
   if (root["render_rgb"]) s.render_rgb = As<bool>(path, root["render_rgb"], "render_rgb", "true or false");
   if (const YAML::Node sim = root["sim"]) {
     if (!sim.IsMap()) throw Error(Where(path, sim) + ": field 'sim': expected a map");
-    OnlyKnown(path, sim, {"freeze_speed", "solver_iterations"});
+    OnlyKnown(path, sim, {"freeze_speed", "solver_iterations", "table_size"});
+    if (sim["table_size"]) {
+      const YAML::Node t = sim["table_size"];
+      if (!t.IsSequence() || t.size() != 2)
+        throw Error(Where(path, t) + ": field 'sim.table_size': expected [x, y] in metres");
+      s.table_size = std::array<double, 2>{As<double>(path, t[0], "sim.table_size", "a length [m]"),
+                                           As<double>(path, t[1], "sim.table_size", "a length [m]")};
+    }
     if (sim["freeze_speed"])
       s.freeze_speed = As<double>(path, sim["freeze_speed"], "sim.freeze_speed", "a speed [m/s]");
     if (sim["solver_iterations"])
