@@ -72,7 +72,7 @@ TEST(CellYaml, MistakesNameTheFileLineAndField) {
   const fs::path d = Dir();
   std::string f = Write(d / "a.yaml", "backend: sim\ncolour: red\n");
   EXPECT_EQ(ErrorOf(f), f + ":2: unknown field 'colour' (expected one of: backend, camera, "
-                            "render_rgb, sim, urdf)");
+                            "camera_framing, render_rgb, sim, urdf)");
   f = Write(d / "b.yaml", "sim:\n  freeze_speed: fast\n");
   EXPECT_EQ(ErrorOf(f), f + ":2: field 'sim.freeze_speed': expected a speed [m/s]");
   f = Write(d / "c.yaml", "backend: hardware\n");
@@ -85,6 +85,24 @@ TEST(CellYaml, MistakesNameTheFileLineAndField) {
   EXPECT_EQ(ErrorOf((d / "absent.yaml").string()), (d / "absent.yaml").string() + ": no such file");
   f = Write(d / "g.yaml", "camera: nowhere.yaml\n");
   EXPECT_THAT(ErrorOf(f), HasSubstr("nowhere.yaml"));
+  f = Write(d / "h.yaml", "camera_framing: orbit\n");
+  EXPECT_EQ(ErrorOf(f), f + ":1: field 'camera_framing': camera framing 'orbit': expected fixed "
+                            "or follow_cloth");
+  f = Write(d / "i.yaml", "sim: {table_size: [4]}\n");
+  EXPECT_THAT(ErrorOf(f), HasSubstr(f + ":1: field 'sim.table_size': expected [x, y] in metres"));
+  f = Write(d / "j.yaml", "sim: {table_size: [4, -1]}\n");
+  EXPECT_EQ(ErrorOf(f), f + ": table_size must be two lengths in (0, 100) m");
+}
+
+TEST(CellYaml, FramingAndTableSizeAreRead) {
+  const std::string f =
+      Write(Dir() / "k.yaml", "camera_framing: follow_cloth\nsim: {table_size: [3.5, 2.5]}\n");
+  CellSpec s;
+  ReadCellYaml(f, &s);
+  EXPECT_EQ(s.camera_framing, CameraFraming::kFollowCloth);
+  ASSERT_TRUE(s.table_size.has_value());
+  EXPECT_DOUBLE_EQ((*s.table_size)[0], 3.5);
+  EXPECT_DOUBLE_EQ((*s.table_size)[1], 2.5);
 }
 
 }  // namespace

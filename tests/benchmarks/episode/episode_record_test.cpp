@@ -98,7 +98,7 @@ TEST(EpisodeRecordTest, TheReaderNamesTheFieldThatIsWrong) {
   json j = ToJson(ARecord());
   j["schema"] = 1;
   EXPECT_EQ(ErrorOf(j),
-            "f.jsonl:4: field 'schema': version 1, this reader reads 2 (docs/trials_format.md)");
+            "f.jsonl:4: field 'schema': version 1, this reader reads 2 to 3 (docs/trials_format.md)");
   j = ToJson(ARecord());
   j.erase("trial_id");
   EXPECT_EQ(ErrorOf(j), "f.jsonl:4: field 'trial_id': missing");
