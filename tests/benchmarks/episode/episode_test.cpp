@@ -23,6 +23,7 @@ class FakeCell : public Cell, public DepthSensor, public GroundTruth {
   OutcomeStatus next_status = OutcomeStatus::kOk;
   bool with_truth = false;
   bool cloth_everywhere = false;
+  bool flat_sheet = false;  // ground truth: a flat 0.4 x 0.5 m sheet of two triangles
   int arms = 0;
 
   DepthSensor& Sensor() override { return *this; }
@@ -38,6 +39,9 @@ class FakeCell : public Cell, public DepthSensor, public GroundTruth {
   const GroundTruth* ground_truth() const override { return with_truth ? this : nullptr; }
   // ground truth: node k at height 0.01 k; arm 0 holds nodes 3 and 5 once an action ran
   std::vector<Eigen::Vector3d> NodePositions() const override {
+    if (flat_sheet)
+      return {{-0.2, -0.25, 0.0015}, {0.2, -0.25, 0.0015}, {0.2, 0.25, 0.0015},
+              {-0.2, 0.25, 0.0015}};
     std::vector<Eigen::Vector3d> p;
     for (int k = 0; k < 8; ++k) p.emplace_back(0, 0, 0.01 * k);
     return p;
@@ -46,6 +50,11 @@ class FakeCell : public Cell, public DepthSensor, public GroundTruth {
     return arm == 0 && !actions.empty() ? std::vector<int>{3, 5} : std::vector<int>{};
   }
   double FlatArea() const override { return 0.2; }
+  std::vector<std::array<uint32_t, 3>> Triangles() const override {
+    if (!flat_sheet) return {};
+    return {{0, 1, 2}, {0, 2, 3}};
+  }
+  double Thickness() const override { return flat_sheet ? 0.003 : std::nan(""); }
   double SimTime() const override { return 1.5; }
 
  protected:
@@ -272,6 +281,36 @@ TEST(EpisodeTest, GroundTruthHeldNodesAreRecordedAfterEachAction) {
   EXPECT_TRUE(std::isnan(a.held->held_min_z[1]));
   EXPECT_EQ(a.outcome.touch, (std::vector<bool>{true, true}));
   EXPECT_DOUBLE_EQ(r.record.sim_time_s, 1.5);
+}
+
+// The referee judges the cloth before every decision, from the ground truth alone.
+TEST(EpisodeTest, TheRefereeIsRecordedAtEveryIterationWhenThereIsGroundTruth) {
+  FakeCell cell;
+  cell.with_truth = true;
+  cell.flat_sheet = true;
+  ScriptedPolicy policy;
+  policy.steps = 2;
+  const auto r = RunEpisode(cell, AlwaysWrinkled(), policy, EpisodeOptions{});
+  ASSERT_EQ(r.record.iterations.size(), 3u);
+  for (const auto& it : r.record.iterations) {
+    ASSERT_TRUE(it.referee.has_value()) << it.iter;
+    EXPECT_NEAR(it.referee->coverage, 1.0, 1e-9);  // 0.4 x 0.5 m of 0.2 m^2
+    EXPECT_EQ(it.referee->max_layers, 1);
+    EXPECT_DOUBLE_EQ(it.referee->global_percent, 100.0);
+    ASSERT_TRUE(it.perception.has_value());
+    ASSERT_TRUE(it.perception->camera_position.has_value());
+    EXPECT_DOUBLE_EQ(it.perception->camera_position->z(), 1.0);
+  }
+  // written and read back by the one writer and reader
+  const EpisodeRecord back = EpisodeFromJson(ToJson(r.record), "test");
+  ASSERT_TRUE(back.iterations[1].referee.has_value());
+  EXPECT_DOUBLE_EQ(back.iterations[1].referee->coverage, r.record.iterations[1].referee->coverage);
+  // no ground truth or no referee: none recorded
+  EpisodeOptions off;
+  off.referee.reset();
+  EXPECT_FALSE(RunEpisode(cell, AlwaysWrinkled(), policy, off).record.iterations[0].referee);
+  cell.with_truth = false;
+  EXPECT_FALSE(RunEpisode(cell, AlwaysWrinkled(), policy, {}).record.iterations[0].referee);
 }
 
 TEST(EpisodeTest, ClothOnTheImageBorderEndsTheEpisodeOutOfView) {
