@@ -126,11 +126,13 @@ void RegisterDualArmCommands(CLI::App& app, int argc, char** argv) {
   auto* d = run->add_subcommand(
       "dual-arm",
       "dual-arm flattening with the URDF arms (thesis 4.6.2): --suite benchmark8 (8 "
-      "single-wrinkle states x 5 repeats, Table 4.3) or towels (10 towels, dual vs single arm, "
-      "Table 4.4); trials.jsonl, tables, CSVs, plots and Fig. 4.8-style pictures in the run "
+      "single-wrinkle states x 5 repeats, Table 4.3), towels (30 towels, dual vs single arm, "
+      "Table 4.4) or towels-tuning; trials.jsonl, tables, CSVs, plots and Fig. 4.8-style pictures in the run "
       "folder");
-  d->add_option("--suite", da->suite, "benchmark8 or towels")
-      ->check(CLI::IsMember({"benchmark8", "towels"}))
+  d->add_option("--suite", da->suite,
+                "benchmark8, towels (30 evaluation towels) or towels-tuning (8 towels of other "
+                "seeds, for choosing constants)")
+      ->check(CLI::IsMember({"benchmark8", "towels", "towels-tuning"}))
       ->capture_default_str();
   AddCommonOptions(d, da.get());
   d->callback([da, command] { RunSuite(*da, da->suite, command); });
@@ -155,16 +157,17 @@ void RegisterDualArmCommands(CLI::App& app, int argc, char** argv) {
   auto* s = scenes->add_subcommand(
       "dual-arm",
       "write the dual-arm benchmark states (scenes/dual_arm/benchmark8: 8 single wrinkles at "
-      "-45..45 deg; scenes/dual_arm/towels: 10 crumpled towels) with their manifests");
-  s->add_option("--suite", sa->first, "benchmark8, towels or all")
-      ->check(CLI::IsMember({"benchmark8", "towels", "all"}))
+      "-45..45 deg; scenes/dual_arm/towels: 30 crumpled towels; towels-tuning: 8 more) with their "
+      "manifests");
+  s->add_option("--suite", sa->first, "benchmark8, towels, towels-tuning or all")
+      ->check(CLI::IsMember({"benchmark8", "towels", "towels-tuning", "all"}))
       ->capture_default_str();
   s->add_option("-o,--out", sa->second, "folder (default: the source tree's scenes/dual_arm)");
   s->callback([sa] {
     const std::string root =
         sa->second.empty() ? DataPath("scenes/dual_arm")
                            : sa->second;
-    for (const std::string suite : {"benchmark8", "towels"}) {
+    for (const std::string suite : {"benchmark8", "towels", "towels-tuning"}) {
       if (sa->first != "all" && sa->first != suite) continue;
       const sim::ClothMaterial material =
           suite == "benchmark8"

@@ -77,8 +77,10 @@ bool DualArmSuiteOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (suite != "benchmark8" && suite != "towels" && suite != "garments")
-    return fail("suite must be benchmark8, towels or garments, got '" + suite + "'");
+  if (suite != "benchmark8" && suite != "towels" && suite != "towels-tuning" &&
+      suite != "garments")
+    return fail("suite must be benchmark8, towels, towels-tuning or garments, got '" + suite +
+                "'");
   if (repeats < 0 || repeats > 1000) return fail("repeats must be in [0, 1000]");
   if (pictures != "all" && pictures != "first" && pictures != "none")
     return fail("pictures must be all, first or none");
@@ -93,7 +95,8 @@ bool DualArmSuiteOptions::IsValid(std::string* why) const {
 std::vector<DualArmTrialConfig> ResolveDualArmTrials(const DualArmSuiteOptions& o,
                                                      const std::string& run_dir) {
   std::vector<DualArmTrialConfig> states;
-  if (o.suite == "benchmark8" || o.suite == "towels") {
+  const bool towels = o.suite == "towels" || o.suite == "towels-tuning";
+  if (o.suite == "benchmark8" || towels) {
     const std::string dir = (fs::path(ScenesDir(o)) / o.suite).string();
     const nlohmann::json m = ReadManifest(dir);
     int k = 0;
@@ -132,7 +135,7 @@ std::vector<DualArmTrialConfig> ResolveDualArmTrials(const DualArmSuiteOptions& 
   std::vector<policies::DualArmMode> modes = o.modes;
   if (modes.empty()) {
     modes = {policies::DualArmMode::kDual};
-    if (o.suite == "towels") modes.push_back(policies::DualArmMode::kSingle);
+    if (towels) modes.push_back(policies::DualArmMode::kSingle);
   }
   const int repeats = o.repeats > 0 ? o.repeats : (o.suite == "benchmark8" ? 5 : 1);
   std::vector<DualArmTrialConfig> trials;

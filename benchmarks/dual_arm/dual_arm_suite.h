@@ -1,7 +1,8 @@
 #pragma once
 // The dual-arm flattening suites (thesis 4.6.2) over the simulated cell with the URDF arms:
 // - "benchmark8": the eight single-wrinkle states x 5 repeats, dual-arm policy (Table 4.3);
-// - "towels": ten highly wrinkled towel states, dual-arm and single-arm policies (Table 4.4,
+// - "towels": thirty highly wrinkled towel states (seeds 101-130; "towels-tuning": eight more,
+//   seeds 901-908, for choosing constants), dual-arm and single-arm policies (Table 4.4,
 //   the simulated part: our virtual camera stands for the robot head);
 // - "garments": ten dual-arm trials each of towel, t-shirt and shorts (Table 4.5), on the
 //   garment presets of scenes/garments/ (crumpled per trial from a seed).

@@ -168,23 +168,27 @@ nlohmann::json WriteDualArmStates(const std::string& suite, const std::string& d
                              {"file", file},
                              {"angle_deg", a * 180.0 / kPi}});
     }
-  } else if (suite == "towels") {
+  } else if (suite == "towels" || suite == "towels-tuning") {
     const sim::CrumpleOptions o = TowelCrumpleOptions(0);
     m["generator"] = {{"kind", "crumple"},
                       {"drops", o.drops},
                       {"lift", {o.lift_min, o.lift_max}},
                       {"sideways", {o.sideways_min, o.sideways_max}},
                       {"recentre", o.recentre}};
-    for (int k = 1; k <= 10; ++k) {
+    // Evaluation towels are seeds 101-130; constants chosen by running the suite (pull gain,
+    // lean) are chosen on the tuning towels, seeds 901-908, which no evaluation run uses.
+    const bool tuning = suite == "towels-tuning";
+    for (int k = 1; k <= (tuning ? 8 : 30); ++k) {
       const std::string file = "towel" + std::to_string(k) + ".snap";
-      const uint64_t seed = 100 + k;
+      const uint64_t seed = (tuning ? 900 : 100) + k;
       const sim::Snapshot s = MakeTowelState(material, seed);
       sim::SaveSnapshot((fs::path(dir) / file).string(), s.material, s.state);
       m["states"].push_back({{"name", "towel" + std::to_string(k)}, {"file", file},
                              {"seed", seed}});
     }
   } else {
-    throw Error("unknown dual-arm state suite '" + suite + "' (expected benchmark8 or towels)");
+    throw Error("unknown dual-arm state suite '" + suite +
+                "' (expected benchmark8, towels or towels-tuning)");
   }
   std::ofstream(fs::path(dir) / "manifest.json") << m.dump(2) << "\n";
   return m;

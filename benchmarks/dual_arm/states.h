@@ -4,7 +4,7 @@
 // - benchmark8: eight single-wrinkle states, the wrinkle at -45 ... 45 deg from the robot's view
 //   (thesis Fig. 4.9): a flat cloth whose nodes are laid over an arc-length preserving bump
 //   along a line through the cloth centre, settled, then turned by the angle;
-// - towels: ten highly wrinkled towel states (Table 4.4): a flat towel crumpled by seeded
+// - towels: thirty highly wrinkled towel states (Table 4.4): a flat towel crumpled by seeded
 //   low grasp-lift-drops (sim/crumple.h), then settled.
 // Repeats of a state differ by a seeded rigid perturbation (PerturbState), since the simulation
 // is deterministic.
@@ -66,7 +66,7 @@ using sim::PerturbState;
 /// The seed of repeat r (1-based) of state index i (1-based): i x 1000 + r.
 uint64_t RepeatSeed(int state_index, int repeat);
 
-/// Writes the states of a suite ("benchmark8" or "towels") into `dir` (created): state files
+/// Writes the states of a suite ("benchmark8", "towels" or "towels-tuning") into `dir`: files
 /// and manifest.json (format, suite, material, generator parameters, per state its file,
 /// angle or seed). Returns the manifest. Throws cb::Error on failure.
 nlohmann::json WriteDualArmStates(const std::string& suite, const std::string& dir,
