@@ -31,6 +31,28 @@ double MedianDepth(const Frame& frame, const cv::Mat& support) {
 
 }  // namespace
 
+FlatnessOptions FlatnessOptions::ForDepthNoise(double sigma_z) {
+  // Every constant is derived in flatness.h (ForDepthNoise) and docs/perception.md.
+  constexpr double kDeg = kPi / 180;
+  constexpr double kCap = 5 * kDeg;        // the 2 mm x 10 mm ridge (6.9 deg) must leave it
+  constexpr double kRing = 5 * kDeg;       // 2/5/10/20 mm ridges fill 1/3/6/10 rings
+  constexpr double kMaxSmoothing = 0.01;   // [m] sigma of the smallest wrinkle (keeps >= 1/2 slope)
+  constexpr double kMinStep = 0.002;       // [m] ~1 px of the benchmark camera at 1 m
+  const double sz = std::max(0.0, sigma_z);
+  // Tilt of a 2 sigma_z depth step after Gaussian smoothing of sigma_s: 2 sz / (sqrt(2 pi) s).
+  const double tilt_per_smoothing = 2 * sz / std::sqrt(2 * kPi);
+  FlatnessOptions o;
+  o.cap = kCap;
+  o.inclination_bin = kRing;
+  o.smoothing_sigma = tilt_per_smoothing / std::tan(kCap);
+  if (o.smoothing_sigma > kMaxSmoothing) {
+    o.smoothing_sigma = kMaxSmoothing;
+    o.cap = std::atan(tilt_per_smoothing / kMaxSmoothing);
+  }
+  o.normal_step = std::max(kMinStep, 0.5 * o.smoothing_sigma);
+  return o;
+}
+
 bool FlatnessOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
@@ -39,6 +61,7 @@ bool FlatnessOptions::IsValid(std::string* why) const {
   if (!(window > 0 && window < 10)) return fail("window must be in (0, 10) m");
   if (!(smoothing_sigma >= 0 && smoothing_sigma < 1)) return fail("smoothing_sigma must be in [0, 1) m");
   if (!(normal_step > 0 && normal_step < 1)) return fail("normal_step must be in (0, 1) m");
+  if (!(cap > 0 && cap < kPi / 2)) return fail("cap must be in (0, pi/2) rad");
   if (!(inclination_bin > 0 && inclination_bin <= kPi / 2))
     return fail("inclination_bin must be in (0, pi/2] rad");
   if (azimuth_bins < 1 || azimuth_bins > 360) return fail("azimuth_bins must be in [1, 360]");
@@ -213,10 +236,10 @@ double GlobalInstability(const Frame& frame, const FlatnessOptions& opt, cv::Mat
   const Eigen::Vector3d axis = mean_n.normalized();
   const Eigen::Vector3d e1 = axis.unitOrthogonal();
   const Eigen::Vector3d e2 = axis.cross(e1);
-  const int rings = int(std::ceil(kPi / 2 / opt.inclination_bin - 1e-9));
-  std::vector<double> ring_cos(rings);  // cos of each ring's lower edge
-  for (int r = 0; r < rings; ++r) ring_cos[r] = std::cos(r * opt.inclination_bin);
-  const int bins = 1 + (rings - 1) * opt.azimuth_bins;
+  // Bins: 0 = the cap [0, cap); then rings [cap + (r - 1) bin, cap + r bin), r = 1..rings (the
+  // last one reaching 90 deg and holding anything beyond), each of azimuth_bins sectors.
+  const int rings = std::max(1, int(std::ceil((kPi / 2 - opt.cap) / opt.inclination_bin - 1e-9)));
+  const int bins = 1 + rings * opt.azimuth_bins;
   const int tiles_x = (cols + win - 1) / win, tiles_y = (rows + win - 1) / win;
   std::vector<int> hist(size_t(tiles_x) * tiles_y * bins, 0);
   std::vector<int> filled(size_t(tiles_x) * tiles_y, 0);
@@ -227,14 +250,14 @@ double GlobalInstability(const Frame& frame, const FlatnessOptions& opt, cv::Mat
     for (int u = 0; u < bw; ++u) {
       if (!h[u]) continue;
       const Eigen::Vector3d n(nr[u][0], nr[u][1], nr[u][2]);
-      const double c = n.dot(axis);
-      int ring = 0;
-      while (ring + 1 < rings && c < ring_cos[ring + 1]) ++ring;
+      // Inclination from the axis (atan2 keeps small angles accurate, unlike acos).
+      const double incl = std::atan2(n.cross(axis).norm(), n.dot(axis));
       int bin = 0;
-      if (ring > 0) {
+      if (incl >= opt.cap) {
+        const int ring = std::min(rings - 1, int((incl - opt.cap) / opt.inclination_bin));
         const double az = std::atan2(n.dot(e2), n.dot(e1)) + kPi;  // [0, 2 pi]
         const int sector = std::min(opt.azimuth_bins - 1, int(az * az_scale));
-        bin = 1 + (ring - 1) * opt.azimuth_bins + sector;
+        bin = 1 + ring * opt.azimuth_bins + sector;
       }
       const size_t tile = size_t((v + oy) / win) * tiles_x + (u + ox) / win;  // image-anchored
       ++hist[tile * bins + bin];

@@ -1,16 +1,18 @@
 #pragma once
 // Flatness of the visible cloth (thesis 3.7.2), from either perception method.
 //
-// Global instability: surface normals of the back-projected, lightly smoothed depth are turned
-// into inclination and azimuth about the cloth's mean normal; in square windows tiling the image
-// the entropy of the two-dimensional (inclination, azimuth) histogram is taken (Ramisa et al.
-// 2012, "wrinkledness"), and the entropies are averaged over the windows on the cloth, weighted
-// by their normal counts. 0 for a plane.
+// Global instability: surface normals of the back-projected depth (smoothed only as much as the
+// sensor's noise needs, FlatnessOptions::ForDepthNoise) are turned into inclination and azimuth
+// about the cloth's mean normal; in square windows tiling the image the entropy (natural log,
+// nats) of the two-dimensional (inclination, azimuth) histogram is taken (Ramisa et al. 2012,
+// "wrinkledness"), and the entropies are averaged over the windows on the cloth, weighted by
+// their normal counts. 0 for a plane.
 //
-//   inclination bins of 10 deg: [0,10) is one "cap" bin (azimuth is undefined for a normal along
-//   the axis, and noise would otherwise spread a flat cloth over every azimuth bin), then
-//   [10,20) ... [80,90], each split into 8 azimuth sectors of 45 deg: 1 + 8 x 8 = 65 bins, so
-//   the entropy lies in [0, ln 65 = 4.17] nats.
+//   inclination: an azimuth-free cap [0, cap) (azimuth is undefined for a normal along the
+//   axis, and noise would otherwise spread a flat cloth over every azimuth bin), then rings of
+//   `inclination_bin` up to 90 deg, each split into `azimuth_bins` sectors. With the defaults
+//   (cap 5 deg, rings of 5 deg, 8 sectors of 45 deg) there are 1 + 17 x 8 = 137 bins, so the
+//   entropy lies in [0, ln 137 = 4.92] nats.
 //
 // Local score: the score of the largest-scoring wrinkle (Wrinkle::score, ln(length_mm x
 // height_mm)), as the thesis uses the largest wrinkle's score; a cloth without wrinkles has the
@@ -28,23 +30,52 @@ namespace cb::perception {
 
 /// Options of the global flatness measure. Lengths are metric and turned into pixels with the
 /// pixel pitch at the cloth's median depth, so the measure does not change with resolution.
+/// The defaults are ForDepthNoise(0): the benchmark's simulated camera, whose depth is exact to
+/// ~1e-6 relative (docs/rendering.md). A real sensor should use ForDepthNoise(its sigma_z).
 struct FlatnessOptions {
   /// [m] side of the square entropy windows (Ramisa et al. 2012 use local neighbourhoods; 2 cm
   /// holds a few normals across a 1-2 cm wide wrinkle flank: 11 px at VGA from 1 m).
   double window = 0.02;
-  /// [m] Gaussian sigma of the depth smoothing before normals. Real depth sensors need it: the
-  /// three CTU Kinect maps (garments spread flat, 1.0-1.3 m) give 1.4-1.7 nats with 3 mm
-  /// (disparity steps of 3-4 mm and sigma 1.5-3 mm noise dominate the normals), 0.15-0.3 nats
-  /// with 10 mm. A 1 cm sigma still leaves a 1 cm x 6 cm wrinkle's flanks steeper than the cap.
-  double smoothing_sigma = 0.01;
-  /// [m] half baseline of the central differences giving the tangents (3 px at VGA from 1 m).
-  double normal_step = 0.005;
-  /// [rad] inclination bin width; the first bin is the azimuth-free cap (see above).
-  double inclination_bin = 10.0 * 3.14159265358979323846 / 180.0;
+  /// [m] Gaussian sigma of the depth smoothing before normals (0 = none). See ForDepthNoise.
+  double smoothing_sigma = 0.0;
+  /// [m] half baseline of the central differences giving the tangents. See ForDepthNoise.
+  double normal_step = 0.002;
+  /// [rad] half-angle of the azimuth-free cap: normals closer than this to the cloth's mean
+  /// normal count as flat, whatever their azimuth. See ForDepthNoise.
+  double cap = 5.0 * 3.14159265358979323846 / 180.0;
+  /// [rad] width of the inclination rings beyond the cap.
+  double inclination_bin = 5.0 * 3.14159265358979323846 / 180.0;
   /// Azimuth sectors per inclination ring (45 deg each).
   int azimuth_bins = 8;
   /// A window counts when at least this fraction of its pixels has a normal.
   double min_window_fill = 0.5;
+
+  /// Options for a depth sensor whose depth error has standard deviation `sigma_z` [m] (0 for
+  /// the noise-free simulated camera). The derivation (docs/perception.md, "Global flatness"):
+  ///   - The smallest wrinkle the measure must see is a ridge of amplitude A = 2 mm and sigma
+  ///     s = 10 mm (the thesis halts at wrinkles ~0.5 cm; ours must still rank 2 mm ones). Its
+  ///     steepest slope is A/s e^{-1/2} = 0.121 (6.9 deg). Cap and rings are 5 deg, so that
+  ///     ridge leaves the cap and the ridges of 2, 5, 10, 20 mm (steepest 6.9, 16.9, 31.2, 50.5
+  ///     deg) fill 1, 3, 6, 10 rings.
+  ///   - Noise must stay in the cap. Model the depth error, conservatively, as steps of 2 sigma_z
+  ///     (a Kinect's disparity step is about 2 sigma_z, Khoshelham & Elberink 2012; for white
+  ///     noise it bounds neighbour differences at 1.4 sigma and gives no credit for averaging).
+  ///     A step H smoothed by a Gaussian of sigma_s has its steepest slope H / (sqrt(2 pi)
+  ///     sigma_s), and central differences average that slope, so the tilt it causes is at most
+  ///     2 sigma_z / (sqrt(2 pi) sigma_s). Keeping it below tan(cap) gives
+  ///     sigma_s = 2 sigma_z / (sqrt(2 pi) tan 5 deg) = 9.1 sigma_z.
+  ///   - Smoothing also lowers a wrinkle's slope: a ridge of sigma s becomes one of
+  ///     sqrt(s^2 + sigma_s^2), its steepest slope scaled by s^2 / (s^2 + sigma_s^2). Beyond
+  ///     sigma_s = 10 mm the smallest wrinkle (s = 10 mm) would lose more than half of it, so
+  ///     sigma_s stops there and the cap widens instead to atan(2 sigma_z / (sqrt(2 pi) 1 cm)):
+  ///     a Kinect at 1.2-1.3 m (sigma_z = 1.4e-3 z^2 = 2.0-2.4 mm) gets 1 cm and a 9.1-10.8
+  ///     deg cap.
+  ///   - normal_step = max(2 mm, sigma_s / 2): central differences over +-d read the steepest
+  ///     slope of a Gaussian profile of sigma s' low by d^2 / (3 s'^2) (Taylor), so d = sigma_s / 2
+  ///     (s' >= sigma_s) loses at most 8 %; 2 mm (about one pixel of the benchmark camera, 1.8 mm
+  ///     at 1 m) loses 1.3 % of the unsmoothed smallest wrinkle and is the finest the sampling
+  ///     gives. The noise-free camera (depth exact to ~1e-6 m) needs no smoothing at all.
+  static FlatnessOptions ForDepthNoise(double sigma_z);
 
   /// True when every option is in range; otherwise says which one in `why`.
   bool IsValid(std::string* why) const;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -227,10 +228,23 @@ TEST_P(CtuMaps, ParseFlatWithoutLargeWrinkles) {
   f.camera = CameraModel();  // the Kinect VGA defaults above
   f.depth = io::ReadDepthPng16(dir + std::get<0>(GetParam()));
   ASSERT_EQ(f.depth.size(), cv::Size(640, 480));
-  const Parse p = ParseFrame(f, With(std::get<1>(GetParam())));
+  // The global flatness with the sensor's noise figure (FlatnessOptions::ForDepthNoise):
+  // Khoshelham & Elberink 2012, sigma_z = 1.4e-3 z^2 at the map's median depth (2.0, 1.6,
+  // 1.6 mm at 1.19, 1.05, 1.08 m).
+  std::vector<float> z;
+  for (int v = 0; v < f.depth.rows; ++v)
+    for (int u = 0; u < f.depth.cols; ++u)
+      if (std::isfinite(f.depth.at<float>(v, u)) && f.depth.at<float>(v, u) > 0)
+        z.push_back(f.depth.at<float>(v, u));
+  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+  const double zm = z[z.size() / 2];
+  ParseOptions opt = With(std::get<1>(GetParam()));
+  opt.flatness = FlatnessOptions::ForDepthNoise(1.4e-3 * zm * zm);
+  const Parse p = ParseFrame(f, opt);
   // "High global flatness": flatter than a synthetic cloth with four 2 cm ridges (the
-  // monotonicity test's family), whose instability is computed here.
-  static const double ridged = [] {
+  // monotonicity test's family), noise-free, whose instability is computed here with the same
+  // options.
+  const double ridged = [&] {
     auto h = [](double x, double y) {
       const double angle[4] = {0.3, 1.2, 2.0, 2.7}, offset[4] = {-0.1, 0.05, 0.12, -0.02};
       double z = 0.005;
@@ -245,7 +259,7 @@ TEST_P(CtuMaps, ParseFlatWithoutLargeWrinkles) {
     o.march_step = 0.001;
     return GlobalInstability(testing::RenderHeightField(CameraModel::DefaultOverhead(320, 240),
                                                         h, testing::Rectangle(0.5, 0.4), o),
-                             {});
+                             opt.flatness);
   }();
   EXPECT_LT(p.flatness.global_instability, ridged);
   // "No large wrinkle": none reaches the thesis's smallest detectable wrinkle height (3.7.2:
