@@ -42,8 +42,11 @@ bool ParseOptions::IsValid(std::string* why) const {
     if (!surface.IsValid(&w)) return fail("surface");
     if (!wrinkles.IsValid(&w)) return fail("wrinkles");
     if (compute_grasps && !grasps.IsValid(&w)) return fail("grasps");
-  } else if (!clustering.IsValid(&w)) {
-    return fail("clustering");
+  } else {
+    if (!clustering.IsValid(&w)) return fail("clustering");
+    // The local flatness runs the geometry wrinkle extraction for either method.
+    if (compute_flatness && !surface.IsValid(&w)) return fail("surface");
+    if (compute_flatness && !wrinkles.IsValid(&w)) return fail("wrinkles");
   }
   if (compute_flatness) {
     if (!flatness.IsValid(&w)) return fail("flatness");
@@ -104,7 +107,15 @@ Parse ParseFrame(const Frame& frame, const ParseOptions& options) {
   }
   if (options.compute_flatness) {
     const auto t = std::chrono::steady_clock::now();
-    p.flatness = ComputeFlatness(frame, p.wrinkles, options.calibration, options.flatness);
+    if (options.method == ParseMethod::kGeometry) {
+      p.flatness = ComputeFlatness(frame, p.wrinkles, options.calibration, options.flatness);
+    } else {
+      // One local flatness for both methods (thesis 3.7.2, Eq. 4.6 needs triplets): the
+      // geometry parser's wrinkles measure it; the parse keeps the clustering wrinkles.
+      const SurfaceMaps maps = ComputeSurfaceMaps(frame, options.surface);
+      const std::vector<Wrinkle> geometry = ExtractWrinkles(frame, maps, options.wrinkles);
+      p.flatness = ComputeFlatness(frame, geometry, options.calibration, options.flatness);
+    }
     p.timings.flatness_ms = MsSince(t);
   }
   p.timings.total_ms = MsSince(t_start);
@@ -154,6 +165,8 @@ std::string ParseToJson(const Parse& p, int indent) {
   const Flatness& f = p.flatness;
   j["flatness"] = {{"global_instability_nats", Num(f.global_instability)},
                    {"global_percent", Num(f.global_percent)},
+                   {"local_volume_m3", Num(f.local_volume)},
+                   {"local_log_volume", Num(f.local_log_volume)},
                    {"local_score", Num(f.local_score)},
                    {"local_percent", Num(f.local_percent)},
                    {"visible_area_m2", Num(f.visible_area)},

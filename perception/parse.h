@@ -4,10 +4,12 @@
 //
 //   geometry:   ComputeSurfaceMaps -> ExtractWrinkles -> ComputeGraspCandidates -> flatness
 //   clustering: DetectWrinklesClustering (thesis 3.4; no triplets, so no grasp candidates)
-//               -> flatness
+//               -> flatness, whose local figure comes from ComputeSurfaceMaps ->
+//                  ExtractWrinkles (no grasps), as for the geometry method
 //
 // Both methods return the same Wrinkle type with the same metric score (ln(length_mm x
-// height_mm)), so local flatness and every policy work with either.
+// height_mm)), so every policy works with either. Local flatness is one measure for both: the
+// Eq. 4.6 volume of the largest wrinkle the geometry parser finds on the frame (flatness.h).
 
 #include <string>
 #include <string_view>
@@ -57,7 +59,8 @@ struct ParseTimings {
   double surface_ms = 0;     ///< ComputeSurfaceMaps (geometry)
   double wrinkles_ms = 0;    ///< ExtractWrinkles (geometry) or the clustering baseline
   double grasps_ms = 0;      ///< ComputeGraspCandidates (geometry)
-  double flatness_ms = 0;    ///< global / local flatness, coverage
+  double flatness_ms = 0;    ///< global / local flatness, coverage (clustering: including the
+                             ///< geometry wrinkle extraction of the local figure)
   double total_ms = 0;       ///< the whole ParseFrame call
   /// One line, e.g. "surface 12.1 wrinkles 2.0 grasps 0.4 flatness 3.2 total 17.9 ms".
   std::string Summary() const;

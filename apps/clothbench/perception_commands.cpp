@@ -81,29 +81,36 @@ struct CalibrateArgs {
 };
 
 // Thesis 3.7.2: 100 % = a flat cloth, 0 % = the worst state over 20 grasp-and-drops.
+// Global: the instability of the flat cloth and the largest over the drops (the simulated
+// camera's FlatnessOptions, ForDepthNoise(0)). Local: ln(Eq. 4.6 volume [mm^3]) of the largest
+// wrinkle of the geometry parser, which measures the local flatness of both methods; its 100 %
+// anchor is derived, not measured: ln(MinimumDetectableVolume) of the parser's options.
 void RunCalibrateFlatness(const CalibrateArgs& a) {
   using namespace cb::perception;
   if (a.drops < 1) throw Error("calibrate flatness: --drops must be >= 1");
   const sim::ClothMaterial material =
       a.material.empty() ? sim::ClothMaterial{} : sim::LoadMaterialYaml(a.material);
   sim::SimCell cell(material);
-  ParseOptions geo, clu;
-  geo.compute_flatness = clu.compute_flatness = false;
-  geo.keep_maps = clu.keep_maps = false;
-  clu.method = ParseMethod::kClustering;
-  const FlatnessOptions fo;
-  auto largest_score = [&](const Frame& f) {
-    double s = -1e300;
-    for (const ParseOptions* o : {&geo, &clu})
-      for (const Wrinkle& w : ParseFrame(f, *o).wrinkles) s = std::max(s, w.score);
-    return s;
+  ParseOptions geo;
+  geo.compute_flatness = false;
+  geo.compute_grasps = false;
+  geo.keep_maps = false;
+  const FlatnessOptions fo = FlatnessOptions::ForDepthNoise(0);  // the noise-free sim camera
+  const double log_min_volume = std::log(MinimumDetectableVolume(geo.wrinkles) * 1e9);
+  auto largest_log_volume = [&](const Frame& f) {
+    double v = 0;
+    for (const Wrinkle& w : ParseFrame(f, geo).wrinkles) v = std::max(v, Eq46Volume(w));
+    return v > 0 ? std::log(v * 1e9) : -1e300;  // [ln mm^3]
   };
   const Frame flat = cell.Sensor().Capture();
   FlatnessCalibration c;
   c.global_flat = GlobalInstability(flat, fo);
-  // A flat cloth has no wrinkle worth the name; the thesis's lower bound ln(10 x 10) (3.7.2, in
-  // mm) is the 100 % reference unless the flat cloth itself scores more.
-  c.local_flat = std::max(std::log(10.0 * 10.0), largest_score(flat));
+  // A wrinkle on the flat cloth would raise the anchor (and say the flat state is not flat).
+  const double flat_local = largest_log_volume(flat);
+  if (flat_local > log_min_volume)
+    spdlog::warn("the flat cloth has a wrinkle of ln volume {:.2f} (> ln min {:.2f})", flat_local,
+                 log_min_volume);
+  c.local_flat = std::max(log_min_volume, flat_local);
   c.flat_area = VisibleArea(flat);
   c.global_worst = c.global_flat;
   c.local_worst = c.local_flat;
@@ -114,18 +121,19 @@ void RunCalibrateFlatness(const CalibrateArgs& a) {
     const sim::CrumpleResult r = sim::Crumple(&cell.world(), co);
     if (!r.ok) throw Error("calibrate flatness: drop " + std::to_string(k) + ": " + r.reason);
     const Frame f = cell.Sensor().Capture();
-    const double g = GlobalInstability(f, fo), l = largest_score(f);
+    const double g = GlobalInstability(f, fo), l = largest_log_volume(f);
     if (std::isfinite(g)) c.global_worst = std::max(c.global_worst, g);
     c.local_worst = std::max(c.local_worst, l);
-    spdlog::info("drop {}/{}: global instability {:.3f} nats, largest score {:.2f}", k, a.drops,
-                 g, l);
+    spdlog::info("drop {}/{}: global instability {:.3f} nats, largest ln Eq. 4.6 volume {:.2f}",
+                 k, a.drops, g, l);
   }
   c.provisional = false;
   c.source = "clothbench calibrate flatness: material '" + material.name + "', flat cloth, then " +
              std::to_string(a.drops) + " successive random grasp-lift-drops (sim::Crumple, one drop "
              "each, seeds " + std::to_string(a.seed) + ".." +
              std::to_string(a.seed + uint64_t(a.drops) - 1) +
-             "); worst = max over the drops, local over both methods";
+             "); worst = max over the drops; local = ln(Eq. 4.6 volume [mm^3]) of the geometry "
+             "parser's largest wrinkle, 100 % at ln(its smallest admitted volume)";
   std::string why;
   if (!c.IsValid(&why)) throw Error("calibrate flatness: the measured constants are unusable: " + why);
   WriteFlatnessCalibration(a.out, c);

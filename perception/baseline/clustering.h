@@ -6,13 +6,18 @@
 //         --single-linkage merge while distance <= sigma_2 (35 px)--> wrinkles, largest first.
 //
 // Every wrinkle is returned as the shared cb::perception::Wrinkle, measured metrically through
-// the camera so that score and local flatness are defined exactly as for the geometry method:
+// the camera so that the score (which a policy reads) is defined as for the geometry method.
+// These measures are the baseline's own and not comparable with the geometry method's triplet
+// measures (its height is a peak amplitude, ~2.5x a triplet height on a Gaussian ridge), so the
+// local flatness does not read them: ParseFrame measures it with the geometry parser for both
+// methods (flatness.h).
 //   length  = 3D distance between the Alg. 1 end points (back-projected with their depth),
 //   height  = 95th percentile of |d - d_c| over the wrinkle's pixels (a robust peak of the same
 //             deviation the detector thresholds),
 //   width   = metric area of the wrinkle's pixels / length,
 //   score   = ln(max(1, length_mm x height_mm)) (the thesis's local-flatness score, 3.7.2),
-//   volume  = length x width x height (Eq. 4.6 with the cluster as a single "triplet"),
+//   volume  = length x width x height (Eq. 4.6 with the cluster as a single "triplet"; not the
+//             local flatness, which needs real triplets),
 //   flattening_distance = (arc length - chord) of the depth profile across the wrinkle through
 //             its centre, x Coeff_spring (Eq. 4.7 with one cross-section).
 // No triplets are produced (the baseline has none: thesis 3.4).

@@ -88,7 +88,11 @@ FlatnessCalibration DefaultFlatnessCalibration() {
   FlatnessCalibration c;
   c.global_flat = 0.0;
   c.global_worst = 1.2502143851223220e+00;
-  c.local_flat = 4.6051701859880918e+00;  // ln(10 mm x 10 mm), thesis 3.7.2
+  // Made with the measures before the local scale became ln(Eq. 4.6 volume [mm^3]) and the
+  // global one gained its 5 deg cap and rings: local_flat was ln(10 mm x 10 mm) and local_worst
+  // a largest ln(length_mm x height_mm). All but flat_area must be regenerated (the new
+  // local_flat is ln(MinimumDetectableVolume) = ln 400 = 5.99); see docs/perception.md.
+  c.local_flat = 4.6051701859880918e+00;
   c.local_worst = 9.0021439997112829e+00;
   c.flat_area = 2.0029619000033122e-01;
   c.provisional = false;
@@ -134,7 +138,7 @@ void WriteFlatnessCalibration(const std::string& path, const FlatnessCalibration
   fs.writeComment(
       "clothbench flatness calibration (thesis 3.7.2): 100 % at *_flat, 0 % at *_worst.\n"
       "global: mean window entropy of normal (inclination, azimuth) histograms [nats];\n"
-      "local: ln(length_mm x height_mm) of the largest wrinkle; flat_area [m^2] for coverage.");
+      "local: ln(Eq. 4.6 volume [mm^3]) of the largest geometry wrinkle; flat_area [m^2].");
   fs << "global_flat" << c.global_flat << "global_worst" << c.global_worst;
   fs << "local_flat" << c.local_flat << "local_worst" << c.local_worst;
   fs << "flat_area" << c.flat_area << "provisional" << int(c.provisional);
@@ -144,9 +148,19 @@ void WriteFlatnessCalibration(const std::string& path, const FlatnessCalibration
 std::string Flatness::Summary() const {
   char buf[256];
   std::snprintf(buf, sizeof(buf),
-                "global %.1f %% (%.3f nats), local %.1f %% (score %.2f), coverage %.1f %%",
-                global_percent, global_instability, local_percent, local_score, 100 * coverage);
+                "global %.1f %% (%.3f nats), local %.1f %% (Eq. 4.6 volume %.0f mm^3), "
+                "coverage %.1f %%",
+                global_percent, global_instability, local_percent, local_volume * 1e9,
+                100 * coverage);
   return buf;
+}
+
+double Eq46Volume(const Wrinkle& w) {
+  const size_t nt = w.triplets.size();
+  if (nt == 0) return 0;
+  double swh = 0;
+  for (const Triplet& t : w.triplets) swh += t.width * t.height;
+  return w.length * swh / nt;  // the expression of MeasureWrinkle, so the two agree bit for bit
 }
 
 double ToPercent(double value, double flat, double worst) {
@@ -302,11 +316,15 @@ Flatness ComputeFlatness(const Frame& frame, const std::vector<Wrinkle>& wrinkle
   f.global_instability = GlobalInstability(frame, opt, nullptr, &f.windows);  // validates input
   f.cloth_pixels = cv::countNonZero(ClothSupport(frame));
   f.global_percent = ToPercent(f.global_instability, cal.global_flat, cal.global_worst);
-  f.local_score = cal.local_flat;
-  for (const Wrinkle& w : wrinkles) f.local_score = std::max(f.local_score, w.score);
-  f.local_percent = f.cloth_pixels > 0 ? ToPercent(f.local_score, cal.local_flat, cal.local_worst)
-                                       : kNaN;
-  if (f.cloth_pixels == 0) f.local_score = kNaN;
+  f.local_volume = 0;
+  for (const Wrinkle& w : wrinkles) f.local_volume = std::max(f.local_volume, Eq46Volume(w));
+  f.local_log_volume = f.local_volume > 0
+                           ? std::max(cal.local_flat, std::log(f.local_volume * 1e9))  // mm^3
+                           : cal.local_flat;
+  f.local_percent =
+      f.cloth_pixels > 0 ? ToPercent(f.local_log_volume, cal.local_flat, cal.local_worst) : kNaN;
+  if (f.cloth_pixels == 0) f.local_volume = f.local_log_volume = kNaN;
+  f.local_score = f.local_log_volume;
   f.visible_area = VisibleArea(frame);
   f.coverage = cal.flat_area > 0 ? f.visible_area / cal.flat_area : kNaN;
   return f;

@@ -14,11 +14,16 @@
 //   (cap 5 deg, rings of 5 deg, 8 sectors of 45 deg) there are 1 + 17 x 8 = 137 bins, so the
 //   entropy lies in [0, ln 137 = 4.92] nats.
 //
-// Local score: the score of the largest-scoring wrinkle (Wrinkle::score, ln(length_mm x
-// height_mm)), as the thesis uses the largest wrinkle's score; a cloth without wrinkles has the
-// calibration's flat value.
-// Both are mapped linearly to 100 % (flat calibration value or better) .. 0 % (worst value),
-// clamped. Coverage = visible cloth area / flat-cloth area, areas through the camera.
+// Local flatness (thesis 3.7.2: "the score of the current largest wrinkle (calculated by Eq.
+// 4.6)"): the Eq. 4.6 volume of the largest wrinkle, volume_w = l_r x mean over its triplets of
+// w_t h_t, on a log scale, ln(volume / 1 mm^3). Eq. 4.6 needs triplets, so only the geometry
+// parser's wrinkles carry it; ParseFrame runs the geometry wrinkle extraction for this figure
+// whichever method drives the policy, so both methods' local flatness is one measure. Anchors
+// (docs/perception.md, "Local flatness"): 100 % at ln(smallest volume the detector admits) =
+// ln(min length x min width x min height) (MinimumDetectableVolume in wrinkles.h; no wrinkle
+// reads 100 % too), 0 % at the calibration's local_worst.
+// Both global and local are mapped linearly to 100 % (flat value or better) .. 0 % (worst
+// value), clamped. Coverage = visible cloth area / flat-cloth area, areas through the camera.
 
 #include <string>
 #include <vector>
@@ -86,8 +91,11 @@ struct FlatnessOptions {
 struct FlatnessCalibration {
   double global_flat = 0.0;    ///< instability of a flat cloth [nats]
   double global_worst = 0.0;   ///< worst instability over the calibration drops [nats]
-  double local_flat = 0.0;     ///< score of the flat cloth (no wrinkle: this value)
-  double local_worst = 0.0;    ///< largest score over the calibration drops
+  /// 100 % anchor of the local scale: ln(MinimumDetectableVolume [mm^3]) of the geometry
+  /// parser's options (derived, not measured: ln(20 x 10 x 2) = ln 400 = 5.99 by default).
+  double local_flat = 0.0;
+  /// 0 % anchor: the largest ln(Eq. 4.6 volume [mm^3]) over the calibration drops.
+  double local_worst = 0.0;
   double flat_area = 0.0;      ///< [m^2] visible area of the flat cloth (0 = coverage unknown)
   bool provisional = true;     ///< true unless measured in the simulator
   std::string source;          ///< how the constants were made (free text)
@@ -107,16 +115,30 @@ void WriteFlatnessCalibration(const std::string& path, const FlatnessCalibration
 struct Flatness {
   double global_instability = 0;  ///< mean window entropy [nats]
   double global_percent = 0;      ///< 100 % flat .. 0 % worst
-  double local_score = 0;         ///< largest wrinkle's score (calibration flat value if none)
+  /// [m^3] thesis Eq. 4.6 volume of the largest wrinkle with triplets (the geometry parser's):
+  /// length x mean over its triplets of width x height; 0 when there is none.
+  double local_volume = 0;
+  /// ln(local_volume / 1 mm^3), or the calibration's local_flat when that is larger (no
+  /// wrinkle, or one below the smallest admitted volume): the value the local percent maps.
+  double local_log_volume = 0;
+  /// The same value as local_log_volume, under its former name (benchmarks/episode records it
+  /// as local_flatness_raw). It is no longer the Eq. 3.9 score of a wrinkle.
+  double local_score = 0;
   double local_percent = 0;       ///< 100 % flat .. 0 % worst
   double visible_area = 0;        ///< [m^2] cloth area seen by the camera
   double coverage = 0;            ///< visible_area / calibration flat_area (NaN if unknown)
   int windows = 0;                ///< windows that entered the global mean
   int cloth_pixels = 0;           ///< pixels of the cloth support
 
-  /// One line: "global 97.1 % (0.12 nats), local 100.0 % (score 0.00), coverage 99.0 %".
+  /// One line: "global 97.1 % (0.12 nats), local 100.0 % (Eq. 4.6 volume 0 mm^3), coverage
+  /// 99.0 %".
   std::string Summary() const;
 };
+
+/// Thesis Eq. 4.6: volume_w = l_r x (sum over triplets of w_t h_t) / N_t [m^3]; 0 without
+/// triplets (the clustering baseline's wrinkles have none). For a geometry wrinkle this equals
+/// Wrinkle::volume as MeasureWrinkle sets it.
+double Eq46Volume(const Wrinkle& wrinkle);
 
 /// Global instability [nats] of the frame's cloth; NaN without any usable window. When
 /// `window_entropy` is given it receives a CV_32F map (per window, NaN outside) for pictures;
@@ -126,7 +148,10 @@ double GlobalInstability(const Frame& frame, const FlatnessOptions& options,
 /// Visible cloth area [m^2]: sum of pixel footprints z^2 / (fx fy) over the cloth support (the
 /// area projected on a plane perpendicular to the optical axis: the table for an overhead camera).
 double VisibleArea(const Frame& frame);
-/// Global, local and coverage figures. Throws cb::Error on invalid frame, options or calibration.
+/// Global, local and coverage figures. The local figure is the largest Eq46Volume over
+/// `wrinkles`: pass the geometry parser's wrinkles (ParseFrame does, for either method);
+/// wrinkles without triplets count as none. Throws cb::Error on invalid frame, options or
+/// calibration.
 Flatness ComputeFlatness(const Frame& frame, const std::vector<Wrinkle>& wrinkles,
                          const FlatnessCalibration& calibration,
                          const FlatnessOptions& options = {});

@@ -114,6 +114,8 @@ bool MeasureOptions::IsValid(std::string* why) const {
   if (min_triplets < 0) return SetWhy(why, "measure.min_triplets must be >= 0");
   if (!(min_mean_height >= 0 && std::isfinite(min_mean_height)))
     return SetWhy(why, "measure.min_mean_height must be finite and >= 0");
+  if (!(min_mean_width >= 0 && std::isfinite(min_mean_width)))
+    return SetWhy(why, "measure.min_mean_width must be finite and >= 0");
   return true;
 }
 
@@ -364,6 +366,11 @@ void MeasureWrinkle(const MeasureOptions& options, Wrinkle* w) {
   w->score = lh > 0 ? std::log(lh) : 0.0;
 }
 
+double MinimumDetectableVolume(const WrinkleOptions& options) {
+  return options.curve.min_length * options.measure.min_mean_width *
+         options.measure.min_mean_height;
+}
+
 std::vector<Wrinkle> ExtractWrinkles(const Frame& frame, const SurfaceMaps& maps,
                                      const WrinkleOptions& options, WrinkleTimings* timings,
                                      std::vector<HoughSplit>* splits) {
@@ -473,7 +480,8 @@ std::vector<Wrinkle> ExtractWrinkles(const Frame& frame, const SurfaceMaps& maps
   for (Candidate& c : cands) {
     MeasureWrinkle(options.measure, &c.w);
     if (static_cast<int>(c.w.triplets.size()) < options.measure.min_triplets) continue;
-    if (options.measure.min_triplets > 0 && c.w.mean_height < options.measure.min_mean_height)
+    if (options.measure.min_triplets > 0 && (c.w.mean_height < options.measure.min_mean_height ||
+                                             c.w.mean_width < options.measure.min_mean_width))
       continue;
     wrinkles.push_back(std::move(c.w));
   }

@@ -72,6 +72,14 @@ struct MeasureOptions {
   /// (its simulator's 10-15 'units' are ~1.3-2 mm on a 0.6 x 0.5 m cloth): 2 mm, above four times
   /// the 0.5 mm depth noise of our flat-cloth test, below real wrinkles (1-5 cm).
   double min_mean_height = 0.002;
+  /// [m] wrinkles whose mean triplet width is lower are dropped. 1 cm is the simulated cloth's
+  /// node spacing (0.5 m / 53 = 9.4 mm for the 54 x 45 cotton), the narrowest ridge the cloth
+  /// can form (the thesis's 10-unit minimum, 3.7.2, is its own node spacing: 600-unit diagonal
+  /// over a 54 x 45 grid, 8.7 units). Together with CurveOptions::min_length and
+  /// min_mean_height it bounds the smallest Eq. 4.6 volume the detector admits
+  /// (MinimumDetectableVolume), the local flatness's 100 % anchor. At the benchmark camera the
+  /// B-spline fit widens narrower ridges to >= ~16 mm anyway (docs/perception.md).
+  double min_mean_width = 0.01;
   /// Sort the wrinkles by volume (Eq. 4.6) largest first, the thesis's ranking (4.5.2).
   bool sort_by_volume = true;
 
@@ -130,6 +138,12 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
 /// keep their meaning in mm), volume (Eq. 4.6 [m^3]), flattening distance (Eq. 4.7 [m]: mean over
 /// triplets of geodesic - Euclidean contour distance, x coeff_spring).
 void MeasureWrinkle(const MeasureOptions& options, Wrinkle* w);
+
+/// The smallest Eq. 4.6 volume [m^3] a wrinkle admitted by these options can have:
+/// curve.min_length x measure.min_mean_width x measure.min_mean_height (20 mm x 10 mm x 2 mm =
+/// 400 mm^3 with the defaults). A wrinkle whose triplet widths and heights are negatively
+/// correlated can fall slightly below it (mean(w h) < mean(w) mean(h)).
+double MinimumDetectableVolume(const WrinkleOptions& options);
 
 /// The whole chain of this header on one frame and its surface maps. Returns no wrinkle (never
 /// throws) for empty maps or frames without valid pixels; throws cb::Error for invalid options

@@ -78,6 +78,41 @@ TEST_P(ParseBothMethods, RidgeIsFoundAlongItsDirection) {
   EXPECT_LT(p.flatness.local_percent, 100.0);
 }
 
+// One local flatness for both methods: the Eq. 4.6 volume of the largest wrinkle the geometry
+// parser finds, whichever method drives the policy (thesis 3.7.2). The clustering parse keeps
+// its own wrinkles (no triplets) and reports the same local figure, bit for bit.
+TEST(ParseTest, BothMethodsGiveTheSameLocalFlatnessOnAGaussianRidge) {
+  const Parse g = ParseFrame(RidgeFrame(), With(ParseMethod::kGeometry));
+  const Parse c = ParseFrame(RidgeFrame(), With(ParseMethod::kClustering));
+  ASSERT_FALSE(g.wrinkles.empty());
+  ASSERT_FALSE(c.wrinkles.empty());
+  for (const Wrinkle& w : c.wrinkles) EXPECT_TRUE(w.triplets.empty());  // still the baseline's
+  EXPECT_GT(g.flatness.local_volume, 0.0);
+  EXPECT_EQ(c.flatness.local_volume, g.flatness.local_volume);
+  EXPECT_EQ(c.flatness.local_log_volume, g.flatness.local_log_volume);
+  EXPECT_EQ(c.flatness.local_percent, g.flatness.local_percent);
+  // It is the geometry parse's largest wrinkle (wrinkles are sorted by Eq. 4.6 volume), and
+  // Eq46Volume agrees with MeasureWrinkle's volume.
+  EXPECT_EQ(g.flatness.local_volume, g.wrinkles[0].volume);
+  EXPECT_EQ(Eq46Volume(g.wrinkles[0]), g.wrinkles[0].volume);
+  EXPECT_NEAR(g.flatness.local_log_volume, std::log(g.wrinkles[0].volume * 1e9), 1e-12);
+  // Volume per length = mean(w_t h_t): the ridge's triangle, base 2 sigma = 30 mm and height
+  // A (1 - e^{-1/2}) = 7.87 mm, within 15 % (the e2e accuracy: widths ~3 %, heights ~7 %).
+  const double wh = g.flatness.local_volume / g.wrinkles[0].length;
+  EXPECT_NEAR(wh, 0.03 * 0.02 * (1 - std::exp(-0.5)), 0.15 * 0.03 * 0.02 * (1 - std::exp(-0.5)));
+  // The clustering baseline's own "volume" (length x width x 95th-percentile height) is a
+  // different quantity: not what the local flatness reads.
+  EXPECT_NE(c.wrinkles[0].volume, c.flatness.local_volume);
+}
+
+TEST(ParseTest, SmallestAdmittedVolumeIsTheProductOfTheDetectorsMinima) {
+  const WrinkleOptions o;
+  EXPECT_EQ(o.curve.min_length, 0.02);
+  EXPECT_EQ(o.measure.min_mean_width, 0.01);
+  EXPECT_EQ(o.measure.min_mean_height, 0.002);
+  EXPECT_NEAR(MinimumDetectableVolume(o), 4e-7, 1e-20);  // 400 mm^3: ln 400 = 5.99
+}
+
 TEST_P(ParseBothMethods, DegenerateFramesGiveAnEmptyParse) {
   std::vector<Frame> frames;
   Frame f = PlaneFrame();

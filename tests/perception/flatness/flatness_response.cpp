@@ -4,11 +4,14 @@
 //   - the old options (smoothing 1 cm, normal step 5 mm, cap and rings 10 deg), for comparison;
 //   - FlatnessOptions::ForDepthNoise(0) (the defaults: the noise-free simulated camera);
 //   - ForDepthNoise(0.5 mm) on the same scenes with 0.5 mm Gaussian depth noise (seed 1).
-// Usage: flatness_response            (no arguments; ~10 s)
+// and then the local figure (Eq. 4.6 volume of the geometry parser's largest wrinkle, the same
+// for both methods' parses) of each noise-free scene.
+// Usage: flatness_response            (no arguments; ~20 s)
 #include <cmath>
 #include <cstdio>
 
 #include "perception/flatness/flatness.h"
+#include "perception/parse.h"
 #include "tests/perception/flatness/flatness_scenes.h"
 
 int main() {
@@ -40,5 +43,30 @@ int main() {
               sim.smoothing_sigma * 1e3, sim.normal_step * 1e3, sim.cap * 180 / 3.14159265358979,
               sim.inclination_bin * 180 / 3.14159265358979, noisy.smoothing_sigma * 1e3,
               noisy.normal_step * 1e3, noisy.cap * 180 / 3.14159265358979);
+
+  std::printf("\n| scene | geometry wrinkles | largest: length x mean w x mean h | local volume "
+              "(Eq. 4.6) | ln(volume / mm^3) | clustering parse: same local volume |\n"
+              "|---|---|---|---|---|---|\n");
+  ParseOptions geo, clu;
+  geo.compute_grasps = false;
+  geo.keep_maps = clu.keep_maps = false;
+  clu.method = ParseMethod::kClustering;
+  for (const testing::Scene& sc : testing::ResponseScenes()) {
+    const cb::Frame f = testing::RenderCloth(sc.field);
+    const Parse g = ParseFrame(f, geo), c = ParseFrame(f, clu);
+    char largest[96] = "-";
+    if (!g.wrinkles.empty()) {
+      const Wrinkle& w = g.wrinkles[0];
+      std::snprintf(largest, sizeof(largest), "%.0f x %.1f x %.2f mm", w.length * 1e3,
+                    w.mean_width * 1e3, w.mean_height * 1e3);
+    }
+    char log_volume[32] = "-";
+    if (g.flatness.local_volume > 0)
+      std::snprintf(log_volume, sizeof(log_volume), "%.2f",
+                    std::log(g.flatness.local_volume * 1e9));
+    std::printf("| %s | %zu | %s | %.0f mm^3 | %s | %s |\n", sc.name.c_str(), g.wrinkles.size(),
+                largest, g.flatness.local_volume * 1e9, log_volume,
+                c.flatness.local_volume == g.flatness.local_volume ? "yes" : "NO");
+  }
   return 0;
 }

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <limits>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "cell/error.h"
 #include "cell/io/depth_png.h"
@@ -359,20 +361,62 @@ TEST(FlatnessTest, CrumpledSyntheticClothIsLowOnTheCalibratedScale) {
   EXPECT_LT(fl.global_percent, 50.0);
 }
 
-TEST(FlatnessTest, LocalFlatnessIsTheLargestWrinkleScore) {
-  const FlatnessCalibration cal = DefaultFlatnessCalibration();
-  Wrinkle small, big;
-  small.score = std::log(50.0 * 5.0);    // 5 cm x 5 mm
-  big.score = std::log(200.0 * 20.0);    // 20 cm x 2 cm
+// A wrinkle of `length` [m] with triplets of the given (width, height) [m].
+Wrinkle WithTriplets(double length, const std::vector<std::pair<double, double>>& wh) {
+  Wrinkle w;
+  w.length = length;
+  for (const auto& [width, height] : wh) {
+    Triplet t;
+    t.width = width;
+    t.height = height;
+    w.triplets.push_back(t);
+  }
+  return w;
+}
+
+TEST(FlatnessTest, Eq46VolumeIsLengthTimesMeanWidthTimesHeight) {
+  // 5 cm long, triplets 10 x 3 mm and 20 x 5 mm: 0.05 x (3e-5 + 1e-4) / 2 = 3.25e-6 m^3; the
+  // mean width x mean height (15 x 4 mm) would give 3.0e-6.
+  EXPECT_NEAR(Eq46Volume(WithTriplets(0.05, {{0.010, 0.003}, {0.020, 0.005}})), 3.25e-6, 1e-18);
+  Wrinkle none;  // a clustering wrinkle: no triplets, whatever its own volume says
+  none.length = 0.3;
+  none.volume = 1e-3;
+  EXPECT_EQ(Eq46Volume(none), 0.0);
+}
+
+// The local scale: ln(Eq. 4.6 volume [mm^3]) of the largest wrinkle with triplets, 100 % at
+// local_flat (ln of the smallest admitted volume), 0 % at local_worst, linear in between.
+TEST(FlatnessTest, LocalFlatnessIsTheLogOfTheLargestEq46Volume) {
+  FlatnessCalibration cal = DefaultFlatnessCalibration();
+  cal.local_flat = std::log(400.0);        // 20 mm x 10 mm x 2 mm
+  cal.local_worst = std::log(400.0 * 1e3);  // a wrinkle 1000 x larger
   const Frame f = Render([](double, double) { return 0.005; });
-  const Flatness fl = ComputeFlatness(f, {small, big}, cal);
-  EXPECT_EQ(fl.local_score, big.score);
-  EXPECT_NEAR(fl.local_percent,
-              100 * (cal.local_worst - big.score) / (cal.local_worst - cal.local_flat), 1e-9);
-  // A wrinkle below the flat reference does not make the cloth "flatter than flat".
-  Wrinkle tiny;
-  tiny.score = 1.0;
-  EXPECT_EQ(ComputeFlatness(f, {tiny}, cal).local_percent, 100.0);
+  // No wrinkle: 100 %, volume 0.
+  Flatness fl = ComputeFlatness(f, {}, cal);
+  EXPECT_EQ(fl.local_volume, 0.0);
+  EXPECT_EQ(fl.local_log_volume, cal.local_flat);
+  EXPECT_EQ(fl.local_percent, 100.0);
+  // The smallest admitted wrinkle (one triplet 10 x 2 mm over 20 mm): 100 %.
+  fl = ComputeFlatness(f, {WithTriplets(0.02, {{0.01, 0.002}})}, cal);
+  EXPECT_NEAR(fl.local_volume, 4e-7, 1e-19);
+  EXPECT_NEAR(fl.local_percent, 100.0, 1e-9);
+  // Half way on the log scale: a volume 10^1.5 times the smallest reads 50 %, whatever the
+  // smaller wrinkles and the wrinkles without triplets (their own fields are ignored).
+  const double v50 = 4e-7 * std::pow(10.0, 1.5);
+  Wrinkle clustering;
+  clustering.volume = 1.0;
+  clustering.score = 50.0;
+  fl = ComputeFlatness(
+      f, {WithTriplets(0.02, {{0.01, 0.002}}), WithTriplets(0.1, {{v50 / 0.1 / 0.004, 0.004}}),
+          clustering},
+      cal);
+  EXPECT_NEAR(fl.local_volume, v50, 1e-15);
+  EXPECT_NEAR(fl.local_log_volume, std::log(v50 * 1e9), 1e-9);
+  EXPECT_EQ(fl.local_score, fl.local_log_volume);
+  EXPECT_NEAR(fl.local_percent, 50.0, 1e-9);
+  // At or beyond the worst: 0 %. Below the smallest: 100 % (not "flatter than flat").
+  EXPECT_EQ(ComputeFlatness(f, {WithTriplets(1.0, {{0.4, 0.01}})}, cal).local_percent, 0.0);
+  EXPECT_EQ(ComputeFlatness(f, {WithTriplets(0.01, {{0.005, 0.001}})}, cal).local_percent, 100.0);
 }
 
 TEST(FlatnessTest, ToPercentIsLinearAndClamped) {

@@ -208,7 +208,8 @@ TEST(WrinklesE2E, NoisyPlaneHasNoWrinkle) {
 
 // The same noisy plane through a surface stage made five times more sensitive (ridge thresholds
 // / 5, planar curvedness / 6): noise now makes ridges and contours, and it is the wrinkle stages'
-// own minima (2 cm length, 2 mm mean triplet height) that reject every candidate.
+// own minima (2 cm length, 2 mm mean triplet height, 1 cm mean width) that reject every
+// candidate.
 TEST(WrinklesE2E, NoisyPlaneThroughSensitiveSurfaceStageHasNoWrinkle) {
   const Frame& f = NoisyPlane();
   SurfaceOptions so;
@@ -221,6 +222,7 @@ TEST(WrinklesE2E, NoisyPlaneThroughSensitiveSurfaceStageHasNoWrinkle) {
   WrinkleOptions no_minima;
   no_minima.curve.min_length = 0;
   no_minima.measure.min_mean_height = 0;
+  no_minima.measure.min_mean_width = 0;
   const auto w = ExtractWrinkles(f, maps, no_minima);
   EXPECT_FALSE(w.empty());  // without the minima, noise candidates would pass
   for (const Wrinkle& k : w) EXPECT_LT(k.mean_height, 0.001);
