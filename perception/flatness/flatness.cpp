@@ -31,6 +31,28 @@ double MedianDepth(const Frame& frame, const cv::Mat& support) {
 
 }  // namespace
 
+FlatnessOptions FlatnessOptions::ForDepthNoise(double sigma_z) {
+  // Every constant is derived in flatness.h (ForDepthNoise) and docs/perception.md.
+  constexpr double kDeg = kPi / 180;
+  constexpr double kCap = 5 * kDeg;        // the 2 mm x 10 mm ridge (6.9 deg) must leave it
+  constexpr double kRing = 5 * kDeg;       // 2/5/10/20 mm ridges fill 1/3/6/10 rings
+  constexpr double kMaxSmoothing = 0.01;   // [m] sigma of the smallest wrinkle (keeps >= 1/2 slope)
+  constexpr double kMinStep = 0.002;       // [m] ~1 px of the benchmark camera at 1 m
+  const double sz = std::max(0.0, sigma_z);
+  // Tilt of a 2 sigma_z depth step after Gaussian smoothing of sigma_s: 2 sz / (sqrt(2 pi) s).
+  const double tilt_per_smoothing = 2 * sz / std::sqrt(2 * kPi);
+  FlatnessOptions o;
+  o.cap = kCap;
+  o.inclination_bin = kRing;
+  o.smoothing_sigma = tilt_per_smoothing / std::tan(kCap);
+  if (o.smoothing_sigma > kMaxSmoothing) {
+    o.smoothing_sigma = kMaxSmoothing;
+    o.cap = std::atan(tilt_per_smoothing / kMaxSmoothing);
+  }
+  o.normal_step = std::max(kMinStep, 0.5 * o.smoothing_sigma);
+  return o;
+}
+
 bool FlatnessOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
@@ -39,6 +61,7 @@ bool FlatnessOptions::IsValid(std::string* why) const {
   if (!(window > 0 && window < 10)) return fail("window must be in (0, 10) m");
   if (!(smoothing_sigma >= 0 && smoothing_sigma < 1)) return fail("smoothing_sigma must be in [0, 1) m");
   if (!(normal_step > 0 && normal_step < 1)) return fail("normal_step must be in (0, 1) m");
+  if (!(cap > 0 && cap < kPi / 2)) return fail("cap must be in (0, pi/2) rad");
   if (!(inclination_bin > 0 && inclination_bin <= kPi / 2))
     return fail("inclination_bin must be in (0, pi/2] rad");
   if (azimuth_bins < 1 || azimuth_bins > 360) return fail("azimuth_bins must be in [1, 360]");
@@ -65,7 +88,11 @@ FlatnessCalibration DefaultFlatnessCalibration() {
   FlatnessCalibration c;
   c.global_flat = 0.0;
   c.global_worst = 1.2502143851223220e+00;
-  c.local_flat = 4.6051701859880918e+00;  // ln(10 mm x 10 mm), thesis 3.7.2
+  // Made with the measures before the local scale became ln(Eq. 4.6 volume [mm^3]) and the
+  // global one gained its 5 deg cap and rings: local_flat was ln(10 mm x 10 mm) and local_worst
+  // a largest ln(length_mm x height_mm). All but flat_area must be regenerated (the new
+  // local_flat is ln(MinimumDetectableVolume) = ln 400 = 5.99); see docs/perception.md.
+  c.local_flat = 4.6051701859880918e+00;
   c.local_worst = 9.0021439997112829e+00;
   c.flat_area = 2.0029619000033122e-01;
   c.provisional = false;
@@ -111,7 +138,7 @@ void WriteFlatnessCalibration(const std::string& path, const FlatnessCalibration
   fs.writeComment(
       "clothbench flatness calibration (thesis 3.7.2): 100 % at *_flat, 0 % at *_worst.\n"
       "global: mean window entropy of normal (inclination, azimuth) histograms [nats];\n"
-      "local: ln(length_mm x height_mm) of the largest wrinkle; flat_area [m^2] for coverage.");
+      "local: ln(Eq. 4.6 volume [mm^3]) of the largest geometry wrinkle; flat_area [m^2].");
   fs << "global_flat" << c.global_flat << "global_worst" << c.global_worst;
   fs << "local_flat" << c.local_flat << "local_worst" << c.local_worst;
   fs << "flat_area" << c.flat_area << "provisional" << int(c.provisional);
@@ -121,9 +148,19 @@ void WriteFlatnessCalibration(const std::string& path, const FlatnessCalibration
 std::string Flatness::Summary() const {
   char buf[256];
   std::snprintf(buf, sizeof(buf),
-                "global %.1f %% (%.3f nats), local %.1f %% (score %.2f), coverage %.1f %%",
-                global_percent, global_instability, local_percent, local_score, 100 * coverage);
+                "global %.1f %% (%.3f nats), local %.1f %% (Eq. 4.6 volume %.0f mm^3), "
+                "coverage %.1f %%",
+                global_percent, global_instability, local_percent, local_volume * 1e9,
+                100 * coverage);
   return buf;
+}
+
+double Eq46Volume(const Wrinkle& w) {
+  const size_t nt = w.triplets.size();
+  if (nt == 0) return 0;
+  double swh = 0;
+  for (const Triplet& t : w.triplets) swh += t.width * t.height;
+  return w.length * swh / nt;  // the expression of MeasureWrinkle, so the two agree bit for bit
 }
 
 double ToPercent(double value, double flat, double worst) {
@@ -213,10 +250,10 @@ double GlobalInstability(const Frame& frame, const FlatnessOptions& opt, cv::Mat
   const Eigen::Vector3d axis = mean_n.normalized();
   const Eigen::Vector3d e1 = axis.unitOrthogonal();
   const Eigen::Vector3d e2 = axis.cross(e1);
-  const int rings = int(std::ceil(kPi / 2 / opt.inclination_bin - 1e-9));
-  std::vector<double> ring_cos(rings);  // cos of each ring's lower edge
-  for (int r = 0; r < rings; ++r) ring_cos[r] = std::cos(r * opt.inclination_bin);
-  const int bins = 1 + (rings - 1) * opt.azimuth_bins;
+  // Bins: 0 = the cap [0, cap); then rings [cap + (r - 1) bin, cap + r bin), r = 1..rings (the
+  // last one reaching 90 deg and holding anything beyond), each of azimuth_bins sectors.
+  const int rings = std::max(1, int(std::ceil((kPi / 2 - opt.cap) / opt.inclination_bin - 1e-9)));
+  const int bins = 1 + rings * opt.azimuth_bins;
   const int tiles_x = (cols + win - 1) / win, tiles_y = (rows + win - 1) / win;
   std::vector<int> hist(size_t(tiles_x) * tiles_y * bins, 0);
   std::vector<int> filled(size_t(tiles_x) * tiles_y, 0);
@@ -227,14 +264,14 @@ double GlobalInstability(const Frame& frame, const FlatnessOptions& opt, cv::Mat
     for (int u = 0; u < bw; ++u) {
       if (!h[u]) continue;
       const Eigen::Vector3d n(nr[u][0], nr[u][1], nr[u][2]);
-      const double c = n.dot(axis);
-      int ring = 0;
-      while (ring + 1 < rings && c < ring_cos[ring + 1]) ++ring;
+      // Inclination from the axis (atan2 keeps small angles accurate, unlike acos).
+      const double incl = std::atan2(n.cross(axis).norm(), n.dot(axis));
       int bin = 0;
-      if (ring > 0) {
+      if (incl >= opt.cap) {
+        const int ring = std::min(rings - 1, int((incl - opt.cap) / opt.inclination_bin));
         const double az = std::atan2(n.dot(e2), n.dot(e1)) + kPi;  // [0, 2 pi]
         const int sector = std::min(opt.azimuth_bins - 1, int(az * az_scale));
-        bin = 1 + (ring - 1) * opt.azimuth_bins + sector;
+        bin = 1 + ring * opt.azimuth_bins + sector;
       }
       const size_t tile = size_t((v + oy) / win) * tiles_x + (u + ox) / win;  // image-anchored
       ++hist[tile * bins + bin];
@@ -279,11 +316,15 @@ Flatness ComputeFlatness(const Frame& frame, const std::vector<Wrinkle>& wrinkle
   f.global_instability = GlobalInstability(frame, opt, nullptr, &f.windows);  // validates input
   f.cloth_pixels = cv::countNonZero(ClothSupport(frame));
   f.global_percent = ToPercent(f.global_instability, cal.global_flat, cal.global_worst);
-  f.local_score = cal.local_flat;
-  for (const Wrinkle& w : wrinkles) f.local_score = std::max(f.local_score, w.score);
-  f.local_percent = f.cloth_pixels > 0 ? ToPercent(f.local_score, cal.local_flat, cal.local_worst)
-                                       : kNaN;
-  if (f.cloth_pixels == 0) f.local_score = kNaN;
+  f.local_volume = 0;
+  for (const Wrinkle& w : wrinkles) f.local_volume = std::max(f.local_volume, Eq46Volume(w));
+  f.local_log_volume = f.local_volume > 0
+                           ? std::max(cal.local_flat, std::log(f.local_volume * 1e9))  // mm^3
+                           : cal.local_flat;
+  f.local_percent =
+      f.cloth_pixels > 0 ? ToPercent(f.local_log_volume, cal.local_flat, cal.local_worst) : kNaN;
+  if (f.cloth_pixels == 0) f.local_volume = f.local_log_volume = kNaN;
+  f.local_score = f.local_log_volume;
   f.visible_area = VisibleArea(frame);
   f.coverage = cal.flat_area > 0 ? f.visible_area / cal.flat_area : kNaN;
   return f;

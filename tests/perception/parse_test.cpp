@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -75,6 +76,41 @@ TEST_P(ParseBothMethods, RidgeIsFoundAlongItsDirection) {
   }
   EXPECT_LT(p.flatness.global_percent, 100.0);
   EXPECT_LT(p.flatness.local_percent, 100.0);
+}
+
+// One local flatness for both methods: the Eq. 4.6 volume of the largest wrinkle the geometry
+// parser finds, whichever method drives the policy (thesis 3.7.2). The clustering parse keeps
+// its own wrinkles (no triplets) and reports the same local figure, bit for bit.
+TEST(ParseTest, BothMethodsGiveTheSameLocalFlatnessOnAGaussianRidge) {
+  const Parse g = ParseFrame(RidgeFrame(), With(ParseMethod::kGeometry));
+  const Parse c = ParseFrame(RidgeFrame(), With(ParseMethod::kClustering));
+  ASSERT_FALSE(g.wrinkles.empty());
+  ASSERT_FALSE(c.wrinkles.empty());
+  for (const Wrinkle& w : c.wrinkles) EXPECT_TRUE(w.triplets.empty());  // still the baseline's
+  EXPECT_GT(g.flatness.local_volume, 0.0);
+  EXPECT_EQ(c.flatness.local_volume, g.flatness.local_volume);
+  EXPECT_EQ(c.flatness.local_log_volume, g.flatness.local_log_volume);
+  EXPECT_EQ(c.flatness.local_percent, g.flatness.local_percent);
+  // It is the geometry parse's largest wrinkle (wrinkles are sorted by Eq. 4.6 volume), and
+  // Eq46Volume agrees with MeasureWrinkle's volume.
+  EXPECT_EQ(g.flatness.local_volume, g.wrinkles[0].volume);
+  EXPECT_EQ(Eq46Volume(g.wrinkles[0]), g.wrinkles[0].volume);
+  EXPECT_NEAR(g.flatness.local_log_volume, std::log(g.wrinkles[0].volume * 1e9), 1e-12);
+  // Volume per length = mean(w_t h_t): the ridge's triangle, base 2 sigma = 30 mm and height
+  // A (1 - e^{-1/2}) = 7.87 mm, within 15 % (the e2e accuracy: widths ~3 %, heights ~7 %).
+  const double wh = g.flatness.local_volume / g.wrinkles[0].length;
+  EXPECT_NEAR(wh, 0.03 * 0.02 * (1 - std::exp(-0.5)), 0.15 * 0.03 * 0.02 * (1 - std::exp(-0.5)));
+  // The clustering baseline's own "volume" (length x width x 95th-percentile height) is a
+  // different quantity: not what the local flatness reads.
+  EXPECT_NE(c.wrinkles[0].volume, c.flatness.local_volume);
+}
+
+TEST(ParseTest, SmallestAdmittedVolumeIsTheProductOfTheDetectorsMinima) {
+  const WrinkleOptions o;
+  EXPECT_EQ(o.curve.min_length, 0.02);
+  EXPECT_EQ(o.measure.min_mean_width, 0.01);
+  EXPECT_EQ(o.measure.min_mean_height, 0.002);
+  EXPECT_NEAR(MinimumDetectableVolume(o), 4e-7, 1e-20);  // 400 mm^3: ln 400 = 5.99
 }
 
 TEST_P(ParseBothMethods, DegenerateFramesGiveAnEmptyParse) {
@@ -227,10 +263,23 @@ TEST_P(CtuMaps, ParseFlatWithoutLargeWrinkles) {
   f.camera = CameraModel();  // the Kinect VGA defaults above
   f.depth = io::ReadDepthPng16(dir + std::get<0>(GetParam()));
   ASSERT_EQ(f.depth.size(), cv::Size(640, 480));
-  const Parse p = ParseFrame(f, With(std::get<1>(GetParam())));
+  // The global flatness with the sensor's noise figure (FlatnessOptions::ForDepthNoise):
+  // Khoshelham & Elberink 2012, sigma_z = 1.4e-3 z^2 at the map's median depth (2.0, 1.6,
+  // 1.6 mm at 1.19, 1.05, 1.08 m).
+  std::vector<float> z;
+  for (int v = 0; v < f.depth.rows; ++v)
+    for (int u = 0; u < f.depth.cols; ++u)
+      if (std::isfinite(f.depth.at<float>(v, u)) && f.depth.at<float>(v, u) > 0)
+        z.push_back(f.depth.at<float>(v, u));
+  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+  const double zm = z[z.size() / 2];
+  ParseOptions opt = With(std::get<1>(GetParam()));
+  opt.flatness = FlatnessOptions::ForDepthNoise(1.4e-3 * zm * zm);
+  const Parse p = ParseFrame(f, opt);
   // "High global flatness": flatter than a synthetic cloth with four 2 cm ridges (the
-  // monotonicity test's family), whose instability is computed here.
-  static const double ridged = [] {
+  // monotonicity test's family), noise-free, whose instability is computed here with the same
+  // options.
+  const double ridged = [&] {
     auto h = [](double x, double y) {
       const double angle[4] = {0.3, 1.2, 2.0, 2.7}, offset[4] = {-0.1, 0.05, 0.12, -0.02};
       double z = 0.005;
@@ -245,7 +294,7 @@ TEST_P(CtuMaps, ParseFlatWithoutLargeWrinkles) {
     o.march_step = 0.001;
     return GlobalInstability(testing::RenderHeightField(CameraModel::DefaultOverhead(320, 240),
                                                         h, testing::Rectangle(0.5, 0.4), o),
-                             {});
+                             opt.flatness);
   }();
   EXPECT_LT(p.flatness.global_instability, ridged);
   // "No large wrinkle": none reaches the thesis's smallest detectable wrinkle height (3.7.2:
