@@ -37,10 +37,13 @@ nlohmann::json MakeRegressionBaseline(const std::string& run_dir, const Regressi
     if (f.status != "ok")
       throw Error(run_dir + ": trial " + f.trial_id + " failed (" + f.failure +
                   "): a baseline must come from a clean run");
+    // RNI = time to the method's own global flatness >= 50 %: the first iter where it held,
+    // else (censored) the iter of the last record
+    const report::EventTime& rni = f.Event("own_global");
     trials[f.trial_id] = {{"final_global", f.final_global},
                           {"best_global", f.best_global},
-                          {"rni_global", f.rni_global},
-                          {"rni_global_censored", f.rni_global_censored},
+                          {"rni_global", rni.iter},
+                          {"rni_global_censored", rni.censored()},
                           {"halt", f.halt},
                           {"iterations", f.n_iterations}};
   }
@@ -80,6 +83,7 @@ std::vector<RegressionCheck> CompareWithBaseline(const std::string& run_dir,
       if (x.trial_id == id) f = &x;
     const double b_final = b.at("final_global").get<double>();
     const int b_rni = b.at("rni_global").get<int>();
+    const bool b_censored = b.value("rni_global_censored", false);
     std::ostringstream msg;
     msg << id << ": ";
     if (!f) {
@@ -90,12 +94,20 @@ std::vector<RegressionCheck> CompareWithBaseline(const std::string& run_dir,
       msg << "failed: " << f->failure;
     } else {
       const bool worse_final = !(f->final_global >= b_final - tol.final_global_points);
-      const bool worse_rni = f->rni_global > b_rni + tol.rni_iterations;
+      // censoring-aware: a baseline that reached the level regresses when the run reaches it
+      // more than the tolerance later or not at all; a censored baseline has no RNI to lose
+      const report::EventTime& rni = f->Event("own_global");
+      const bool worse_rni =
+          !b_censored && (!rni.reached || rni.iter > b_rni + tol.rni_iterations);
       c.regressed = worse_final || worse_rni;
       msg << "final global flatness " << Fixed(f->final_global) << " % (baseline "
           << Fixed(b_final) << " %, may drop " << Fixed(tol.final_global_points) << "), RNI "
-          << f->rni_global << (f->rni_global_censored ? " (not reached)" : "") << " (baseline "
-          << b_rni << ", may grow " << tol.rni_iterations << ")";
+          << (rni.reached ? std::to_string(rni.iter)
+                          : "not reached by iteration " + std::to_string(rni.iter))
+          << " (baseline "
+          << (b_censored ? "not reached by iteration " + std::to_string(b_rni)
+                         : std::to_string(b_rni))
+          << ", may grow " << tol.rni_iterations << ")";
       if (worse_final) msg << " -- FINAL GLOBAL FLATNESS REGRESSED";
       if (worse_rni) msg << " -- RNI REGRESSED";
     }

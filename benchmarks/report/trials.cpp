@@ -34,6 +34,7 @@ TrialRecord FlattenTrialFromEpisode(const bench::EpisodeRecord& r) {
     i.local_flatness = it.perception->local_flatness;
     i.coverage = it.perception->coverage;
     i.wrinkle_count = it.perception->wrinkle_count;
+    i.referee = it.referee;
     i.has_action = !it.actions.empty();
     if (i.has_action) i.outcome_status = ToString(it.actions.front().outcome.status);
     // "parse" without the flatness stage, which the report shows on its own

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,8 @@
 namespace cb::report {
 
 /// One perception-action iteration of a trial (docs/trials_format.md, "Iteration object").
+/// The flatness and coverage figures are the perception method's own measure of the frame
+/// ("own"); `referee` holds the ground truth's figures of the same cloth state ("referee").
 struct IterationRecord {
   int iter = 0;                    ///< actions applied before this capture (0 = initial)
   double global_flatness_raw = 0;  ///< mean normal-histogram entropy [nats]
@@ -24,6 +27,11 @@ struct IterationRecord {
   int wrinkle_count = 0;           ///< wrinkles detected
   bool has_action = false;         ///< an action was decided at this iteration
   std::string outcome_status;      ///< outcome.status of that action ("" when none)
+  /// The referee's figures of the cloth as this iteration found it (benchmarks/referee/referee.h:
+  /// coverage, layered_fraction, max_layers, max_wrinkle_height [m], wrinkled_fraction,
+  /// global_instability, global_percent), independent of every perception method; absent in
+  /// schema 2 records and for cells without ground truth (the report prints n/a).
+  std::optional<bench::RefereeFigures> referee;
   /// Top-level timings [ms] by name (capture, parse, flatness, decide, act); absent = not run.
   std::map<std::string, double> timings_ms;
   /// Per perception stage timings [ms] (timings_ms.stages).
