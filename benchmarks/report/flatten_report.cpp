@@ -744,7 +744,9 @@ void EventsSection(const FlattenReport& r, std::ostringstream& md) {
      << pct << " % CI, `NR` = not reached; RMST = restricted mean iterations to the event "
      << "up to the cap tau = " << tau << ", i.e. the mean of min(T, tau), with its " << pct
      << " % normal CI" << (r.tau_uniform ? "" : " (the trials' caps differ: tau is the smallest)")
-     << ", `(h)` = the curve was held flat from its last observation to tau; reach rate with the "
+     << ", `(h)` = no trial on the curve was followed up to tau and the curve is held at its "
+        "last value from its last observation (a trial that has ended no longer changes, so none "
+        "of them reaches the event later); reach rate with the "
      << pct << " % Wilson interval):\n\n"
      << "| event (measure) | method | n | events | censored | no data | failed | KM median ["
      << pct << " % CI] | RMST to " << tau << " [" << pct << " % CI] | reached [" << pct
@@ -1379,8 +1381,13 @@ std::string KaplanMeierEventSvg(const FlattenReport& r, const std::string& event
     groups.push_back({m.method, it->second.curve});
   }
   KaplanMeierPlotOptions o;
-  o.title = "Time to " + event + " (" + EventMeasure(event) + "): " +
-            EventDefinition(event, r.options);
+  // short enough for the plot's width: the measure is named once
+  std::string condition = EventDefinition(event, r.options);
+  const std::string measure = EventMeasure(event);
+  for (size_t p; (p = condition.find(measure + " ")) != std::string::npos;) {
+    condition.erase(p, measure.size() + 1);
+  }
+  o.title = "Time to " + event + " (" + measure + "): " + condition;
   o.y_label = "fraction of trials not yet reached";
   o.x_max = r.tau > 0 ? r.tau : 0;
   return KaplanMeierSvg(groups, o);

@@ -417,10 +417,13 @@ TEST(FlattenReportTest, KaplanMeierMedianAndRestrictedMeanMatchHandValues) {
 TEST(FlattenReportTest, KaplanMeierPlotsOneCurvePerMethod) {
   const FlattenReport r = FourStates();
   const std::string svg = KaplanMeierEventSvg(r, "own_global");
-  EXPECT_THAT(svg, HasSubstr("Time to own_global (own): own global flatness &gt;= 50 %"));
+  EXPECT_THAT(svg, HasSubstr("Time to own_global (own): global flatness &gt;= 50 %"));
   EXPECT_THAT(svg, HasSubstr("geometry (n = 4, 2 reached, median 4)"));
   EXPECT_THAT(svg, HasSubstr("clustering (n = 4, 4 reached, median 1.5)"));
   EXPECT_EQ(Count(svg, "<polyline"), 2);
+  EXPECT_THAT(KaplanMeierEventSvg(r, "referee_flat"),
+              HasSubstr("Time to referee_flat (referee): max wrinkle height &lt; 5.0 mm and "
+                        "coverage &gt;= 0.90</text>"));
   EXPECT_THROW(KaplanMeierEventSvg(r, "rni_global"), cb::Error);
 }
 
