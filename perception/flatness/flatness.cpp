@@ -87,13 +87,12 @@ FlatnessCalibration DefaultFlatnessCalibration() {
   // by `clothbench calibrate flatness` (defaults: cotton, 20 drops, seed 1).
   FlatnessCalibration c;
   c.global_flat = 0.0;
-  c.global_worst = 1.2502143851223220e+00;
-  // Made with the measures before the local scale became ln(Eq. 4.6 volume [mm^3]) and the
-  // global one gained its 5 deg cap and rings: local_flat was ln(10 mm x 10 mm) and local_worst
-  // a largest ln(length_mm x height_mm). All but flat_area must be regenerated (the new
-  // local_flat is ln(MinimumDetectableVolume) = ln 400 = 5.99); see docs/perception.md.
-  c.local_flat = 4.6051701859880918e+00;
-  c.local_worst = 9.0021439997112829e+00;
+  c.global_worst = 3.2457084357072485e+00;
+  // global_worst: the largest instability over the 20 drops (the thesis's was 3.0127 nats);
+  // local_flat = ln(MinimumDetectableVolume) = ln 400, local_worst the largest ln(Eq. 4.6
+  // volume [mm^3]) over the drops (docs/perception.md).
+  c.local_flat = 5.9914645471079817e+00;
+  c.local_worst = 1.0956053252303754e+01;
   c.flat_area = 2.0029619000033122e-01;
   c.provisional = false;
   c.source = "clothbench calibrate flatness (cotton, 20 drops, seed 1)";

@@ -55,26 +55,33 @@ SingleArmDecision DecideSingleArmPull(const Frame& frame,
     d.why_none = "no wrinkle";
     return d;
   }
-  // The top wrinkle by score (first one on ties: deterministic).
-  int best = 0;
-  for (int i = 1; i < static_cast<int>(wrinkles.size()); ++i)
-    if (wrinkles[i].score > wrinkles[best].score) best = i;
+  // The largest wrinkle as the method ranks it (thesis 3.6: ranked by Eq. 4.6, the top one
+  // flattened; Alg. 1 takes the largest cluster): the parse lists wrinkles largest first.
+  const int best = 0;
   const perception::Wrinkle& w = wrinkles[best];
   d.wrinkle_index = best;
   d.wrinkle_score = w.score;
 
-  // Centre and principal direction by PCA of the ridge curve (or of the end points).
+  // Centre and principal direction by PCA (3.6). A ridge curve gives them itself; a wrinkle
+  // known only by its end points (the clustering baseline's chord, Alg. 1 line 7) carries the
+  // PCA of its pixels (centre_px, direction_px), and its end points are projected on that axis.
   std::vector<Eigen::Vector2d> pts = w.polyline_px;
   if (pts.size() < 2) pts = {w.end_a_px, w.end_b_px};
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& p : pts) mean += p;
-  mean /= static_cast<double>(pts.size());
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const auto& p : pts) cov += (p - mean) * (p - mean).transpose();
   Eigen::Vector2d axis = w.direction_px.normalized();
-  if (cov.trace() > 1e-12) {
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
-    axis = es.eigenvectors().col(1);  // largest eigenvalue last
+  const bool chord_only = pts.size() == 2 && w.direction_px.allFinite() &&
+                          w.direction_px.norm() > 0.5 && w.centre_px.allFinite();
+  if (chord_only) {
+    mean = w.centre_px;
+  } else {
+    for (const auto& p : pts) mean += p;
+    mean /= static_cast<double>(pts.size());
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (const auto& p : pts) cov += (p - mean) * (p - mean).transpose();
+    if (cov.trace() > 1e-12) {
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
+      axis = es.eigenvectors().col(1);  // largest eigenvalue last
+    }
   }
   if (!axis.allFinite() || axis.norm() < 0.5) axis = Eigen::Vector2d::UnitX();
   double lo = 0, hi = 0;

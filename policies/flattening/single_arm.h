@@ -34,7 +34,7 @@ struct SingleArmOptions {
 struct SingleArmDecision {
   std::optional<PullAction> pull;  ///< empty: no action possible (see `why_none`)
   std::string why_none;
-  int wrinkle_index = -1;          ///< chosen wrinkle (highest score)
+  int wrinkle_index = -1;          ///< chosen wrinkle (the parse's largest: 0)
   double wrinkle_score = 0;
   Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();   ///< wrinkle centre (PCA)
   Eigen::Vector2d end_a_px = Eigen::Vector2d::Zero(), end_b_px = Eigen::Vector2d::Zero();
