@@ -322,10 +322,10 @@ nlohmann::json TimeToEventJson(const States& states, bool referee, double tau) {
       rs.push_back(r.rmst);
       if (r.extrapolated) ++extrapolated;
     }
-    const stats::Summary s = stats::Summarize(rs, kLevel);
+    const stats::Summary s = stats::Summarize(rs, kLevel);  // t over the states, within [0, tau]
     j["rmst"] = Num(s.mean);
-    j["rmst_ci_low"] = Num(s.ci_low);
-    j["rmst_ci_high"] = Num(s.ci_high);
+    j["rmst_ci_low"] = Num(std::isfinite(s.ci_low) ? std::max(0.0, s.ci_low) : kNaN);
+    j["rmst_ci_high"] = Num(std::isfinite(s.ci_high) ? std::min(tau, s.ci_high) : kNaN);
     j["rmst_n"] = s.n;
     j["state_rmst"] = rs;
     j["extrapolated_states"] = extrapolated;
@@ -892,7 +892,9 @@ std::string DualArmTablesMarkdown(const nlohmann::json& s, const nlohmann::json&
        << " | " << I(g["trials"]) << " (" << I(g["n_states"]) << " states) | "
        << RateText(g["flattened_policy_rule"]) << " | " << RateText(g["flattened_referee"])
        << " | "
-       << (I(a["n"]) > 0 ? S(I(a["policy_rule_only"])) + " of " + S(I(a["n"])) : "- (n = 0)")
+       << (I(a["n"]) > 0 ? S(I(a["policy_rule_only"])) + " of " +
+                               S(I(a["both"]) + I(a["policy_rule_only"])) + " policy-rule flat"
+                         : "- (n = 0)")
        << " | " << MeanText(g["final_referee"]["coverage"], "%.3f") << " | ";
     nlohmann::json h = g["final_referee"]["max_wrinkle_height"];
     for (const char* k : {"mean", "ci_low", "ci_high"})
@@ -1011,8 +1013,8 @@ std::string DualArmTablesMarkdown(const nlohmann::json& s, const nlohmann::json&
     const auto& rp = g["repeats_per_state"];
     md << "## Repeats of a state: " << g["group"].get<std::string>() << ", "
        << g["policy"].get<std::string>() << "\n\n"
-       << I(g["trials"]) << " trials of " << I(g["n_states"]) << " states (" << I(rp[0]) << "-"
-       << I(rp[1])
+       << I(g["trials"]) << " trials of " << I(g["n_states"]) << " states ("
+       << (I(rp[0]) == I(rp[1]) ? S(I(rp[0])) : S(I(rp[0])) + "-" + S(I(rp[1])))
        << " repeats each). The repeats of a state differ only by a rigid perturbation (+-3 deg, "
           "+-1 cm), so they are not independent trials: each state is summarised over its "
           "repeats first, and every interval and test above is over the "
