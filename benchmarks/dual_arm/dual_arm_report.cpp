@@ -1399,7 +1399,7 @@ bool IsDualArmRun(const fs::path& run_dir) {
     if (j.is_object() && j.value("kind", "") == "dual_arm") return true;
     if (j.is_object() && j.contains("suite")) {
       const std::string s = j.value("suite", "");
-      return s == "benchmark8" || s == "towels" || s == "garments";
+      return s == "benchmark8" || s == "towels" || s == "towels-tuning" || s == "garments";
     }
   }
   const fs::path tj = run_dir / "trials.jsonl";
@@ -1409,7 +1409,7 @@ bool IsDualArmRun(const fs::path& run_dir) {
     const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_object()) {
       const std::string s = j.value("suite", "");
-      return s == "benchmark8" || s == "towels" || s == "garments";
+      return s == "benchmark8" || s == "towels" || s == "towels-tuning" || s == "garments";
     }
   }
   return false;
