@@ -57,14 +57,38 @@ TEST(SingleArmTest, PullsAtTheNearestBorderAlongTheBisectorAwayFromTheWrinkle) {
   EXPECT_NEAR(p.displacement.norm(), opt.metres_per_score * 8.0, 1e-9);
 }
 
-TEST(SingleArmTest, TheHighestScoreWins) {
+// Thesis 3.6 flattens the top wrinkle of the method's ranking (Eq. 4.6 volume; Alg. 1: the
+// largest cluster), which the parse lists first; the score only sets the pull's length.
+TEST(SingleArmTest, TheMethodsLargestWrinkleWinsNotTheHighestScore) {
   const Frame f = FlatClothFrame();
-  const auto small = WrinkleAlongX(f.camera, 0.0, 0.12, 0.05, 5.0);
-  const auto big = WrinkleAlongX(f.camera, 0.0, -0.10, 0.05, 9.0);
-  const SingleArmDecision d = DecideSingleArmPull(f, {small, big}, {});
+  const auto largest = WrinkleAlongX(f.camera, 0.0, -0.10, 0.05, 5.0);
+  const auto higher_score = WrinkleAlongX(f.camera, 0.0, 0.12, 0.05, 9.0);
+  const SingleArmDecision d = DecideSingleArmPull(f, {largest, higher_score}, {});
   ASSERT_TRUE(d.pull.has_value());
-  EXPECT_EQ(d.wrinkle_index, 1);
+  EXPECT_EQ(d.wrinkle_index, 0);
   EXPECT_LT(d.pull->displacement.y(), 0);  // nearer border of the y = -0.1 wrinkle is y = -0.2
+  EXPECT_NEAR(d.pull->displacement.norm(), 5.0 * SingleArmOptions{}.metres_per_score, 1e-9);
+}
+
+// The baseline's wrinkle is a chord between two extreme pixels, tilted against the cluster's
+// principal axis; the policy uses the PCA axis and centre the baseline reports (3.6).
+TEST(SingleArmTest, ABaselineWrinklePullsAcrossItsPrincipalAxisNotItsChord) {
+  const Frame f = FlatClothFrame();
+  perception::Wrinkle w = WrinkleAlongX(f.camera, 0.0, 0.10, 0.05, 6.0);
+  const Eigen::Vector2d centre = 0.5 * (w.end_a_px + w.end_b_px);
+  w.centre_px = centre;
+  w.direction_px = Eigen::Vector2d(1, 0);  // the image x axis = world x for this camera
+  // a chord tilted 15 deg about the centre
+  const double half = 0.5 * (w.end_b_px - w.end_a_px).norm(), a = 15.0 * M_PI / 180.0;
+  w.end_a_px = centre - half * Eigen::Vector2d(std::cos(a), std::sin(a));
+  w.end_b_px = centre + half * Eigen::Vector2d(std::cos(a), std::sin(a));
+  w.polyline_px = {w.end_a_px, w.end_b_px};
+  const auto d = DecideSingleArmPull(f, {w}, {});
+  ASSERT_TRUE(d.pull.has_value()) << d.why_none;
+  // across the principal axis (x): along y, not tilted by the chord's 15 deg
+  EXPECT_NEAR(std::abs(d.pull->displacement.normalized().y()), 1.0, 1e-6);
+  EXPECT_NEAR(d.centre_px.x(), centre.x(), 1e-9);
+  EXPECT_NEAR(d.centre_px.y(), centre.y(), 1e-9);
 }
 
 TEST(SingleArmTest, PullLengthIsClipped) {
