@@ -25,13 +25,13 @@ fi
 
 if has tuning; then
   # Pull length per unit wrinkle score (policies/flattening), both methods, 8 tuning states.
-  for m in 0.01 0.02 0.03 0.045; do
+  for m in 0.006 0.012 0.024; do
     fresh results/tuning/metres_per_score/$m
     $B run flatten8 --configs random:8 --seed 1001 --metres-per-score $m -j $J --no-strips \
       --out results/tuning/metres_per_score/$m
   done
   # Dual-arm pulling gain (policies/dual_arm), 8 tuning towels, dual arm only.
-  for g in 1 1.5 2.33867 3; do
+  for g in 1 2.33867 3; do
     fresh results/tuning/pull_gain/$g
     $B run dual-arm --suite towels-tuning --policies dual --pull-gain $g -j $J --pictures none \
       --out results/tuning/pull_gain/$g
