@@ -38,8 +38,8 @@ struct Wrinkle {
   double length = 0;        ///< [m] along the polyline in 3D
   double mean_width = 0;    ///< [m] mean triplet width (thesis Eq. 4.3); 0 if no triplets
   double mean_height = 0;   ///< [m] mean triplet height (Eq. 4.3); 0 if no triplets
-  double score = 0;         ///< thesis Eq. 3.9 / 4.6 (log of length x height, in mm units)
-  double volume = 0;        ///< thesis Eq. 4.6
+  double score = 0;         ///< thesis Eq. 3.9: ln(length [mm] x mean height [mm])
+  double volume = 0;        ///< [m^3] thesis Eq. 4.6 (clustering: length x width x height)
   double flattening_distance = 0;  ///< [m] thesis Eq. 4.7 (x Coeff_spring)
   int pixel_count = 0;      ///< ridge pixels (geometry) or cluster pixels (clustering)
   double fit_rmse_px = 0;   ///< [px] RMSE of the Eq. 4.1 polynomial fit (geometry only)

@@ -213,12 +213,16 @@ struct RidgeOptions {
   double level_sigma = 1.41421356237;   ///< [px] thesis 3.5
   double level_factor = 1.41421356237;  ///< thesis 3.5
   /// [1/m] k_max thresholds per level. The thesis's 0.1 / 0.3 / 0.5 (Fig. 3.6) are curvatures
-  /// in its simulator's pixel units, which scale with the pixel size (x sqrt 2 per level).
-  /// Level 1 is set from the smallest wrinkle worth detecting: a Gaussian ridge of 3 mm height
-  /// and 20 mm contour-to-contour width (sigma 10 mm) has crest curvature A / sigma^2 = 30 1/m;
-  /// 25 1/m keeps it with margin. Levels 2 and 3 keep the thesis's ratios once its per-level
-  /// pixel growth is removed: 25 x (0.3 / 0.1) / sqrt 2 = 53 and 25 x (0.5 / 0.1) / 2 = 62.5.
-  double thresholds[3] = {25.0, 53.0, 62.5};
+  /// with x, y in pixels and depth in metres (4.4.2). With x = p x_px (pixel pitch p [m/px]),
+  /// f_{x_px x_px} = p^2 f_xx while the slopes p f_x are ~1e-3 and drop out of Eq. 3.2-3.4's
+  /// denominators, so k_px = p^2 k [1/m]: pixel-unit curvature grows with the SQUARE of the
+  /// pixel size, x 2 per level of the sqrt 2 pyramid (not x sqrt 2). Level 1 is set from the
+  /// smallest wrinkle worth detecting: a Gaussian ridge of 3 mm height and 20 mm
+  /// contour-to-contour width (sigma 10 mm) has crest curvature A / sigma^2 = 30 1/m; 25 1/m
+  /// keeps it with margin. Levels 2 and 3 keep the thesis's ratios once its per-level pixel
+  /// growth is removed: T_l = 25 x (t_l / 0.1) / 2^(l - 1), i.e. 25 x 3 / 2 = 37.5 and
+  /// 25 x 5 / 4 = 31.25.
+  double thresholds[3] = {25.0, 37.5, 31.25};
   /// Curvatures on levels 2 and 3 come from Gaussian-derivative convolution of the level.
   GaussianDerivativeOptions level_derivatives;
   RidgeMagnitude magnitude = RidgeMagnitude::kHeight;  ///< Alg. 2
@@ -285,7 +289,7 @@ struct SurfaceOptions {
   /// Defaults for a real Kinect-like VGA sensor about 1.2 m above the table (the CTU
   /// spread-garment maps): its depth comes in ~4 mm steps at that range (disparity
   /// quantisation), terraces that 22 px patches turn into curvature. 46 px patches (~9 cm) smooth
-  /// them (measured on the CTU maps: ridge pixels 4.2 % -> 0.6 % of the cloth).
+  /// them (measured on the CTU maps: ridge pixels 3.6-5.5 % -> 0.7-1.5 % of the valid pixels).
   static SurfaceOptions KinectVga();
   /// True when every sub-options struct is valid (why names the first bad field).
   bool IsValid(std::string* why) const;

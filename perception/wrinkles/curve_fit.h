@@ -48,8 +48,9 @@ struct CurveOptions {
   /// needs 6; 8 keeps a margin against fitting the noise.
   int min_pixels = 8;
   /// [m] minimum wrinkle length, 3D along the curve. The thesis uses 10 units of its simulator
-  /// (3.7.2), whose cloth diagonal is 600 units; for a 0.6 x 0.5 m cloth that is 13 mm, which we
-  /// round up to 2 cm so that noise fragments on a flat cloth are not wrinkles.
+  /// (3.7.2), whose cloth diagonal is 600 units; for the 0.5 x 0.4 m benchmark cloth (diagonal
+  /// 640 mm) that is 10.7 mm, which we round up to 2 cm so that noise fragments on a flat cloth
+  /// are not wrinkles.
   double min_length = 0.02;
   double sample_step_px = 1.0;  ///< [px] spacing of the sampled polyline along e1
   /// [px] the length counts the curve where one of the wrinkle's ridge pixels lies within

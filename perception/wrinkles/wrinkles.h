@@ -34,7 +34,8 @@ struct WrinkleTimings {
 struct TripletOptions {
   /// [m] longest walk from the ridge point to a contour point on each side. The thesis bounds
   /// the walk by the ridge region only; 5 cm is wider than half of any wrinkle we expect
-  /// (thesis 3.7.2: maximal wrinkle height 50 units ~ 6.5 cm on its simulated cloth).
+  /// (thesis 3.7.2: maximal wrinkle height 50 units = 53 mm at 1 unit = 1.07 mm, the 0.5 x 0.4 m
+  /// benchmark cloth's diagonal / 600).
   double max_search_distance = 0.05;
   double step_px = 0.5;  ///< [px] walk step (half a pixel: no one-pixel contour is skipped)
   /// The walk reaches the wrinkle's contour where the contour map says so or where it enters a
@@ -68,9 +69,11 @@ struct MeasureOptions {
   /// points quantify a wrinkle; one without triplets cannot be measured). 0 keeps them all
   /// (their mean width, height, volume, score and flattening distance are then 0).
   int min_triplets = 1;
-  /// [m] wrinkles whose mean triplet height is lower are dropped. Not a thesis figure in metres
-  /// (its simulator's 10-15 'units' are ~1.3-2 mm on a 0.6 x 0.5 m cloth): 2 mm, above four times
-  /// the 0.5 mm depth noise of our flat-cloth test, below real wrinkles (1-5 cm).
+  /// [m] wrinkles whose mean triplet height is lower are dropped. Not the thesis's figure: its
+  /// minimum height of 15 units (3.7.2; 1 unit = cloth diagonal / 600 = 1.07 mm for the 0.5 x
+  /// 0.4 m benchmark cloth) is 16 mm, which would drop every wrinkle the halting rule (flattening
+  /// distance 0.5 cm, 4.6) still flattens. Ours: 2 mm, above four times the 0.5 mm depth noise
+  /// of our flat-cloth test, below real wrinkles (1-5 cm).
   double min_mean_height = 0.002;
   /// [m] wrinkles whose mean triplet width is lower are dropped. 1 cm is the simulated cloth's
   /// node spacing (0.5 m / 53 = 9.4 mm for the 54 x 45 cotton), the narrowest ridge the cloth
@@ -134,9 +137,9 @@ std::vector<Triplet> MatchTriplets(const SurfaceMaps& maps, const SurfaceSampler
 /// Fills the measures of `w` from its length (set by the curve stage: 3D along the sampled curve
 /// where ridge pixels support it, CurveOptions::max_bridge_px) and its triplets: mean width /
 /// height (Eq. 4.3), score (Eq. 3.9: ln(length [mm] x mean height [mm]), i.e. ln(N_r h) with
-/// lengths in millimetres, so the thesis's calibration bounds ln(10 x 10) and ln(600 x 50) of 3.7.2
-/// keep their meaning in mm), volume (Eq. 4.6 [m^3]), flattening distance (Eq. 4.7 [m]: mean over
-/// triplets of geodesic - Euclidean contour distance, x coeff_spring).
+/// lengths in millimetres; in the thesis's units, 1 unit = 1.07 mm for the benchmark cloth, it
+/// would be 2 ln 1.07 = 0.13 lower), volume (Eq. 4.6 [m^3]), flattening distance (Eq. 4.7 [m]:
+/// mean over triplets of geodesic - Euclidean contour distance, x coeff_spring).
 void MeasureWrinkle(const MeasureOptions& options, Wrinkle* w);
 
 /// The smallest Eq. 4.6 volume [m^3] a wrinkle admitted by these options can have:

@@ -298,12 +298,13 @@ TEST_P(CtuMaps, ParseFlatWithoutLargeWrinkles) {
   }();
   EXPECT_LT(p.flatness.global_instability, ridged);
   // "No large wrinkle": none reaches the thesis's smallest detectable wrinkle height (3.7.2:
-  // 15 units, ~2 cm on its cloth). Checked for the geometry method only: the clustering
+  // 15 units = 16 mm at 1 unit = 1.07 mm, the benchmark cloth's diagonal / 600). Checked for the geometry method only: the clustering
   // baseline, whose feature is the deviation from one plane through the whole map (Eq. 3.1),
   // flags garment layers and off-table objects 2-3.6 cm high on these maps (a known limitation,
   // docs/perception.md), so for it only the parse and the global flatness are checked.
   if (std::get<1>(GetParam()) == ParseMethod::kGeometry) {
-    for (const Wrinkle& w : p.wrinkles) EXPECT_LT(w.mean_height, 0.02);
+    const double unit = std::hypot(0.5, 0.4) / 600;  // [m] thesis unit on the benchmark cloth
+    for (const Wrinkle& w : p.wrinkles) EXPECT_LT(w.mean_height, 15 * unit);
   }
 }
 

@@ -166,8 +166,13 @@ TEST(ComputeSurfaceMapsTest, FlatClothRimMakesNoRidges) {
 }
 
 // Real Kinect-like depth maps of garments spread flat (CTU, see the data README; nominal VGA
-// intrinsics; no mask, so the table is included): the chain runs, results are finite, and with
-// the Kinect profile ridges are sparse (bound 1.5 % of the pixels; measured 0.5-1.2 %).
+// intrinsics; no mask, so the table is included): the chain runs, results are finite, and the
+// Kinect profile does what it is for (surface.h, KinectVga: 46 px patches smooth the ~4 mm
+// disparity terraces that 22 px patches turn into curvature): it keeps at most half the ridge
+// pixels of the default profile on each map. Measured with the k_max thresholds 25 / 37.5 /
+// 31.25 1/m: default 3.6-5.5 %, Kinect 0.67-1.52 % of the valid pixels (ratio 0.18-0.28).
+// (Before the coarse thresholds were corrected from 53 / 62.5 to 37.5 / 31.25 1/m, the Kinect
+// profile gave 0.48-1.17 % and an absolute bound of 1.5 % was used.)
 TEST(ComputeSurfaceMapsTest, RealSpreadGarmentsParseCleanly) {
   for (const char* name : {"cloD00023.png", "cloD01158.png", "cloD02321.png"}) {
     Frame f;
@@ -179,10 +184,12 @@ TEST(ComputeSurfaceMapsTest, RealSpreadGarmentsParseCleanly) {
     const int valid = cv::countNonZero(m.valid);
     EXPECT_GT(valid, 100000) << name;
     const double ridge_fraction = double(cv::countNonZero(m.ridges)) / valid;
-    EXPECT_LT(ridge_fraction, 0.015) << name;
-    std::printf("%s: valid %d, ridge px %d (%.2f %%), contour px %d, %s\n", name, valid,
-                cv::countNonZero(m.ridges), 100 * ridge_fraction, cv::countNonZero(m.contours),
-                m.timings.Summary().c_str());
+    const SurfaceMaps d = ComputeSurfaceMaps(f, SurfaceOptions{});
+    const double default_fraction = double(cv::countNonZero(d.ridges)) / valid;
+    EXPECT_LT(ridge_fraction, 0.5 * default_fraction) << name;
+    std::printf("%s: valid %d, ridge px %d (%.2f %%; default profile %.2f %%), contour px %d, %s\n",
+                name, valid, cv::countNonZero(m.ridges), 100 * ridge_fraction,
+                100 * default_fraction, cv::countNonZero(m.contours), m.timings.Summary().c_str());
   }
 }
 
