@@ -12,6 +12,12 @@
 
 namespace cb::perception {
 
+/// [m] One length unit of the thesis's chapter-3 simulator on the benchmark cloth: "the maximum
+/// wrinkle length in simulation is 600 units (the length of the cloth's diagonal)" (3.7.2), and
+/// the benchmark cloth (scenes/materials/cotton.yaml) is 0.5 x 0.4 m: sqrt(0.5^2 + 0.4^2) / 600
+/// = 1.067 mm. Converts the thesis's unit constants (docs/perception.md, "Thesis constants").
+inline constexpr double kThesisUnit = 0.64031242374328487 / 600;
+
 /// A ridge point with its two wrinkle-contour points on either side along the direction of
 /// maximal curvature (thesis Def. 3, Alg. 5, Fig. 3.5).
 struct Triplet {

@@ -133,6 +133,12 @@ Eigen::Vector3d PointAt(const Frame& f, const ReferencePlane& plane, int u, int 
 
 }  // namespace
 
+ClusteringOptions ClusteringOptions::ForDepthNoise(double sigma_z) {
+  ClusteringOptions o;
+  o.sigma1 = 0.5 * kThesisUnit + 2 * std::max(0.0, sigma_z);  // derived in clustering.h
+  return o;
+}
+
 bool ClusteringOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;

@@ -41,10 +41,10 @@ struct ClusteringOptions {
   /// value: 2 px keeps the 5 px patch's detail).
   double smoothing_sigma_px = 2.0;
   /// sigma_1 [m]: wrinkle-pixel threshold on the feature. The thesis uses 0.5 of its simulator
-  /// units (1 unit = cloth diagonal / 600, about 1.3 mm for a 0.6 x 0.5 m cloth, so ~0.65 mm)
-  /// on noise-free maps; 3 mm keeps Kinect-class noise (sigma ~1.5 mm at 1 m, mean |noise|
-  /// ~1.2 mm, disparity steps ~3 mm) on flat cloth below the threshold.
-  double sigma1 = 0.003;
+  /// units on noise-free maps: 0.5 kThesisUnit = 0.53 mm on the 0.5 x 0.4 m benchmark cloth (1
+  /// unit = its diagonal / 600). This default is for the noise-free simulated camera; a real
+  /// sensor should use ForDepthNoise(its sigma_z).
+  double sigma1 = 0.5 * kThesisUnit;
   /// N_c: number of k-means centres (thesis Fig. 3.4, Alg. 1).
   int num_centres = 100;
   /// sigma_2 [px]: hierarchical clustering stops above this centre distance (Fig. 3.4).
@@ -63,6 +63,17 @@ struct ClusteringOptions {
   /// Coeff_spring of Eq. 4.7 (thesis 4.5.2: 1.10).
   double coeff_spring = 1.10;
 
+  /// Options for a depth sensor whose depth error has standard deviation `sigma_z` [m]:
+  /// sigma1 = 0.5 kThesisUnit + 2 sigma_z, the rest the defaults. Derivation: on a flat cloth
+  /// the feature is a local mean of |d - d_c| = |e|, the depth error. White noise is averaged
+  /// to its mean sqrt(2 / pi) sigma_z = 0.8 sigma_z (the 5 x 5 patch leaves a spread of
+  /// 0.6 sigma_z / 5 = 0.12 sigma_z); error correlated over a patch (a Kinect's disparity
+  /// terraces, steps of ~2 sigma_z, and its low-frequency bias) is not averaged, and |e| stays
+  /// below 2 sigma_z for 95 % of a Gaussian error and always for a quantisation of step 2
+  /// sigma_z (|e| <= sigma_z). So 2 sigma_z bounds the noise's own feature, and the thesis's
+  /// 0.5 units is kept as the margin above it. sigma_z = 0 (the simulated camera) gives the
+  /// thesis's 0.53 mm; a Kinect at 1.2 m (sigma_z = 1.4e-3 z^2 = 2 mm) 4.5 mm.
+  static ClusteringOptions ForDepthNoise(double sigma_z);
   /// True when every option is in range; otherwise says which one in `why`.
   bool IsValid(std::string* why) const;
 };

@@ -57,14 +57,31 @@ ReferencePlane FitReferencePlane(const cv::Mat& depth, const cv::Mat& support, i
   if (s.size() < 3) return plane;
   std::vector<char> use(s.size(), 1);
   if (!Solve(s, use, &plane)) return plane;
-  std::vector<float> res(s.size());
-  for (size_t i = 0; i < s.size(); ++i) res[i] = std::abs(s[i].z - float(plane.At(s[i].u, s[i].v)));
-  std::vector<float> sorted = res;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const float cut = std::max(3.0f * sorted[sorted.size() / 2], 1e-3f);
-  for (size_t i = 0; i < s.size(); ++i) use[i] = res[i] <= cut;
-  ReferencePlane refit;
-  if (Solve(s, use, &refit)) plane = refit;
+  // Refit without the outliers of the current plane until the inlier set is stable. One refit
+  // is not enough for a tall wrinkle: it pulls the first plane towards itself (a 2 cm ridge of
+  // sigma 1.5 cm across a 0.5 x 0.4 m cloth by 0.5 mm), so its flanks up to ~1.5 mm stay
+  // inliers and keep ~0.5 mm of that bias, as much as the thesis's sigma_1 (0.53 mm). Each
+  // refit drops what lies above the cut; the flat cloth's residuals shrink, the cut with them
+  // down to its 1 mm floor, and what remains is the bias of the wrinkle's tails under 1 mm
+  // (~0.03 mm for that ridge).
+  std::vector<float> res(s.size()), sorted;
+  for (int iter = 0; iter < 10; ++iter) {
+    for (size_t i = 0; i < s.size(); ++i)
+      res[i] = std::abs(s[i].z - float(plane.At(s[i].u, s[i].v)));
+    sorted = res;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const float cut = std::max(3.0f * sorted[sorted.size() / 2], 1e-3f);
+    bool changed = false;
+    for (size_t i = 0; i < s.size(); ++i) {
+      const char in = res[i] <= cut;
+      changed |= in != use[i];
+      use[i] = in;
+    }
+    if (!changed) break;
+    ReferencePlane refit;
+    if (!Solve(s, use, &refit)) break;
+    plane = refit;
+  }
   return plane;
 }
 

@@ -26,10 +26,10 @@ struct ReferencePlane {
 };
 
 /// Fits the reference plane to the depth over `support` (CV_8U, non-zero = use; depth finite
-/// there) by least squares on 1 / z, then refits once without the pixels whose depth residual
-/// exceeds
-/// max(3 x median |residual|, 1 mm), so that tall wrinkles do not pull the plane up. Uses every
-/// (stride^2)-th usable pixel in scan order (speed; the plane has three unknowns).
+/// there) by least squares on 1 / z, then refits without the pixels whose depth residual
+/// exceeds max(3 x median |residual|, 1 mm), until that inlier set is stable (at most 10
+/// refits), so that tall wrinkles do not pull the plane up. Uses every (stride^2)-th usable
+/// pixel in scan order (speed; the plane has three unknowns).
 ReferencePlane FitReferencePlane(const cv::Mat& depth, const cv::Mat& support, int stride = 2);
 
 }  // namespace cb::perception

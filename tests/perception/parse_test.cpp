@@ -263,7 +263,8 @@ TEST_P(CtuMaps, ParseFlatWithoutLargeWrinkles) {
   f.camera = CameraModel();  // the Kinect VGA defaults above
   f.depth = io::ReadDepthPng16(dir + std::get<0>(GetParam()));
   ASSERT_EQ(f.depth.size(), cv::Size(640, 480));
-  // The global flatness with the sensor's noise figure (FlatnessOptions::ForDepthNoise):
+  // The global flatness and the baseline's sigma_1 with the sensor's noise figure
+  // (FlatnessOptions::ForDepthNoise, ClusteringOptions::ForDepthNoise):
   // Khoshelham & Elberink 2012, sigma_z = 1.4e-3 z^2 at the map's median depth (2.0, 1.6,
   // 1.6 mm at 1.19, 1.05, 1.08 m).
   std::vector<float> z;
@@ -275,6 +276,7 @@ TEST_P(CtuMaps, ParseFlatWithoutLargeWrinkles) {
   const double zm = z[z.size() / 2];
   ParseOptions opt = With(std::get<1>(GetParam()));
   opt.flatness = FlatnessOptions::ForDepthNoise(1.4e-3 * zm * zm);
+  opt.clustering = ClusteringOptions::ForDepthNoise(1.4e-3 * zm * zm);
   const Parse p = ParseFrame(f, opt);
   // "High global flatness": flatter than a synthetic cloth with four 2 cm ridges (the
   // monotonicity test's family), noise-free, whose instability is computed here with the same
