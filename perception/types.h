@@ -12,6 +12,12 @@
 
 namespace cb::perception {
 
+/// [m] One length unit of the thesis's chapter-3 simulator on the benchmark cloth: "the maximum
+/// wrinkle length in simulation is 600 units (the length of the cloth's diagonal)" (3.7.2), and
+/// the benchmark cloth (scenes/materials/cotton.yaml) is 0.5 x 0.4 m: sqrt(0.5^2 + 0.4^2) / 600
+/// = 1.067 mm. Converts the thesis's unit constants (docs/perception.md, "Thesis constants").
+inline constexpr double kThesisUnit = 0.64031242374328487 / 600;
+
 /// A ridge point with its two wrinkle-contour points on either side along the direction of
 /// maximal curvature (thesis Def. 3, Alg. 5, Fig. 3.5).
 struct Triplet {
@@ -38,8 +44,8 @@ struct Wrinkle {
   double length = 0;        ///< [m] along the polyline in 3D
   double mean_width = 0;    ///< [m] mean triplet width (thesis Eq. 4.3); 0 if no triplets
   double mean_height = 0;   ///< [m] mean triplet height (Eq. 4.3); 0 if no triplets
-  double score = 0;         ///< thesis Eq. 3.9 / 4.6 (log of length x height, in mm units)
-  double volume = 0;        ///< thesis Eq. 4.6
+  double score = 0;         ///< thesis Eq. 3.9: ln(length [mm] x mean height [mm])
+  double volume = 0;        ///< [m^3] thesis Eq. 4.6 (clustering: length x width x height)
   double flattening_distance = 0;  ///< [m] thesis Eq. 4.7 (x Coeff_spring)
   int pixel_count = 0;      ///< ridge pixels (geometry) or cluster pixels (clustering)
   double fit_rmse_px = 0;   ///< [px] RMSE of the Eq. 4.1 polynomial fit (geometry only)

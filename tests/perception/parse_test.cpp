@@ -263,7 +263,8 @@ TEST_P(CtuMaps, ParseFlatWithoutLargeWrinkles) {
   f.camera = CameraModel();  // the Kinect VGA defaults above
   f.depth = io::ReadDepthPng16(dir + std::get<0>(GetParam()));
   ASSERT_EQ(f.depth.size(), cv::Size(640, 480));
-  // The global flatness with the sensor's noise figure (FlatnessOptions::ForDepthNoise):
+  // The global flatness and the baseline's sigma_1 with the sensor's noise figure
+  // (FlatnessOptions::ForDepthNoise, ClusteringOptions::ForDepthNoise):
   // Khoshelham & Elberink 2012, sigma_z = 1.4e-3 z^2 at the map's median depth (2.0, 1.6,
   // 1.6 mm at 1.19, 1.05, 1.08 m).
   std::vector<float> z;
@@ -275,6 +276,7 @@ TEST_P(CtuMaps, ParseFlatWithoutLargeWrinkles) {
   const double zm = z[z.size() / 2];
   ParseOptions opt = With(std::get<1>(GetParam()));
   opt.flatness = FlatnessOptions::ForDepthNoise(1.4e-3 * zm * zm);
+  opt.clustering = ClusteringOptions::ForDepthNoise(1.4e-3 * zm * zm);
   const Parse p = ParseFrame(f, opt);
   // "High global flatness": flatter than a synthetic cloth with four 2 cm ridges (the
   // monotonicity test's family), noise-free, whose instability is computed here with the same
@@ -298,12 +300,13 @@ TEST_P(CtuMaps, ParseFlatWithoutLargeWrinkles) {
   }();
   EXPECT_LT(p.flatness.global_instability, ridged);
   // "No large wrinkle": none reaches the thesis's smallest detectable wrinkle height (3.7.2:
-  // 15 units, ~2 cm on its cloth). Checked for the geometry method only: the clustering
+  // 15 units = 16 mm at 1 unit = 1.07 mm, the benchmark cloth's diagonal / 600). Checked for the geometry method only: the clustering
   // baseline, whose feature is the deviation from one plane through the whole map (Eq. 3.1),
   // flags garment layers and off-table objects 2-3.6 cm high on these maps (a known limitation,
   // docs/perception.md), so for it only the parse and the global flatness are checked.
   if (std::get<1>(GetParam()) == ParseMethod::kGeometry) {
-    for (const Wrinkle& w : p.wrinkles) EXPECT_LT(w.mean_height, 0.02);
+    const double unit = std::hypot(0.5, 0.4) / 600;  // [m] thesis unit on the benchmark cloth
+    for (const Wrinkle& w : p.wrinkles) EXPECT_LT(w.mean_height, 15 * unit);
   }
 }
 
