@@ -92,7 +92,7 @@ FlatnessCalibration DefaultFlatnessCalibration() {
   // local_flat = ln(MinimumDetectableVolume) = ln 400, local_worst the largest ln(Eq. 4.6
   // volume [mm^3]) over the drops (docs/perception.md).
   c.local_flat = 5.9914645471079817e+00;
-  c.local_worst = 1.0956053252303754e+01;
+  c.local_worst = 1.0948696299223105e+01;
   c.flat_area = 2.0029619000033122e-01;
   c.provisional = false;
   c.source = "clothbench calibrate flatness (cotton, 20 drops, seed 1)";
