@@ -69,7 +69,8 @@ SingleArmDecision DecideSingleArmPull(const Frame& frame,
   if (pts.size() < 2) pts = {w.end_a_px, w.end_b_px};
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   Eigen::Vector2d axis = w.direction_px.normalized();
-  const bool chord_only = pts.size() == 2 && w.direction_px.allFinite() &&
+  // (pixel_count > 0: the PCA was taken over counted pixels; without it the chord is all there is)
+  const bool chord_only = pts.size() == 2 && w.pixel_count > 0 && w.direction_px.allFinite() &&
                           w.direction_px.norm() > 0.5 && w.centre_px.allFinite();
   if (chord_only) {
     mean = w.centre_px;
