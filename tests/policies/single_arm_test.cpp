@@ -78,6 +78,7 @@ TEST(SingleArmTest, ABaselineWrinklePullsAcrossItsPrincipalAxisNotItsChord) {
   const Eigen::Vector2d centre = 0.5 * (w.end_a_px + w.end_b_px);
   w.centre_px = centre;
   w.direction_px = Eigen::Vector2d(1, 0);  // the image x axis = world x for this camera
+  w.pixel_count = 400;                     // the cluster's pixels, over which the PCA was taken
   // a chord tilted 15 deg about the centre
   const double half = 0.5 * (w.end_b_px - w.end_a_px).norm(), a = 15.0 * M_PI / 180.0;
   w.end_a_px = centre - half * Eigen::Vector2d(std::cos(a), std::sin(a));
