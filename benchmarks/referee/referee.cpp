@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "cell/error.h"
 
@@ -42,16 +43,21 @@ struct Grid {
   std::vector<double> top;   // highest sheet's z there
 };
 
-// Every triangle's projection on the table, sampled at the grid's cell centres: how many sheets
-// lie over each point and how high the top one is.
-Grid SampleLayers(const RefereeCloth& c, double pitch) {
-  Eigen::Vector2d lo(std::numeric_limits<double>::infinity(),
-                     std::numeric_limits<double>::infinity());
+// The cloth's bounding box on the table plane (x, y of its nodes).
+std::pair<Eigen::Vector2d, Eigen::Vector2d> TableBox(const RefereeCloth& c) {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector2d hi = -lo;
   for (const auto& p : c.nodes) {
     lo = lo.cwiseMin(p.head<2>());
     hi = hi.cwiseMax(p.head<2>());
   }
+  return {lo, hi};
+}
+
+// Every triangle's projection on the table, sampled at the grid's cell centres: how many sheets
+// lie over each point and how high the top one is.
+Grid SampleLayers(const RefereeCloth& c, double pitch) {
+  const auto [lo, hi] = TableBox(c);
   Grid g;
   g.pitch = pitch;
   g.x0 = lo.x() - pitch;
@@ -157,13 +163,7 @@ bool RefereeOptions::IsValid(std::string* why) const {
 }
 
 Frame IdealClothRender(const RefereeCloth& cloth, const CameraModel& intrinsics) {
-  Eigen::Vector2d lo(std::numeric_limits<double>::infinity(),
-                     std::numeric_limits<double>::infinity());
-  Eigen::Vector2d hi = -lo;
-  for (const auto& p : cloth.nodes) {
-    lo = lo.cwiseMin(p.head<2>());
-    hi = hi.cwiseMax(p.head<2>());
-  }
+  const auto [lo, hi] = TableBox(cloth);
   Frame f;
   f.camera = intrinsics;
   // Straight down (the default overhead camera's orientation) over the bounding box's centre.
