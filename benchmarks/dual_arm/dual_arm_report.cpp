@@ -1142,32 +1142,28 @@ std::string DualArmTablesMarkdown(const nlohmann::json& s, const nlohmann::json&
       for (size_t k = 0; k < (*any)["states"].size() + 3; ++k) md << "---|";
       md << "\n";
       const size_t cols = (*any)["states"].size();
+      // one cell per state: its trials' cells, comma-separated
+      auto state_cells = [&](const nlohmann::json& g, const auto& cell_of) {
+        for (const auto& e : g["states"]) {
+          std::string cell;
+          for (const auto& t : e["trials"]) cell += (cell.empty() ? "" : ", ") + cell_of(t);
+          md << " " << cell << " |";
+        }
+      };
       auto row = [&](const nlohmann::json* g, const std::string& label, bool dual) {
         if (!g) return;
         md << "| " << label << " |";
-        for (const auto& e : (*g)["states"]) {
-          std::string cell;
-          for (const auto& t : e["trials"]) cell += (cell.empty() ? "" : ", ") + TrialCell(t, dual);
-          md << " " << cell << " |";
-        }
+        state_cells(*g, [&](const nlohmann::json& t) { return TrialCell(t, dual); });
         md << " " << mean_of_flat(*g) << " | " << Fmt("%.2f", D((*g)["rni_sd"])) << " | "
            << (dual ? Fmt("%.1f %%", D((*g)["dual_success_rate"])) + " (" +
                           S(I((*g)["dual_planned"])) + "/" + S(I((*g)["decisions"])) + ")"
                     : "-")
            << " |\n";
         md << "| " << label << ": referee, final state |";
-        for (const auto& e : (*g)["states"]) {
-          std::string cell;
-          for (const auto& t : e["trials"]) cell += (cell.empty() ? "" : ", ") + ref_cell(t);
-          md << " " << cell << " |";
-        }
+        state_cells(*g, ref_cell);
         md << " flat " << RateText((*g)["flattened_referee"]) << " | | |\n";
         md << "| " << label << ": RNI to referee flat |";
-        for (const auto& e : (*g)["states"]) {
-          std::string cell;
-          for (const auto& t : e["trials"]) cell += (cell.empty() ? "" : ", ") + RefereeRniCell(t);
-          md << " " << cell << " |";
-        }
+        state_cells(*g, [](const nlohmann::json& t) { return RefereeRniCell(t); });
         md << " median " << MedianText((*g)["rni_referee"]) << " | | |\n";
       };
       // the thesis's ten experiments: one per column when there are as many columns, else
