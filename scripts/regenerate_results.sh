@@ -30,11 +30,29 @@ if has tuning; then
     $B run flatten8 --configs random:8 --seed 1001 --metres-per-score $m -j $J --no-strips \
       --out results/tuning/metres_per_score/$m
   done
+  # Sensitivity of the pull's clip limits (policies/flattening/single_arm.h); the defaults
+  # (0.01, 0.20) are the metres_per_score/0.012 run.
+  for m in 0.005 0.02; do
+    fresh results/tuning/min_pull/$m
+    $B run flatten8 --configs random:8 --seed 1001 --min-pull $m -j $J --no-strips \
+      --out results/tuning/min_pull/$m
+  done
+  for m in 0.10 0.30; do
+    fresh results/tuning/max_pull/$m
+    $B run flatten8 --configs random:8 --seed 1001 --max-pull $m -j $J --no-strips \
+      --out results/tuning/max_pull/$m
+  done
   # Dual-arm pulling gain (policies/dual_arm), 8 tuning towels, dual arm only.
   for g in 1 2.33867 3; do
     fresh results/tuning/pull_gain/$g
     $B run dual-arm --suite towels-tuning --policies dual --pull-gain $g -j $J --pictures none \
       --out results/tuning/pull_gain/$g
+  done
+  # Gripper lean (policies/dual_arm/flattening_poses.h); 20 deg is the pull_gain/2.33867 run.
+  for l in 10 15 25; do
+    fresh results/tuning/lean_deg/$l
+    $B run dual-arm --suite towels-tuning --policies dual --lean-deg $l -j $J --pictures none \
+      --out results/tuning/lean_deg/$l
   done
 fi
 

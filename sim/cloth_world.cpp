@@ -594,8 +594,14 @@ TriangleMesh ClothWorld::TableMesh() const {
 }
 
 int ClothWorld::Grasp(const Eigen::Vector2d& xy, double radius) {
-  Impl& w = *impl_;
+  const std::vector<int> nodes = NodesUnder(xy, radius);
   Release();
+  if (nodes.empty()) return 0;
+  return HoldNodes(0, nodes);
+}
+
+std::vector<int> ClothWorld::NodesUnder(const Eigen::Vector2d& xy, double radius) const {
+  const Impl& w = *impl_;
   const int n = NodeCount();
   int top = -1;
   const double r2 = radius * radius;
@@ -604,12 +610,12 @@ int ClothWorld::Grasp(const Eigen::Vector2d& xy, double radius) {
     const double dx = x.x() - xy.x(), dy = x.y() - xy.y();
     if (dx * dx + dy * dy <= r2 && (top < 0 || x.z() > w.cloth->m_nodes[top].m_x.z())) top = k;
   }
-  if (top < 0) return 0;
-  const btVector3 c = w.cloth->m_nodes[top].m_x;
   std::vector<int> nodes;
+  if (top < 0) return nodes;
+  const btVector3 c = w.cloth->m_nodes[top].m_x;
   for (int k = 0; k < n; ++k)
     if ((w.cloth->m_nodes[k].m_x - c).length2() <= r2) nodes.push_back(k);
-  return HoldNodes(0, nodes);
+  return nodes;
 }
 
 void ClothWorld::MoveGrasped(const Eigen::Vector3d& delta) {

@@ -110,6 +110,8 @@ class ClothWorld {
   /// every node within `radius` of it in 3D (a gripper pinches the top layer). Returns the
   /// number held; 0 when no cloth is under the point (nothing is grasped then).
   int Grasp(const Eigen::Vector2d& xy, double radius);
+  /// The nodes Grasp(xy, radius) would hold, without holding them (empty: no cloth there).
+  std::vector<int> NodesUnder(const Eigen::Vector2d& xy, double radius) const;
   /// Moves the held nodes rigidly by `delta` [m] over the next step (exactly: held nodes are
   /// kinematic, no anchor lag). Call once before each Step() while holding.
   void MoveGrasped(const Eigen::Vector3d& delta);

@@ -1,9 +1,11 @@
 #include "sim/crumple.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include "cell/error.h"
+#include "sim/cloth_topology.h"
 
 namespace cb::sim {
 namespace {
@@ -13,6 +15,15 @@ namespace {
 double Uniform(std::mt19937_64& rng, double lo, double hi) {
   const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
   return lo + (hi - lo) * u;
+}
+
+// [m] the length of cloth that hangs below the held nodes: their largest distance to any node in
+// the flat layout (0 when nothing is held).
+double HangingLength(const std::vector<Eigen::Vector2d>& rest, const std::vector<int>& held) {
+  double reach2 = 0;
+  for (int h : held)
+    for (const Eigen::Vector2d& r : rest) reach2 = std::max(reach2, (r - rest[h]).squaredNorm());
+  return std::sqrt(reach2);
 }
 
 }  // namespace
@@ -25,6 +36,8 @@ bool CrumpleOptions::IsValid(std::string* why) const {
   if (drops < 0 || drops > 50) return fail("crumple: drops must be in [0, 50]");
   if (!(lift_min >= 0 && lift_max >= lift_min && lift_max < 2))
     return fail("crumple: need 0 <= lift_min <= lift_max < 2 m");
+  if (!(hang_min >= 0 && hang_max >= hang_min && hang_max <= 3))
+    return fail("crumple: need 0 <= hang_min <= hang_max <= 3");
   if (!(sideways_min >= 0 && sideways_max >= sideways_min && sideways_max < 1))
     return fail("crumple: need 0 <= sideways_min <= sideways_max < 1 m");
   if (!(recentre >= 0 && recentre <= 1)) return fail("crumple: recentre must be in [0, 1]");
@@ -36,6 +49,7 @@ CrumpleResult Crumple(ClothWorld* world, const CrumpleOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw Error(why);
   std::mt19937_64 rng(o.seed);
+  const std::vector<Eigen::Vector2d> rest = MakeTopology(world->material()).rest;
   CrumpleResult result;
   const double t0 = world->Time();
   for (int d = 0; d < o.drops; ++d) {
@@ -48,7 +62,11 @@ CrumpleResult Crumple(ClothWorld* world, const CrumpleOptions& o) {
     a.grasp_point = p[node].cast<double>();
     a.grasp_radius = o.grasp_radius;
     a.speed = o.speed;
-    a.lift_height = Uniform(rng, o.lift_min, o.lift_max);
+    a.lift_height = o.lift == CrumpleLift::kReachFraction
+                        ? Uniform(rng, o.hang_min, o.hang_max) *
+                              HangingLength(rest, world->NodesUnder(a.grasp_point.head<2>(),
+                                                                    o.grasp_radius))
+                        : Uniform(rng, o.lift_min, o.lift_max);
     const double angle = Uniform(rng, 0, 2 * M_PI);
     const double dist = Uniform(rng, o.sideways_min, o.sideways_max);
     a.sideways = Eigen::Vector2d(std::cos(angle), std::sin(angle)) * dist - o.recentre * centroid;

@@ -13,12 +13,35 @@
 
 namespace cb::sim {
 
+/// How high a drop lifts the cloth before moving it sideways and letting go.
+enum class CrumpleLift {
+  /// A fraction of the grasped nodes' reach, drawn from [hang_min, hang_max]. The reach is the
+  /// held nodes' largest distance to any node in the flat layout: the length of cloth that
+  /// would hang below the gripper. At a fraction of 1 or more the whole cloth hangs free and,
+  /// released, falls and piles on itself; below 1 the rest stays on the table and the hanging
+  /// part is laid over it by the sideways move (folds). Scales with the cloth's size
+  /// (docs/simulation.md "Crumpling").
+  kReachFraction,
+  /// A height drawn from [lift_min, lift_max] above the grasp point, whatever the cloth's size.
+  kRange,
+};
+
 /// Ranges the random drops are drawn from (uniformly, std::mt19937_64).
 struct CrumpleOptions {
   uint64_t seed = 1;
   int drops = 3;               ///< 1-5 in the thesis (Fig. 3.10)
-  double lift_min = 0.08;      ///< [m] a lift lower than the cloth's half size makes folds,
-  double lift_max = 0.20;      ///< [m] higher ones let it hang and pile; both occur in Fig. 3.10
+  CrumpleLift lift = CrumpleLift::kReachFraction;
+  /// kReachFraction: lift / reach is drawn from [hang_min, hang_max]. Up to 0.8, not the whole
+  /// cloth hangs: a whole hanging cloth released collapses into a heap that, with self-collision
+  /// off (sim/cloth_world.h), interpenetrates to 25-38 layers at a tenth of the flat area,
+  /// which no real cloth does. From 0.3, every state of the design seeds starts below 50 %
+  /// referee global flatness (the thesis's eight needed 5-27 pulls to reach it). Both bounds
+  /// were set on design seeds from the initial states alone, never an RNI (docs/simulation.md
+  /// "Crumpling").
+  double hang_min = 0.3;
+  double hang_max = 0.8;
+  double lift_min = 0.08;      ///< [m] kRange: a lift lower than the cloth's half size makes
+  double lift_max = 0.20;      ///< [m] folds, higher ones let it hang and pile
   double sideways_min = 0.08;  ///< [m] random sideways move while lifted: folds the cloth
   double sideways_max = 0.20;  ///< [m] over itself rather than dropping it in a heap
   /// Fraction of the cloth centroid's offset from the table centre undone by each sideways

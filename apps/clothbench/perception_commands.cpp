@@ -116,6 +116,9 @@ void RunCalibrateFlatness(const CalibrateArgs& a) {
   c.local_worst = c.local_flat;
   for (int k = 1; k <= a.drops; ++k) {
     sim::CrumpleOptions co;
+    // The scale was measured with lifts of 0.08-0.20 m and stays that scale: the benchmark's
+    // harder states may read below its 0 % (clamped; docs/perception.md "Flatness scale").
+    co.lift = sim::CrumpleLift::kRange;
     co.seed = a.seed + uint64_t(k - 1);
     co.drops = 1;
     const sim::CrumpleResult r = sim::Crumple(&cell.world(), co);
@@ -130,7 +133,7 @@ void RunCalibrateFlatness(const CalibrateArgs& a) {
   c.provisional = false;
   c.source = "clothbench calibrate flatness: material '" + material.name + "', flat cloth, then " +
              std::to_string(a.drops) + " successive random grasp-lift-drops (sim::Crumple, one drop "
-             "each, seeds " + std::to_string(a.seed) + ".." +
+             "each, lifts of 0.08-0.20 m, seeds " + std::to_string(a.seed) + ".." +
              std::to_string(a.seed + uint64_t(a.drops) - 1) +
              "); worst = max over the drops; local = ln(Eq. 4.6 volume [mm^3]) of the geometry "
              "parser's largest wrinkle, 100 % at ln(its smallest admitted volume)";

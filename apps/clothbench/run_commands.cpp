@@ -31,6 +31,8 @@ struct FlattenArgs {
   int max_iterations = 30;
   double target = 100.0;
   double metres_per_score = policies::SingleArmOptions{}.metres_per_score;
+  double min_pull = policies::SingleArmOptions{}.min_pull;
+  double max_pull = policies::SingleArmOptions{}.max_pull;
   double camera_height = 1.0;
   std::string camera_framing = "follow_cloth";
   bool no_strips = false;
@@ -59,6 +61,11 @@ void AddFlattenOptions(CLI::App* c, FlattenArgs* a) {
   c->add_option("--metres-per-score", a->metres_per_score,
                 "pull length per unit wrinkle score [m] (docs/policies.md)")
       ->capture_default_str();
+  c->add_option("--min-pull", a->min_pull, "shorter pulls are lengthened to this [m]")
+      ->capture_default_str();
+  c->add_option("--max-pull", a->max_pull,
+                "longer pulls are clipped to this [m] (a gripper's reach per action)")
+      ->capture_default_str();
   c->add_option("--camera-height", a->camera_height,
                 "height [m] of the overhead camera (60 deg horizontal field of view, 640 x 480); "
                 "1.0 sees 1.15 x 0.87 m of table, 1.4 the whole 1.6 x 1.2 m table")
@@ -85,6 +92,8 @@ bench::FlattenSuiteOptions SuiteOptions(const FlattenArgs& a, const std::string&
   o.episode.max_iterations = a.max_iterations;
   if (a.target < 100.0) o.policy.flatness_target = a.target;
   o.policy.pull.metres_per_score = a.metres_per_score;
+  o.policy.pull.min_pull = a.min_pull;
+  o.policy.pull.max_pull = a.max_pull;
   o.runner.jobs = a.jobs;
   const CameraModel d = CameraModel::DefaultOverhead();
   o.cell.camera = CameraModel::LookAt(d.width, d.height, 2.0 * std::atan(0.5 * d.width / d.fx),

@@ -120,6 +120,7 @@ sim::CrumpleOptions TowelCrumpleOptions(uint64_t seed) {
   // partly folded but stays spread, as the towels of Fig. 4.10 (not piled). Measured on seeds
   // 101-110: 4 drops left one towel already flat by the 0.5 cm rule; 5 drops of 6-14 cm lifts
   // and 5-14 cm moves piled them (visible area 25-53 % of the flat towel).
+  o.lift = sim::CrumpleLift::kRange;
   o.lift_min = 0.04;
   o.lift_max = 0.10;
   o.sideways_min = 0.03;

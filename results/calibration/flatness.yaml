@@ -9,4 +9,4 @@ local_flat: 5.9914645471079817e+00
 local_worst: 1.0948696299223105e+01
 flat_area: 2.0029619000033122e-01
 provisional: 0
-source: "clothbench calibrate flatness: material \'cotton\', flat cloth, then 20 successive random grasp-lift-drops (sim::Crumple, one drop each, seeds 1..20); worst = max over the drops; local = ln(Eq. 4.6 volume [mm^3]) of the geometry parser\'s largest wrinkle, 100 % at ln(its smallest admitted volume)"
+source: "clothbench calibrate flatness: material \'cotton\', flat cloth, then 20 successive random grasp-lift-drops (sim::Crumple, one drop each, lifts of 0.08-0.20 m, seeds 1..20); worst = max over the drops; local = ln(Eq. 4.6 volume [mm^3]) of the geometry parser\'s largest wrinkle, 100 % at ln(its smallest admitted volume)"

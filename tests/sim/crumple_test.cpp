@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 namespace cb::sim {
 namespace {
@@ -23,6 +26,70 @@ TEST(CrumpleTest, SameSeedSameResult) {
   EXPECT_EQ(a.state.positions, b.state.positions);
   const Snapshot c = MakeCrumpled(ClothMaterial{}, 43, 1);
   EXPECT_NE(a.state.positions, c.state.positions);
+}
+
+// kReachFraction lifts by a drawn fraction of the grasped nodes' reach in the flat layout. On
+// the flat 0.5 x 0.4 m cloth (centred at the origin) the reach of a node at r is the distance
+// to the farthest corner: the largest of |corner - r| over the four corners.
+TEST(CrumpleTest, ReachFractionLiftsByTheHangingLength) {
+  const ClothMaterial m;
+  ClothWorld world(m, {}, 0.0);
+  CrumpleOptions o;
+  o.seed = 5;
+  o.drops = 1;
+  o.hang_min = o.hang_max = 0.5;  // a fixed fraction: the lift is half the reach exactly
+  const std::vector<Eigen::Vector3f> p = world.NodePositions();
+  // the same first draw as Crumple: the grasp node
+  std::mt19937_64 rng(o.seed);
+  const size_t node = static_cast<size_t>(rng() % p.size());
+  const std::vector<int> held = world.NodesUnder(p[node].head<2>().cast<double>(), o.grasp_radius);
+  ASSERT_FALSE(held.empty());
+  double reach = 0;
+  for (int h : held)
+    for (double cx : {-m.size_x / 2, m.size_x / 2})
+      for (double cy : {-m.size_y / 2, m.size_y / 2})
+        reach = std::max(reach, std::hypot(cx - p[h].x(), cy - p[h].y()));
+  const CrumpleResult r = Crumple(&world, o);
+  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_EQ(r.drops.size(), 1u);
+  EXPECT_NEAR(r.drops[0].lift_height, 0.5 * reach, 1e-5);
+  EXPECT_GT(reach, 0.5 * std::hypot(m.size_x, m.size_y) - 1e-6);  // at least half the diagonal
+}
+
+// Lift heights stay inside the drawn range of fractions of the reach, never above the
+// cloth's diagonal (the longest possible reach).
+TEST(CrumpleTest, ReachFractionLiftsStayWithinTheRange) {
+  const ClothMaterial m;
+  ClothWorld world(m, {}, 0.0);
+  CrumpleOptions o;
+  o.seed = 11;
+  o.drops = 2;
+  const CrumpleResult r = Crumple(&world, o);
+  ASSERT_TRUE(r.ok) << r.reason;
+  const double diagonal = std::hypot(m.size_x, m.size_y);
+  for (const auto& d : r.drops) {
+    EXPECT_GE(d.lift_height, o.hang_min * 0.5 * diagonal - 1e-6);
+    EXPECT_LE(d.lift_height, o.hang_max * diagonal + 1e-6);
+  }
+}
+
+TEST(CrumpleTest, NodesUnderAreTheNodesAGraspHolds) {
+  ClothWorld world(ClothMaterial{}, {}, 0.0);
+  const Eigen::Vector2d xy(0.03, -0.02);
+  const std::vector<int> under = world.NodesUnder(xy, 0.015);
+  ASSERT_FALSE(under.empty());
+  EXPECT_TRUE(world.NodesUnder(Eigen::Vector2d(2.0, 2.0), 0.015).empty());
+  EXPECT_EQ(world.Grasp(xy, 0.015), static_cast<int>(under.size()));
+  EXPECT_EQ(world.HeldNodes(0), under);
+}
+
+TEST(CrumpleTest, BadHangRangeIsRefused) {
+  CrumpleOptions o;
+  o.hang_min = 0.9;
+  o.hang_max = 0.5;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("hang_min"), std::string::npos);
 }
 
 // Regenerating the committed benchmark states reproduces them bit for bit. All eight take
