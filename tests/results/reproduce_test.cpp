@@ -28,7 +28,9 @@ fs::path FreshDir(const std::string& name) {
   return d;
 }
 
-// Compares every trial of `rerun` with the committed record of the same id.
+// Compares every trial of `rerun` with the committed record of the same id. A committed trial
+// that failed (a recorded simulation fault) must fail again in the same way: the whole record,
+// failure message included, is compared.
 void ExpectSameOutcomes(const fs::path& rerun, const fs::path& committed, size_t expected) {
   const EpisodesFile now = ReadEpisodesJsonl(rerun / "trials.jsonl");
   const EpisodesFile then = ReadEpisodesJsonl(committed / "trials.jsonl");
@@ -37,7 +39,7 @@ void ExpectSameOutcomes(const fs::path& rerun, const fs::path& committed, size_t
   ASSERT_EQ(now.trials.size(), expected) << rerun;
   for (const auto& t : now.trials) {
     ASSERT_TRUE(by_id.count(t.trial_id)) << t.trial_id << " is not in " << committed;
-    EXPECT_EQ(t.status, "ok") << t.trial_id << ": " << t.failure;
+    EXPECT_EQ(t.status, by_id[t.trial_id]->status) << t.trial_id << ": " << t.failure;
     const std::string diff = FirstDifference(ToJson(t), ToJson(*by_id[t.trial_id]));
     EXPECT_EQ(diff, "") << committed.string() << ": trial " << t.trial_id
                         << " differs from the committed record at " << diff;
