@@ -11,11 +11,8 @@
 #include <fstream>
 #include <thread>
 
+#include "cb_revision.h"  // CB_GIT_REVISION, written at build time (cmake/write_revision.cmake)
 #include "cell/error.h"
-
-#ifndef CB_GIT_REVISION
-#define CB_GIT_REVISION "unknown"
-#endif
 
 namespace cb::bench {
 namespace fs = std::filesystem;

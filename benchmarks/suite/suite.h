@@ -40,7 +40,8 @@ RunnerSummary RunSuite(const SuiteRun& run, const std::string& run_dir,
                        const RunnerOptions& runner, const std::string& command_line,
                        bool write_report);
 
-/// The git revision of the build (CB_GIT_REVISION at configure time) or "unknown".
+/// The git revision the program was built from (`git describe --always --dirty` at build time)
+/// or "unknown" outside a git checkout.
 std::string SourceRevision();
 /// A one-line description of this machine (CPU model, cores, memory, OS).
 std::string MachineDescription();
