@@ -1,6 +1,6 @@
 # Writes OUT (a header defining CB_GIT_REVISION) from `git describe` of SOURCE, at every build,
 # touching the file only when the revision changed: a run's run.json names the revision the
-# program was built from, not the one CMake last configured (docs/reports.md "run.json").
+# program was built from, not the one CMake last configured (docs/reports.md, `run.json`).
 execute_process(COMMAND git -C "${SOURCE}" describe --always --dirty --abbrev=12
                 OUTPUT_VARIABLE revision OUTPUT_STRIP_TRAILING_WHITESPACE
                 ERROR_QUIET RESULT_VARIABLE result)
