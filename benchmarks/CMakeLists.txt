@@ -10,5 +10,5 @@ if(CB_BUILD_BENCHMARKS AND CLOTHBENCH_WITH_SIM)
   endfunction()
 
   cb_add_subdirs(speed/sim speed/render speed/perception speed/perception_parse speed/robot)
-  cb_add_subdirs(speed/pcl_compare)
+  cb_add_subdirs(speed/pcl_compare speed/peer)
 endif()

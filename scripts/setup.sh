@@ -14,6 +14,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   librsvg2-bin                       # rsvg-convert: PNG copies of the report's SVG plots
+  libmujoco-dev                      # benchmarks/speed/peer: the same cloth stepped in MuJoCo
   python3                            # urdf/make_clopema_urdf.py (a test checks the URDF is its output)
   clang libclang-rt-14-dev           # scripts/fuzz.sh: libFuzzer, ASan and UBSan runtimes
 )
