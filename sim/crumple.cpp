@@ -46,13 +46,19 @@ bool CrumpleOptions::IsValid(std::string* why) const {
 }
 
 CrumpleResult Crumple(ClothWorld* world, const CrumpleOptions& o) {
+  return CrumpleUntil(world, o, nullptr, o.drops);
+}
+
+CrumpleResult CrumpleUntil(ClothWorld* world, const CrumpleOptions& o,
+                           const CrumpledTest& crumpled, int max_drops) {
   std::string why;
   if (!o.IsValid(&why)) throw Error(why);
   std::mt19937_64 rng(o.seed);
   const std::vector<Eigen::Vector2d> rest = MakeTopology(world->material()).rest;
   CrumpleResult result;
   const double t0 = world->Time();
-  for (int d = 0; d < o.drops; ++d) {
+  for (int d = 0; d < std::max(o.drops, max_drops); ++d) {
+    if (d >= o.drops && (!crumpled || crumpled(*world))) break;
     const std::vector<Eigen::Vector3f> p = world->NodePositions();
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
     for (const auto& x : p) centroid += x.head<2>().cast<double>();
@@ -97,12 +103,19 @@ std::vector<Flatten8Entry> Flatten8Plan() {
 
 Snapshot MakeCrumpled(const ClothMaterial& material, uint64_t seed, int drops,
                       const ClothWorldOptions& world_options) {
+  return MakeCrumpled(material, seed, drops, world_options, nullptr, drops);
+}
+
+Snapshot MakeCrumpled(const ClothMaterial& material, uint64_t seed, int drops,
+                      const ClothWorldOptions& world_options, const CrumpledTest& crumpled,
+                      int max_drops, int* drops_done) {
   ClothWorld world(material, world_options, 0.0);
   CrumpleOptions o;
   o.seed = seed;
   o.drops = drops;
-  const CrumpleResult r = Crumple(&world, o);
+  const CrumpleResult r = CrumpleUntil(&world, o, crumpled, max_drops);
   if (!r.ok) throw Error("crumple seed " + std::to_string(seed) + ": " + r.reason);
+  if (drops_done) *drops_done = static_cast<int>(r.drops.size());
   return {material, world.State()};
 }
 

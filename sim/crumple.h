@@ -3,6 +3,7 @@
 // dropping the virtual cloth onto a virtual table between 1 and 5 times").
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,16 @@ struct CrumpleResult {
 /// rest). The grasp point is a uniformly drawn node's (x, y). Same seed and world, same result.
 CrumpleResult Crumple(ClothWorld* world, const CrumpleOptions& options);
 
+/// Says whether a cloth at rest counts as crumpled (e.g. the referee's global flatness below the
+/// benchmark's level: benchmarks/states/state_files.h).
+using CrumpledTest = std::function<bool(const ClothWorld&)>;
+
+/// As Crumple, then more drops from the same random stream while `crumpled` says no, up to
+/// `max_drops` in all: a cloth that one drop left nearly flat is dropped again, as a person
+/// crumpling it would. The first `options.drops` drops equal Crumple's bit for bit.
+CrumpleResult CrumpleUntil(ClothWorld* world, const CrumpleOptions& options,
+                           const CrumpledTest& crumpled, int max_drops);
+
 }  // namespace cb::sim
 
 namespace cb::sim {
@@ -84,5 +95,10 @@ std::vector<Flatten8Entry> Flatten8Plan();
 /// otherwise). Throws cb::Error naming the seed when the simulation fails.
 Snapshot MakeCrumpled(const ClothMaterial& material, uint64_t seed, int drops,
                       const ClothWorldOptions& world = {});
+/// As above, dropping again while `crumpled` says no (CrumpleUntil, at most `max_drops`).
+/// `drops_done` (optional) receives the number of drops carried out.
+Snapshot MakeCrumpled(const ClothMaterial& material, uint64_t seed, int drops,
+                      const ClothWorldOptions& world, const CrumpledTest& crumpled,
+                      int max_drops, int* drops_done = nullptr);
 
 }  // namespace cb::sim

@@ -16,5 +16,5 @@ cb_add_subdirs(cell robot perception perception/surface perception/wrinkles perc
                benchmarks/referee)
 if(CLOTHBENCH_WITH_SIM)
   cb_add_subdirs(sim sim/render sim/robot benchmarks/flatten benchmarks/grasp benchmarks/dual_arm
-                 apps results)
+                 benchmarks/states apps results)
 endif()

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/clothbench/commands.h"
+#include "benchmarks/states/crumpled_state.h"
 #include "cell/error.h"
 #include "cell/io/frame_io.h"
 #include "sim/crumple.h"
@@ -115,10 +116,13 @@ void RegisterSimCommands(CLI::App& app) {
       const auto plan = sim::Flatten8Plan();
       for (size_t k = 0; k < plan.size(); ++k) {
         const auto& e = plan[k];
-        spdlog::info("state {}/{}: seed {}, {} drops", k + 1, plan.size(), e.seed, e.drops);
-        const sim::Snapshot s = sim::MakeCrumpled(m, e.seed, e.drops);
+        int drops = 0;
+        const sim::Snapshot s = bench::MakeCrumpledState(m, e.seed, e.drops, {}, &drops);
+        spdlog::info("state {}/{}: seed {}, {} drops planned, {} done", k + 1, plan.size(), e.seed,
+                     e.drops, drops);
         sim::SaveSnapshot((fs::path(*out) / e.file).string(), s.material, s.state);
-        manifest["states"].push_back({{"file", e.file}, {"seed", e.seed}, {"drops", e.drops}});
+        manifest["states"].push_back(
+            {{"file", e.file}, {"seed", e.seed}, {"planned_drops", e.drops}, {"drops", drops}});
       }
       std::ofstream(fs::path(*out) / "manifest.json") << manifest.dump(2) << "\n";
       spdlog::info("wrote {}/manifest.json", *out);

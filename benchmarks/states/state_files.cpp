@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "benchmarks/dual_arm/states.h"
+#include "benchmarks/states/crumpled_state.h"
 #include "cell/error.h"
 #include "sim/crumple.h"
 #include "sim/snapshot.h"
@@ -24,7 +25,7 @@ void StateFiles::Ensure(const StateRecipe& r, const std::string& file) {
       r.material.empty() ? sim::ClothMaterial{} : sim::LoadMaterialYaml(r.material);
   const sim::Snapshot s = r.kind == StateRecipe::Kind::kTowel
                               ? MakeTowelState(material, r.seed, world)
-                              : sim::MakeCrumpled(material, r.seed, r.drops, world);
+                              : MakeCrumpledState(material, r.seed, r.drops, world);
   std::error_code ec;
   fs::create_directories(fs::path(file).parent_path(), ec);
   if (ec) throw Error(file + ": cannot create its folder: " + ec.message());

@@ -14,7 +14,8 @@ namespace cb::bench {
 /// How to make a state.
 struct StateRecipe {
   enum class Kind {
-    kCrumpled,  ///< flat cloth, `drops` random grasp-lift-drops (sim/crumple.h MakeCrumpled)
+    kCrumpled,  ///< flat cloth, `drops` random grasp-lift-drops, more until crumpled
+                ///< (benchmarks/states/crumpled_state.h MakeCrumpledState)
     kTowel,     ///< flat towel, the towel crumpling (benchmarks/dual_arm/states.h MakeTowelState)
   };
   Kind kind = Kind::kCrumpled;

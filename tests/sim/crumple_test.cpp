@@ -15,11 +15,6 @@ namespace fs = std::filesystem;
 
 const fs::path kDir = fs::path(CB_SOURCE_DIR) / "scenes" / "flatten8";
 
-std::string Read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 TEST(CrumpleTest, SameSeedSameResult) {
   const Snapshot a = MakeCrumpled(ClothMaterial{}, 42, 1);
   const Snapshot b = MakeCrumpled(ClothMaterial{}, 42, 1);
@@ -92,20 +87,25 @@ TEST(CrumpleTest, BadHangRangeIsRefused) {
   EXPECT_NE(why.find("hang_min"), std::string::npos);
 }
 
-// Regenerating the committed benchmark states reproduces them bit for bit. All eight take
-// ~40 s on 2 cores: CI checks the first two (1 and 2 drops); `clothbench scenes flatten8`
-// regenerates all.
-TEST(CrumpleTest, Flatten8SubsetReproducesCommittedFiles) {
-  const auto plan = Flatten8Plan();
-  ASSERT_EQ(plan.size(), 8u);
-  for (size_t k = 0; k < 2; ++k) {
-    const fs::path committed = kDir / plan[k].file;
-    ASSERT_TRUE(fs::exists(committed)) << committed;
-    const Snapshot s = MakeCrumpled(ClothMaterial{}, plan[k].seed, plan[k].drops);
-    const std::string out = (fs::temp_directory_path() / ("cb_" + plan[k].file)).string();
-    SaveSnapshot(out, s.material, s.state);
-    EXPECT_TRUE(Read(out) == Read(committed)) << plan[k].file << " differs";
-  }
+// CrumpleUntil drops again while the test says "not crumpled", continuing the random stream:
+// its first drops are Crumple's, bit for bit.
+TEST(CrumpleTest, CrumpleUntilDropsAgainWhileNotCrumpled) {
+  CrumpleOptions o;
+  o.seed = 3;
+  o.drops = 1;
+  ClothWorld once(ClothMaterial{}, {}, 0.0);
+  ASSERT_TRUE(Crumple(&once, o).ok);
+  ClothWorld until(ClothMaterial{}, {}, 0.0);
+  int asked = 0;
+  const CrumpleResult r = CrumpleUntil(&until, o, [&](const ClothWorld&) { return ++asked > 1; }, 5);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_EQ(r.drops.size(), 2u);  // the planned one, then one more: asked twice
+  EXPECT_EQ(asked, 2);
+  ClothWorld never(ClothMaterial{}, {}, 0.0);
+  EXPECT_EQ(CrumpleUntil(&never, o, [](const ClothWorld&) { return false; }, 3).drops.size(), 3u);
+  ClothWorld satisfied(ClothMaterial{}, {}, 0.0);
+  ASSERT_TRUE(CrumpleUntil(&satisfied, o, [](const ClothWorld&) { return true; }, 5).ok);
+  EXPECT_EQ(satisfied.NodePositions(), once.NodePositions());  // bit for bit
 }
 
 // The committed states lie on the table, in the default camera's view (about 1.15 x 0.87 m),
