@@ -9,10 +9,11 @@ add_executable(clothbench
   clothbench/garment_commands.cpp
   clothbench/grasp_commands.cpp
   clothbench/run_folder.cpp
+  clothbench/cluster_commands.cpp
 )
 target_link_libraries(clothbench PRIVATE cb_cell CLI11::CLI11 spdlog::spdlog)
 target_link_libraries(clothbench PRIVATE cb_perception)
-target_link_libraries(clothbench PRIVATE cb_report)
+target_link_libraries(clothbench PRIVATE cb_report cb_suite cb_cluster)
 cb_warnings(clothbench)
 target_link_libraries(clothbench PRIVATE cb_sim_cell)
 target_link_libraries(clothbench PRIVATE cb_flatten_suite)

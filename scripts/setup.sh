@@ -16,6 +16,7 @@ packages=(
   librsvg2-bin                       # rsvg-convert: PNG copies of the report's SVG plots
   python3                            # urdf/make_clopema_urdf.py (a test checks the URDF is its output)
   clang libclang-rt-14-dev           # scripts/fuzz.sh: libFuzzer, ASan and UBSan runtimes
+  slurmctld slurmd slurm-client munge  # the single-node Slurm cluster of the cluster test
 )
 
 sudo_cmd=()

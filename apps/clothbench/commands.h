@@ -3,6 +3,9 @@
 // for bad input; main() turns that into a one-line message and exit code 1.
 
 #include <CLI/CLI.hpp>
+#include <string>
+
+#include "benchmarks/report/flatten_report.h"
 
 namespace cb::app {
 
@@ -15,6 +18,12 @@ void RegisterPerceptionCommands(CLI::App& app);
 
 /// clothbench report (report_commands.cpp).
 void RegisterReportCommands(CLI::App& app);
+/// The report of the run in `run_dir` by its kind (grasp, dual arm, else flattening, whose
+/// options `options` are), as clothbench report writes it; the files written go to stdout.
+void WriteRunReport(const std::string& run_dir, const cb::report::FlattenReportOptions& options);
+
+/// clothbench merge, clothbench slurm (cluster_commands.cpp; docs/cluster.md).
+void RegisterClusterCommands(CLI::App& app);
 
 /// clothbench run flatten8, regress flatten (run_commands.cpp); argv is recorded in run.json.
 void RegisterRunCommands(CLI::App& app, int argc, char** argv);

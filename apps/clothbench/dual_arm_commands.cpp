@@ -42,6 +42,7 @@ struct DualArmArgs {
   int solver_iterations = sim::ClothWorldOptions{}.solver_iterations;
   bool no_report = false;
   std::string cell;  ///< cell YAML
+  ShardArgs shard;
 };
 
 void AddCommonOptions(CLI::App* c, DualArmArgs* a) {
@@ -82,6 +83,7 @@ void AddCommonOptions(CLI::App* c, DualArmArgs* a) {
   c->add_option("--cell", a->cell,
                  "cell YAML (docs/formats.md \"Cell YAML\"; its fields override the options above)");
   c->add_flag("--no-report", a->no_report, "do not write tables and plots at the end");
+  AddShardOptions(c, &a->shard);
 }
 
 void RunSuite(const DualArmArgs& a, const std::string& suite, const std::string& command) {
@@ -102,9 +104,10 @@ void RunSuite(const DualArmArgs& a, const std::string& suite, const std::string&
   o.write_report = !a.no_report;
   o.command_line = command;
   const std::string dir =
-      ResolveRunFolder(a.out.empty() ? "out/dual_arm/" + suite : a.out, a.resume, &o.runner);
+      ResolveRunFolder(a.out.empty() ? "out/dual_arm/" + suite : a.out, a.resume, a.shard,
+                       &o.runner);
   bench::InstallStopHandler();
-  PrintRunSummary(dir, bench::RunDualArmSuite(o, dir));
+  PrintRunSummary(dir, o.runner, bench::RunDualArmSuite(o, dir));
 }
 
 

@@ -73,6 +73,8 @@ void RegisterGraspCommands(CLI::App& app, int argc, char** argv) {
   g->add_option("--cell", a.cell,
                 "cell YAML (docs/formats.md \"Cell YAML\"; its fields override the defaults)");
   g->add_flag("--no-report", a.no_report, "do not write tables and plots at the end");
+  static ShardArgs shard;
+  AddShardOptions(g, &shard);
   const std::string cmd = command;
   g->callback([cmd]() {
     bench::GraspSuiteOptions o;
@@ -86,9 +88,9 @@ void RegisterGraspCommands(CLI::App& app, int argc, char** argv) {
     o.runner.jobs = a.jobs;
     o.write_report = !a.no_report;
     o.command_line = cmd;
-    const std::string dir = ResolveRunFolder(a.out, a.resume, &o.runner);
+    const std::string dir = ResolveRunFolder(a.out, a.resume, shard, &o.runner);
     bench::InstallStopHandler();
-    PrintRunSummary(dir, bench::RunGraspSuite(o, dir));
+    PrintRunSummary(dir, o.runner, bench::RunGraspSuite(o, dir));
   });
 #else
   (void)app;

@@ -42,18 +42,21 @@ void RegisterReportCommands(CLI::App& app) {
   cmd->add_flag("--no-png", args->no_png, "do not write PNG copies of the plots");
   cmd->callback([args] {
     args->options.write_png = !args->no_png;
-    // A grasp run has its own report (grasp_commands.cpp); everything else is a flattening run.
-    if (GraspReportIfGraspRun(args->run_dir, !args->no_png)) return;
-    if (DualArmReportIfDualArmRun(args->run_dir)) return;  // dual_arm_commands.cpp
-    std::string why;
-    if (!args->options.IsValid(&why)) throw cb::Error("report: " + why);
-    const cb::report::WrittenReport w =
-        cb::report::WriteFlattenReport(args->run_dir, args->options);
-    for (const std::string& warning : w.warnings) spdlog::warn("{}", warning);
-    spdlog::info("report of {} trials ({} failed){}", w.n_trials, w.n_failed,
-                 w.png_written ? "" : "; no PNG copies");
-    for (const auto& f : w.files) std::cout << f.string() << "\n";
+    WriteRunReport(args->run_dir, args->options);
   });
+}
+
+void WriteRunReport(const std::string& run_dir, const cb::report::FlattenReportOptions& options) {
+  // A grasp run has its own report (grasp_commands.cpp); everything else is a flattening run.
+  if (GraspReportIfGraspRun(run_dir, options.write_png)) return;
+  if (DualArmReportIfDualArmRun(run_dir)) return;  // dual_arm_commands.cpp
+  std::string why;
+  if (!options.IsValid(&why)) throw cb::Error("report: " + why);
+  const cb::report::WrittenReport w = cb::report::WriteFlattenReport(run_dir, options);
+  for (const std::string& warning : w.warnings) spdlog::warn("{}", warning);
+  spdlog::info("report of {} trials ({} failed){}", w.n_trials, w.n_failed,
+               w.png_written ? "" : "; no PNG copies");
+  for (const auto& f : w.files) std::cout << f.string() << "\n";
 }
 
 }  // namespace cb::app

@@ -123,11 +123,13 @@ void RegisterRunCommands(CLI::App& app, int argc, char** argv) {
   f8->add_option("--resume", flat.resume,
                  "continue the run in this folder, skipping finished trials");
   AddFlattenOptions(f8, &flat);
+  static ShardArgs flat_shard;
+  AddShardOptions(f8, &flat_shard);
   f8->callback([command]() {
     bench::FlattenSuiteOptions o = SuiteOptions(flat, command);
-    const std::string dir = ResolveRunFolder(flat.out, flat.resume, &o.runner);
+    const std::string dir = ResolveRunFolder(flat.out, flat.resume, flat_shard, &o.runner);
     bench::InstallStopHandler();
-    PrintRunSummary(dir, bench::RunFlattenSuite(o, dir));
+    PrintRunSummary(dir, o.runner, bench::RunFlattenSuite(o, dir));
   });
 
   static FlattenArgs reg;

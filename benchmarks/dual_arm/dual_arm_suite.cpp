@@ -209,7 +209,7 @@ EpisodeRecord RunDualArmTrial(const DualArmTrialConfig& c, const DualArmSuiteOpt
 RunnerSummary RunDualArmSuite(const DualArmSuiteOptions& options, const std::string& run_dir) {
   std::string why;
   if (!options.IsValid(&why)) throw Error("dual-arm suite: " + why);
-  CreateRunFolder(run_dir);
+  if (!options.runner.list_only) CreateRunFolder(run_dir);
   const std::vector<DualArmTrialConfig> trials = ResolveDualArmTrials(options, run_dir);
   const auto& pol = options.policy;
   const CameraModel camera = options.cell.camera.value_or(CameraModel::DefaultOverhead());

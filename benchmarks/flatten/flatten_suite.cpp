@@ -135,7 +135,7 @@ nlohmann::json OptionsJson(const FlattenSuiteOptions& o, const CameraModel& came
 RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::string& run_dir) {
   std::string why;
   if (!options.IsValid(&why)) throw Error("flatten suite: " + why);
-  CreateRunFolder((fs::path(run_dir) / "strips").string());
+  if (!options.runner.list_only) CreateRunFolder((fs::path(run_dir) / "strips").string());
   const std::vector<FlattenConfig> configs = ResolveFlattenConfigs(options, run_dir);
   const bool random = options.configs != "flatten8";
 

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -105,11 +106,25 @@ RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& tr
   for (const auto& j : jobs)
     if (!ids.insert(j.trial_id).second) throw Error("duplicate trial id '" + j.trial_id + "'");
 
+  std::string why;
+  if (!options.shard.IsValid(&why)) throw Error("trial runner: " + why);
+  if (options.list_only) {
+    RunnerSummary listed;
+    for (size_t i = 0; i < jobs.size(); ++i)
+      if (options.shard.Holds(i)) {
+        std::cout << jobs[i].trial_id << "\n";
+        ++listed.skipped;
+      }
+    std::cout.flush();
+    return listed;
+  }
   const std::set<std::string> done =
       options.resume ? FinishedTrialIds(trials_path) : std::set<std::string>{};
   std::vector<const TrialJob*> todo;
   RunnerSummary summary;
-  for (const auto& j : jobs) {
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    const TrialJob& j = jobs[i];
+    if (!options.shard.Holds(i)) continue;
     if (done.count(j.trial_id)) {
       ++summary.skipped;
     } else {
@@ -169,6 +184,7 @@ RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& tr
   for (int i = 1; i < n; ++i) threads.emplace_back(worker);
   worker();
   for (auto& t : threads) t.join();
+  summary.unfinished = static_cast<int>(todo.size()) - finished;
   if (StopRequested())
     spdlog::warn("stopped on request: {} of {} trials finished; rerun with --resume", finished,
                  todo.size());

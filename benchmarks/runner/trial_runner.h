@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/runner/shard.h"
 #include "cell/error.h"
 
 namespace cb::bench {
@@ -27,17 +28,24 @@ struct RunnerOptions {
   int jobs = 1;              ///< threads; results do not depend on it
   bool resume = false;       ///< skip trials whose id is already in the file
   std::string label = "trial";  ///< for progress messages
+  /// The slice of the job list this invocation runs (shard.h: job i is in shard i mod N); the
+  /// other jobs are neither run nor counted. Their ids must still be unique.
+  Shard shard;
+  /// Print the ids of the shard's jobs to stdout, one a line, and run nothing, touching no file
+  /// (`--list-trials`; RunSuite writes no run.json then either).
+  bool list_only = false;
 };
 
 struct RunnerSummary {
   int run = 0, skipped = 0, failed = 0;
+  int unfinished = 0;  ///< jobs of the shard neither run nor skipped (a stop was requested)
 };
 
 /// The trial ids already present in a trials.jsonl file (an incomplete last line is ignored);
 /// an absent file gives an empty set.
 std::set<std::string> FinishedTrialIds(const std::string& trials_path);
 
-/// Runs the jobs, appending records to `trials_path` (created if absent). Stops starting new
+/// Runs the jobs of `options.shard`, appending records to `trials_path` (created if absent). Stops starting new
 /// trials once `StopRequested()` is true (set by SIGINT/SIGTERM through InstallStopHandler()).
 /// On resume, a last line that is not a complete JSON object (a write cut short by a crash) is
 /// cut off the file with a warning naming the file and the bytes dropped, so that new records

@@ -6,7 +6,7 @@ execute_process(COMMAND git -C ${CB_SOURCE_ROOT} describe --always --dirty --abb
 if(NOT cb_git_result EQUAL 0 OR CB_GIT_REVISION STREQUAL "")
   set(CB_GIT_REVISION "unknown")
 endif()
-add_library(cb_suite suite.cpp)
+add_library(cb_suite suite.cpp merge.cpp)
 target_include_directories(cb_suite PUBLIC ${CB_INCLUDE})
 target_link_libraries(cb_suite PUBLIC cb_episode cb_runner PRIVATE spdlog::spdlog)
 set_source_files_properties(suite.cpp PROPERTIES COMPILE_DEFINITIONS

@@ -73,8 +73,57 @@ std::string UtcNow() {
   return buf;
 }
 
+nlohmann::json RunJsonDefinition(const nlohmann::json& run) {
+  nlohmann::json d = run;
+  for (const char* key : {"command", "date", "machine", "wall_time_s", "trials_run",
+                          "trials_skipped", "trials_failed", "trials_unfinished", "shard",
+                          "merged"})
+    d.erase(key);
+  if (d.contains("options") && d["options"].is_object()) d["options"].erase("jobs");
+  return d;
+}
+
+std::string RunDefinitionDifference(const nlohmann::json& a, const nlohmann::json& b) {
+  return FirstDifference(RunJsonDefinition(a), RunJsonDefinition(b), 0.0);
+}
+
+namespace {
+
+// A resumed run must be the run it resumes: the same trial list, options and shard, or the
+// records in the file and the ones added now would answer different questions.
+void CheckResumedRun(const fs::path& run_json, const nlohmann::json& now) {
+  std::ifstream in(run_json);
+  if (!in) return;  // a run killed before it wrote run.json: nothing to compare with
+  const nlohmann::json before = nlohmann::json::parse(in, nullptr, false);
+  if (!before.is_object()) throw Error(run_json.string() + ": not a JSON object");
+  const nlohmann::json whole = {{"index", 0}, {"count", 1}};
+  const nlohmann::json& s0 = before.contains("shard") ? before["shard"] : whole;
+  const nlohmann::json& s1 = now.contains("shard") ? now["shard"] : whole;
+  if (s0.value("index", -1) != s1.value("index", -1) ||
+      s0.value("count", -1) != s1.value("count", -1)) {
+    auto name = [](const nlohmann::json& s) {
+      return s.value("count", 1) == 1 ? std::string("the whole suite (no --shard)")
+                                      : "shard " + std::to_string(s.value("index", 0)) + "/" +
+                                            std::to_string(s.value("count", 1));
+    };
+    throw Error(run_json.string() + ": this folder holds " + name(s0) + ", the command asks for " +
+                name(s1) + ": resume with the --shard of the run");
+  }
+  const std::string diff = RunDefinitionDifference(before, now);
+  if (!diff.empty())
+    throw Error(run_json.string() + ": the run differs from this command's (" + diff +
+                "): resume with the options of the run");
+}
+
+}  // namespace
+
 RunnerSummary RunSuite(const SuiteRun& s, const std::string& run_dir, const RunnerOptions& runner,
                        const std::string& command_line, bool write_report) {
+  if (runner.list_only) {
+    std::vector<TrialJob> ids;
+    for (const auto& t : s.trials) ids.push_back({t.identity.trial_id, nullptr});
+    return RunTrials(ids, "", runner);
+  }
   CreateRunFolder(run_dir);
   nlohmann::json run = {{"suite", s.suite},
                         {"kind", s.kind},
@@ -88,7 +137,17 @@ RunnerSummary RunSuite(const SuiteRun& s, const std::string& run_dir, const Runn
   nlohmann::json ids = nlohmann::json::array();
   for (const auto& t : s.trials) ids.push_back(t.identity.trial_id);
   run["trial_ids"] = ids;
+  if (!runner.shard.IsWhole()) {
+    nlohmann::json mine = nlohmann::json::array();
+    for (size_t i = 0; i < s.trials.size(); ++i)
+      if (runner.shard.Holds(i)) mine.push_back(s.trials[i].identity.trial_id);
+    run["shard"] = {{"index", runner.shard.index},
+                    {"count", runner.shard.count},
+                    {"rule", "trial i of trial_ids (0-based) is in shard i mod count"},
+                    {"trial_ids", mine}};
+  }
   const fs::path run_json = fs::path(run_dir) / "run.json";
+  if (runner.resume) CheckResumedRun(run_json, run);
   WriteJson(run_json, run);
 
   std::vector<TrialJob> jobs;
@@ -117,10 +176,17 @@ RunnerSummary RunSuite(const SuiteRun& s, const std::string& run_dir, const Runn
   run["trials_run"] = summary.run;
   run["trials_skipped"] = summary.skipped;
   run["trials_failed"] = summary.failed;
+  if (summary.unfinished > 0) run["trials_unfinished"] = summary.unfinished;
   WriteJson(run_json, run);
-  spdlog::info("{}: {} trials run ({} failed), {} skipped, {:.1f} s wall", s.suite, summary.run,
+  spdlog::info("{}{}: {} trials run ({} failed), {} skipped, {:.1f} s wall", s.suite,
+               runner.shard.IsWhole() ? "" : " shard " + runner.shard.Name(), summary.run,
                summary.failed, summary.skipped, wall);
-  if (write_report && s.report && !StopRequested()) s.report(run_dir);
+  // A shard's tables would describe a part of the study: clothbench merge writes them.
+  if (!runner.shard.IsWhole() && write_report && s.report)
+    spdlog::info("shard {}: no report (clothbench merge writes it for the merged run)",
+                 runner.shard.Name());
+  else if (write_report && s.report && !StopRequested())
+    s.report(run_dir);
   return summary;
 }
 

@@ -35,10 +35,21 @@ struct SuiteRun {
 };
 
 /// Runs the suite into `run_dir` (created). Failed trials are recorded and the run goes on;
-/// throws cb::Error only for an unwritable folder or duplicate trial ids.
+/// throws cb::Error only for an unwritable folder, duplicate trial ids, or a resume
+/// (`runner.resume`) of a folder whose run.json holds another shard or another run definition.
+/// With a shard (`runner.shard`, docs/cluster.md) run.json keeps the whole trial list in
+/// `trial_ids` and adds `shard` (index, count, rule, the shard's trial_ids), and no report is
+/// written (clothbench merge writes it). `runner.list_only` prints the shard's trial ids only.
 RunnerSummary RunSuite(const SuiteRun& run, const std::string& run_dir,
                        const RunnerOptions& runner, const std::string& command_line,
                        bool write_report);
+
+/// What defines a run in its run.json: every member but those of one invocation (command, date,
+/// machine, wall time, trial counts, shard, merged) and options.jobs (results do not depend on
+/// it). Two folders with equal definitions hold records of the same study.
+nlohmann::json RunJsonDefinition(const nlohmann::json& run);
+/// The first difference of two run.json definitions ("<path>: <a> vs <b>"), "" when equal.
+std::string RunDefinitionDifference(const nlohmann::json& a, const nlohmann::json& b);
 
 /// The git revision of the build (CB_GIT_REVISION at configure time) or "unknown".
 std::string SourceRevision();
