@@ -18,9 +18,9 @@ std::string CommandLine(int argc, char** argv) {
 
 void AddShardOptions(CLI::App* c, ShardArgs* a) {
   c->add_option("--shard", a->shard,
-                "run only shard K of N of the trial list, K = 0..N-1 (trial i is in shard i mod "
-                "N; ids and seeds do not change; no report: clothbench merge writes it; "
-                "docs/cluster.md)");
+                "run only shard K of N of the trial list, K = 0..N-1 (dealt out by the hash of "
+                "the trial ids; ids and seeds do not change; no report: clothbench merge "
+                "writes it; docs/cluster.md)");
   c->add_flag("--list-trials", a->list_trials,
               "print the trial ids (of the --shard) one a line and exit without running");
 }

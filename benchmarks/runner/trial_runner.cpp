@@ -108,13 +108,15 @@ RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& tr
 
   std::string why;
   if (!options.shard.IsValid(&why)) throw Error("trial runner: " + why);
+  std::vector<std::string> all_ids;
+  for (const auto& j : jobs) all_ids.push_back(j.trial_id);
+  const std::vector<size_t> positions = ShardPositions(all_ids, options.shard);
   if (options.list_only) {
     RunnerSummary listed;
-    for (size_t i = 0; i < jobs.size(); ++i)
-      if (options.shard.Holds(i)) {
-        std::cout << jobs[i].trial_id << "\n";
-        ++listed.skipped;
-      }
+    for (size_t i : positions) {
+      std::cout << jobs[i].trial_id << "\n";
+      ++listed.skipped;
+    }
     std::cout.flush();
     return listed;
   }
@@ -122,9 +124,8 @@ RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& tr
       options.resume ? FinishedTrialIds(trials_path) : std::set<std::string>{};
   std::vector<const TrialJob*> todo;
   RunnerSummary summary;
-  for (size_t i = 0; i < jobs.size(); ++i) {
+  for (size_t i : positions) {
     const TrialJob& j = jobs[i];
-    if (!options.shard.Holds(i)) continue;
     if (done.count(j.trial_id)) {
       ++summary.skipped;
     } else {

@@ -28,8 +28,8 @@ struct RunnerOptions {
   int jobs = 1;              ///< threads; results do not depend on it
   bool resume = false;       ///< skip trials whose id is already in the file
   std::string label = "trial";  ///< for progress messages
-  /// The slice of the job list this invocation runs (shard.h: job i is in shard i mod N); the
-  /// other jobs are neither run nor counted. Their ids must still be unique.
+  /// The slice of the job list this invocation runs (shard.h: by the ranks of the jobs' ids);
+  /// the other jobs are neither run nor counted. Their ids must still be unique.
   Shard shard;
   /// Print the ids of the shard's jobs to stdout, one a line, and run nothing, touching no file
   /// (`--list-trials`; RunSuite writes no run.json then either).

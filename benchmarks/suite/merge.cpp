@@ -78,7 +78,7 @@ ShardFolder ReadShardFolder(const fs::path& dir) {
   f.trial_ids = StringList(s["trial_ids"], file, "shard.trial_ids");
   if (f.trial_ids != ShardOf(all, f.shard))
     throw Error(file.string() + ": shard.trial_ids is not shard " + f.shard.Name() +
-                " of trial_ids (" + s.value("rule", std::string("i mod count")) + ")");
+                " of trial_ids (" + kShardRule + ")");
   return f;
 }
 
@@ -296,7 +296,7 @@ MergeSummary MergeShards(const std::string& out_dir, const std::vector<std::stri
   run["trials_skipped"] = 0;
   run["trials_failed"] = summary.failed;
   run["merged"] = {{"shards", count},
-                   {"rule", "trial i of trial_ids (0-based) is in shard i mod count"},
+                   {"rule", kShardRule},
                    {"shard_wall_time_s_sum", wall_sum},
                    {"from", from}};
   WriteText(out / "trials.jsonl", lines);

@@ -137,15 +137,11 @@ RunnerSummary RunSuite(const SuiteRun& s, const std::string& run_dir, const Runn
   nlohmann::json ids = nlohmann::json::array();
   for (const auto& t : s.trials) ids.push_back(t.identity.trial_id);
   run["trial_ids"] = ids;
-  if (!runner.shard.IsWhole()) {
-    nlohmann::json mine = nlohmann::json::array();
-    for (size_t i = 0; i < s.trials.size(); ++i)
-      if (runner.shard.Holds(i)) mine.push_back(s.trials[i].identity.trial_id);
+  if (!runner.shard.IsWhole())
     run["shard"] = {{"index", runner.shard.index},
                     {"count", runner.shard.count},
-                    {"rule", "trial i of trial_ids (0-based) is in shard i mod count"},
-                    {"trial_ids", mine}};
-  }
+                    {"rule", kShardRule},
+                    {"trial_ids", ShardOf(ids.get<std::vector<std::string>>(), runner.shard)}};
   const fs::path run_json = fs::path(run_dir) / "run.json";
   if (runner.resume) CheckResumedRun(run_json, run);
   WriteJson(run_json, run);

@@ -44,6 +44,11 @@ RunnerSummary RunSuite(const SuiteRun& run, const std::string& run_dir,
                        const RunnerOptions& runner, const std::string& command_line,
                        bool write_report);
 
+/// run.json's `shard.rule` and `merged.rule`: how the shards were dealt out (shard.h).
+inline constexpr const char* kShardRule =
+    "trials ranked by the 64-bit FNV-1a hash of trial_id (ties by position in trial_ids); the "
+    "trial of rank r is in shard r mod count";
+
 /// What defines a run in its run.json: every member but those of one invocation (command, date,
 /// machine, wall time, trial counts, shard, merged) and options.jobs (results do not depend on
 /// it). Two folders with equal definitions hold records of the same study.

@@ -2,7 +2,7 @@
 // program with a non-zero exit code (not a signal) and a message on stderr that names the file
 // or the problem; a frame with nothing to perceive is the documented exception (an empty parse
 // with a warning). The executable is run as a user would run it; every case stops before any
-// simulation.
+// simulation, but those of "shards and merge", which run a few short flatten8 trials.
 
 #include <gtest/gtest.h>
 #include <fcntl.h>
@@ -15,6 +15,7 @@
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -160,6 +161,137 @@ TEST_F(ClothbenchCli, RunGraspUnknownItem) {
 #endif
   const Result r = Run({"run", "grasp", "-o", Path("run"), "--items", "nosuchitem"});
   ExpectError(r, 1, "clothbench: error: --items: unknown item or category 'nosuchitem' (items: ");
+}
+
+// --- shards and merge (docs/cluster.md) -------------------------------------------------------
+
+// The records of a trials.jsonl without their timings, one JSON text each, in file order.
+std::vector<std::string> RecordsWithoutTimings(const fs::path& trials) {
+  std::vector<std::string> out;
+  std::istringstream in(ReadText(trials));
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(bench::WithoutTimings(nlohmann::json::parse(line)).dump());
+  return out;
+}
+
+// tables.md without the sections that record how and how fast the run was made.
+std::string TablesWithoutProvenance(const fs::path& tables) {
+  std::istringstream in(ReadText(tables));
+  std::string out;
+  bool keep = true;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("## ", 0) == 0)
+      keep = line.rfind("## How this was produced", 0) != 0 &&
+             line.rfind("## Median timings", 0) != 0;
+    if (keep) out += line + "\n";
+  }
+  return out;
+}
+
+// The acceptance test: 4 shards merged == the -j 1 run, byte for byte after sorting,
+// timings excluded. The -j 1 run writes the trial list's order and so does the merge, so the
+// records are compared in file order (sorting would hide nothing more).
+TEST_F(ClothbenchCli, FourShardsMergedEqualTheRunWithoutShards) {
+  const std::vector<std::string> study = {"run", "flatten8", "--only", "exp1,exp2,exp5",
+                                          "--max-iterations", "1", "-j", "1"};
+  auto with = [&study](std::vector<std::string> more) {
+    std::vector<std::string> a = study;
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  Result r = Run(with({"--out", Path("whole")}));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<std::string> shards;
+  for (int k = 0; k < 4; ++k) {
+    shards.push_back(Path("shard" + std::to_string(k)));
+    r = Run(with({"--shard", std::to_string(k) + "/4", "--out", shards.back()}));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_FALSE(fs::exists(fs::path(shards.back()) / "tables.md")) << "a shard has no report";
+  }
+  // six trials in shards of 2, 2, 1, 1
+  EXPECT_EQ(RecordsWithoutTimings(fs::path(shards[0]) / "trials.jsonl").size(), 2u);
+  EXPECT_EQ(RecordsWithoutTimings(fs::path(shards[3]) / "trials.jsonl").size(), 1u);
+  std::vector<std::string> merge = {"merge", Path("merged")};
+  merge.insert(merge.end(), shards.rbegin(), shards.rend());  // any order
+  r = Run(merge);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("6 trials from 4 shards, 0 failed\n"), std::string::npos) << r.out;
+
+  const fs::path a = dir_ / "whole", b = dir_ / "merged";
+  const auto ra = RecordsWithoutTimings(a / "trials.jsonl");
+  const auto rb = RecordsWithoutTimings(b / "trials.jsonl");
+  ASSERT_EQ(ra.size(), 6u);
+  ASSERT_EQ(ra.size(), rb.size());
+  for (size_t i = 0; i < ra.size(); ++i) EXPECT_EQ(ra[i], rb[i]) << "record " << i + 1;
+  EXPECT_EQ(TablesWithoutProvenance(a / "tables.md"), TablesWithoutProvenance(b / "tables.md"));
+  for (const char* f : {"rni.csv", "quality.csv", "sd_differences.csv", "flatness_curves.svg",
+                        "quality.svg", "km_referee_global.svg", "km_own_global.svg",
+                        "strips/exp5_clustering.png", "strips/exp1_geometry.png"})
+    EXPECT_EQ(ReadText(a / f), ReadText(b / f)) << f;
+}
+
+TEST_F(ClothbenchCli, ShardErrors) {
+  ExpectError(Run({"run", "flatten8", "-o", Path("run"), "--shard", "4/4"}), 1,
+              "clothbench: error: --shard '4/4': the shard index must be in [0, 3], got 4\n");
+  ExpectError(Run({"run", "dual-arm", "-o", Path("run"), "--shard", "two"}), 1,
+              "clothbench: error: --shard 'two': expected K/N, e.g. 0/4");
+  const std::string missing = Path("no-such-shard");
+  ExpectError(Run({"merge", Path("out"), missing}), 1,
+              "clothbench: error: " + missing + ": not a folder\n");
+  // a shard resumed as another shard
+  const Result r = Run({"run", "flatten8", "--only", "exp1", "--max-iterations", "0",
+                        "--methods", "geometry", "--shard", "0/2", "-o", Path("s0")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ExpectError(Run({"run", "flatten8", "--only", "exp1", "--max-iterations", "0", "--methods",
+                   "geometry", "--shard", "1/2", "--resume", Path("s0")}),
+              1,
+              "clothbench: error: " + Path("s0") +
+                  "/run.json: this folder holds shard 0/2, the command asks for shard 1/2: "
+                  "resume with the --shard of the run\n");
+}
+
+TEST_F(ClothbenchCli, ListTrialsPrintsTheShardsTrials) {
+  const Result r = Run({"run", "flatten8", "--only", "exp1,exp2,exp3", "--shard", "1/4",
+                        "--list-trials", "-o", Path("never")});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "exp2/clustering\nexp3/geometry\n");
+  EXPECT_FALSE(fs::exists(Path("never")));
+}
+
+// Without --submit, clothbench slurm checks the run options (by listing the trials) and writes
+// the scripts; sbatch is not needed.
+TEST_F(ClothbenchCli, SlurmWritesTheScripts) {
+  const Result r = Run({"slurm", "flatten8", "--shards", "3", "--out", Path("study"), "--time",
+                        "30", "--", "--only", "exp1,exp2,exp3,exp4", "--max-iterations", "2"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("8 trials in 3 shards of 2-3\n"), std::string::npos) << r.out;
+  const std::string array = ReadText(dir_ / "study" / "slurm" / "shards.sbatch");
+  EXPECT_NE(array.find("#SBATCH --array=0-2\n"), std::string::npos) << array;
+  EXPECT_NE(array.find("#SBATCH --time=30\n"), std::string::npos) << array;
+  EXPECT_NE(array.find(" run 'flatten8' '--only' 'exp1,exp2,exp3,exp4' '--max-iterations' '2' "
+                       "-j 2 --shard \"$k/3\" \"${where[@]}\"\n"),
+            std::string::npos)
+      << array;
+  EXPECT_TRUE(fs::exists(dir_ / "study" / "slurm" / "merge.sbatch"));
+  EXPECT_TRUE(fs::exists(dir_ / "study" / "slurm" / "submit.sh"));
+  EXPECT_TRUE(fs::is_directory(dir_ / "study" / "slurm" / "logs"));
+}
+
+TEST_F(ClothbenchCli, SlurmErrors) {
+  ExpectError(Run({"slurm", "flatten8", "--shards", "2", "--out", Path("s"), "--", "--only",
+                   "nosuchstate"}),
+              1,
+              "clothbench: error: slurm: the run command does not start: clothbench run "
+              "flatten8 --only nosuchstate: clothbench: error: no cloth state named "
+              "'nosuchstate' in flatten8\n");
+  ExpectError(Run({"slurm", "flatten8", "--shards", "40", "--out", Path("s"), "--", "--only",
+                   "exp1"}),
+              1, "clothbench: error: slurm: 40 shards for 2 trials would leave shards empty: "
+                 "use at most 2\n");
+  ExpectError(Run({"slurm", "flatten8", "--shards", "2", "--out", Path("s"), "--", "-o", "x"}),
+              1, "clothbench: error: slurm: the run options hold '-o', which the job scripts "
+                 "set themselves");
+  EXPECT_FALSE(fs::exists(Path("s")));
 }
 
 // --- report -----------------------------------------------------------------------------------

@@ -5,9 +5,10 @@
 #   1. a small flatten8 study as a 4-task job array plus the merge job (clothbench slurm
 #      --submit), its merged records and tables compared with the same study run on this
 #      machine without Slurm (-j 2), and the two throughputs;
-#   2. the failed-shard path: one task of a 2-task study killed mid-run leaves the merge job
-#      cancelled (not pending), resubmitting the task resumes only its missing trial, and the
-#      merge then completes.
+#   2. the failed-shard path: one task of a 2-task study cancelled mid-run (scancel: SIGTERM,
+#      the task finishes the trial it is running and starts no other) leaves the merge job
+#      cancelled, not pending; clothbench merge names the missing trial; resubmitting the task
+#      resumes only its missing trial, and the merge then completes.
 # Every daemon is stopped by its PID on exit, failure included. Exit code 77 (CTest
 # SKIP_RETURN_CODE) with a message when Slurm is not installed or cannot run here.
 #
@@ -17,8 +18,8 @@ set -uo pipefail
 CB=${1:?usage: slurm_cluster_test.sh CLOTHBENCH COMPARE_PY}
 COMPARE=${2:?usage: slurm_cluster_test.sh CLOTHBENCH COMPARE_PY}
 SKIP=77
-ARGS=(--only exp1,exp2,exp3,exp4 --max-iterations 1)  # 8 trials: 4 states x 2 methods
-FAIL_ARGS=(--only exp1,exp2 --max-iterations 1)        # 4 trials
+ARGS=(--only exp1,exp2,exp3,exp4 --max-iterations 3)  # 8 trials: 4 states x 2 methods
+FAIL_ARGS=(--only exp1,exp2,exp3 --max-iterations 3)   # 6 trials: 2 shards of 3
 
 skip() { echo "SKIPPED: $*"; status=$SKIP; exit "$SKIP"; }
 now() { date +%s.%N; }
@@ -193,7 +194,7 @@ awk -v n="$n_local" -v a="$local_s" -v m="$n_merged" -v b="$array_s" -v c="$tota
 
 # --- 2. a failed shard --------------------------------------------------------------------------
 echo
-echo "== the failed-shard path: a 2-task study, task 1 killed after its first trial"
+echo "== the failed-shard path: a 2-task study, task 1 cancelled after its first trial"
 "$CB" slurm flatten8 --shards 2 --cpus 1 --out "$T/failing" --submit -- "${FAIL_ARGS[@]}" \
   >"$T/log/submit2.out" 2>&1 || fail "clothbench slurm --submit: $(cat "$T/log/submit2.out")"
 cat "$T/log/submit2.out"
@@ -207,16 +208,16 @@ until [ -f "$shard1/trials.jsonl" ] && [ "$(grep -c . "$shard1/trials.jsonl")" -
   awk -v a="$t0" -v b="$(now)" 'BEGIN { exit !(b - a > 300) }' && fail "shard 1 wrote no record"
   sleep 0.05
 done
-scancel --signal=KILL "${array}_1"
+scancel "${array}_1"
 wait_jobs "$array" 300
 for _ in $(seq 300); do
   [ "$(job_state "$merge")" = PENDING ] || break
   sleep 0.1
 done
 n1=$(grep -c . "$shard1/trials.jsonl")
-echo "task ${array}_1 killed: $(job_state "${array}_1"), $n1 of 2 trials in its folder;" \
+echo "task ${array}_1 cancelled: $(job_state "${array}_1"), $n1 of 3 trials in its folder;" \
      "task ${array}_0: $(job_state "${array}_0")"
-[ "$n1" -lt 2 ] || fail "the killed shard finished all its trials before the kill"
+[ "$n1" -lt 3 ] || fail "the cancelled shard finished all its trials before the cancel"
 m_state=$(job_state "$merge")
 echo "merge job $merge: $m_state ($(job_reason "$merge"))"
 [ "$m_state" = CANCELLED ] || fail "the merge job is $m_state, not CANCELLED"
@@ -238,9 +239,10 @@ wait_jobs "$rid,$mid" 600
 [ "$(job_state "$mid")" = COMPLETED ] || fail "second merge job $mid: $(job_state "$mid")"
 log=$(ls "$T"/failing/slurm/logs/shard-1-"$rid".out)
 grep -E 'trials run' "$log" | sed 's/^/resumed task: /'
-grep -q '1 trials run, 0 failed, 1 skipped' "$log" || fail "the resumed task did not run only its missing trial"
+grep -q "$((3 - n1)) trials run, 0 failed, $n1 skipped" "$log" ||
+  fail "the resumed task did not run only its missing trials"
 grep -E '^[0-9]+ trials from' "$T"/failing/slurm/logs/merge-"$mid".out | sed 's/^/merge: /'
-[ "$(grep -c . "$T/failing/run/trials.jsonl")" -eq 4 ] || fail "the merged run lacks trials"
+[ "$(grep -c . "$T/failing/run/trials.jsonl")" -eq 6 ] || fail "the merged run lacks trials"
 
 echo
 echo "PASSED"

@@ -26,6 +26,15 @@ std::string TempFile(const std::string& name) {
       .string();
 }
 
+// Runner options: `jobs` threads, resuming or not, label "t".
+RunnerOptions Options(int jobs, bool resume) {
+  RunnerOptions o;
+  o.jobs = jobs;
+  o.resume = resume;
+  o.label = "t";
+  return o;
+}
+
 std::vector<nlohmann::json> ReadLines(const std::string& path) {
   std::vector<nlohmann::json> out;
   std::ifstream in(path);
@@ -51,8 +60,8 @@ std::vector<TrialJob> SquareJobs(int n, int* calls) {
 
 TEST(TrialRunnerTest, ParallelRunGivesTheSameRecordsAsSerial) {
   const std::string a = TempFile("a"), b = TempFile("b");
-  RunTrials(SquareJobs(20, nullptr), a, {1, false, "t"});
-  RunTrials(SquareJobs(20, nullptr), b, {2, false, "t"});
+  RunTrials(SquareJobs(20, nullptr), a, Options(1, false));
+  RunTrials(SquareJobs(20, nullptr), b, Options(2, false));
   auto ra = ReadLines(a), rb = ReadLines(b);
   auto by_id = [](const nlohmann::json& x, const nlohmann::json& y) {
     return x["trial_id"] < y["trial_id"];
@@ -73,7 +82,7 @@ TEST(TrialRunnerTest, ResumeSkipsFinishedTrialsAndRecoversACutLine) {
     out << R"({"trial_id":"t1","status":"ok","va)";  // cut by a crash mid-write
   }
   int calls = 0;
-  const RunnerSummary s = RunTrials(SquareJobs(3, &calls), p, {1, true, "t"});
+  const RunnerSummary s = RunTrials(SquareJobs(3, &calls), p, Options(1, true));
   EXPECT_EQ(s.skipped, 1);
   EXPECT_EQ(s.run, 2);
   EXPECT_EQ(calls, 2);
@@ -89,7 +98,7 @@ TEST(TrialRunnerTest, AThrowingTrialIsRecordedAsFailedAndTheRunGoesOn) {
                                        throw Error("scene.snap: checksum mismatch");
                                      },
                                      {{"config", "exp1"}}});
-  const RunnerSummary s = RunTrials(jobs, p, {1, false, "t"});
+  const RunnerSummary s = RunTrials(jobs, p, Options(1, false));
   EXPECT_EQ(s.run, 3);
   EXPECT_EQ(s.failed, 1);
   const auto lines = ReadLines(p);
@@ -199,7 +208,7 @@ TEST_F(TrialRunnerResume, TornLastLineIsCutOffAndItsTrialRunsAgain) {
   std::string log;
   {
     LogCapture capture;
-    s = RunTrials(FlattenJobs(4, &ran), path_, {1, true, "t"});
+    s = RunTrials(FlattenJobs(4, &ran), path_, Options(1, true));
     log = capture.text();
   }
   EXPECT_EQ(s.skipped, 3);
@@ -235,7 +244,7 @@ TEST_F(TrialRunnerResume, GarbageLastLineWithNewlineIsDroppedToo) {
   RunnerSummary s;
   {
     LogCapture capture;
-    s = RunTrials(FlattenJobs(2, nullptr), path_, {1, true, "t"});
+    s = RunTrials(FlattenJobs(2, nullptr), path_, Options(1, true));
     log = capture.text();
   }
   EXPECT_EQ(s.skipped, 1);
@@ -252,7 +261,7 @@ TEST_F(TrialRunnerResume, GarbageLastLineWithNewlineIsDroppedToo) {
 TEST_F(TrialRunnerResume, LastLineThatIsNotAnObjectIsDropped) {
   const std::string text = FlattenRecord(0).dump() + "\n";
   WriteText(path_, text + "[1, 2]\n");
-  RunTrials(FlattenJobs(1, nullptr), path_, {1, true, "t"});
+  RunTrials(FlattenJobs(1, nullptr), path_, Options(1, true));
   EXPECT_EQ(ReadText(path_), text);
 }
 
@@ -264,7 +273,7 @@ TEST_F(TrialRunnerResume, CompleteLastRecordWithoutNewlineIsKept) {
   RunnerSummary s;
   {
     LogCapture capture;
-    s = RunTrials(FlattenJobs(2, nullptr), path_, {1, true, "t"});
+    s = RunTrials(FlattenJobs(2, nullptr), path_, Options(1, true));
     log = capture.text();
   }
   EXPECT_EQ(s.skipped, 1);
@@ -278,7 +287,7 @@ TEST_F(TrialRunnerResume, CompleteLastRecordWithoutNewlineIsKept) {
 TEST_F(TrialRunnerResume, TornMiddleLineIsLeftForTheReaders) {
   const std::string head = FlattenRecord(0).dump() + "\n" + R"({"trial_id":"s1/geo)" + "\n";
   WriteText(path_, head + FlattenRecord(2).dump() + "\n");
-  const RunnerSummary s = RunTrials(FlattenJobs(4, nullptr), path_, {1, true, "t"});
+  const RunnerSummary s = RunTrials(FlattenJobs(4, nullptr), path_, Options(1, true));
   EXPECT_EQ(s.skipped, 2);
   EXPECT_EQ(s.run, 2);  // s1 and s3
   const std::vector<std::string> lines = TextLines(path_);
@@ -296,7 +305,7 @@ TEST_F(TrialRunnerResume, TornMiddleLineIsLeftForTheReaders) {
 
 TEST_F(TrialRunnerResume, EmptyFileRunsEverything) {
   WriteText(path_, "");
-  const RunnerSummary s = RunTrials(FlattenJobs(2, nullptr), path_, {1, true, "t"});
+  const RunnerSummary s = RunTrials(FlattenJobs(2, nullptr), path_, Options(1, true));
   EXPECT_EQ(s.skipped, 0);
   EXPECT_EQ(s.run, 2);
   EXPECT_EQ(TextLines(path_).size(), 2u);
@@ -304,7 +313,7 @@ TEST_F(TrialRunnerResume, EmptyFileRunsEverything) {
 
 TEST_F(TrialRunnerResume, BlankFileRunsEverythingAndKeepsTheBlankLines) {
   WriteText(path_, "\n\n");
-  const RunnerSummary s = RunTrials(FlattenJobs(1, nullptr), path_, {1, true, "t"});
+  const RunnerSummary s = RunTrials(FlattenJobs(1, nullptr), path_, Options(1, true));
   EXPECT_EQ(s.run, 1);
   EXPECT_EQ(ReadText(path_), "\n\n" + FlattenRecord(0).dump() + "\n");
   EXPECT_EQ(report::ReadTrialsJsonl(path_).trials.size(), 1u);
@@ -312,7 +321,7 @@ TEST_F(TrialRunnerResume, BlankFileRunsEverythingAndKeepsTheBlankLines) {
 
 TEST_F(TrialRunnerResume, MissingFileIsCreated) {
   fs::remove(path_);
-  const RunnerSummary s = RunTrials(FlattenJobs(2, nullptr), path_, {1, true, "t"});
+  const RunnerSummary s = RunTrials(FlattenJobs(2, nullptr), path_, Options(1, true));
   EXPECT_EQ(s.skipped, 0);
   EXPECT_EQ(s.run, 2);
   EXPECT_EQ(TextLines(path_).size(), 2u);
@@ -322,7 +331,7 @@ TEST_F(TrialRunnerResume, OnlyTheTornLineIsCut) {
   // a torn line made of a single character, right after a complete record
   const std::string text = FlattenRecord(0).dump() + "\n";
   WriteText(path_, text + "{");
-  RunTrials({}, path_, {1, true, "t"});
+  RunTrials({}, path_, Options(1, true));
   EXPECT_EQ(ReadText(path_), text);
 }
 
@@ -348,19 +357,19 @@ TEST_F(TrialRunnerResume, StoppedRunResumesWithOnlyTheMissingTrials) {
     RequestStopForTesting();
     return run2();
   };
-  const RunnerSummary first = RunTrials(jobs, path_, {1, false, "t"});
+  const RunnerSummary first = RunTrials(jobs, path_, Options(1, false));
   EXPECT_TRUE(StopRequested());
   EXPECT_EQ(first.run, 3);
   EXPECT_EQ(ran, (std::vector<std::string>{"s0/geometry", "s1/geometry", "s2/geometry"}));
 
   // a stop still requested starts nothing, even on resume
   ran.clear();
-  EXPECT_EQ(RunTrials(FlattenJobs(6, &ran), path_, {1, true, "t"}).run, 0);
+  EXPECT_EQ(RunTrials(FlattenJobs(6, &ran), path_, Options(1, true)).run, 0);
   EXPECT_TRUE(ran.empty());
 
   ResetStop();
   EXPECT_FALSE(StopRequested());
-  const RunnerSummary second = RunTrials(FlattenJobs(6, &ran), path_, {1, true, "t"});
+  const RunnerSummary second = RunTrials(FlattenJobs(6, &ran), path_, Options(1, true));
   EXPECT_EQ(second.skipped, 3);
   EXPECT_EQ(second.run, 3);
   EXPECT_EQ(ran, (std::vector<std::string>{"s3/geometry", "s4/geometry", "s5/geometry"}));
@@ -379,11 +388,11 @@ TEST_F(TrialRunnerResume, FirstSignalRequestsAStop) {
     std::raise(SIGINT);
     return run0();
   };
-  EXPECT_EQ(RunTrials(jobs, path_, {1, false, "t"}).run, 1);
+  EXPECT_EQ(RunTrials(jobs, path_, Options(1, false)).run, 1);
   EXPECT_TRUE(StopRequested());
   ResetStop();
   std::signal(SIGINT, SIG_DFL);
-  EXPECT_EQ(RunTrials(FlattenJobs(3, &ran), path_, {1, true, "t"}).run, 2);
+  EXPECT_EQ(RunTrials(FlattenJobs(3, &ran), path_, Options(1, true)).run, 2);
   EXPECT_EQ(ran, (std::vector<std::string>{"s0/geometry", "s1/geometry", "s2/geometry"}));
 }
 

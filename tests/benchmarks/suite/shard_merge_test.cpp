@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <set>
 #include <sstream>
 
@@ -154,28 +155,48 @@ TEST(Shard, RefusesMalformedText) {
   EXPECT_EQ(message("-1/4"), "--shard '-1/4': K and N must be whole numbers, e.g. 0/4");
 }
 
-// Trial i goes to shard i mod N: every trial in exactly one shard, in list order, sizes that
-// differ by at most one.
-TEST(Shard, DealsTheListOutRoundRobin) {
-  std::vector<int> all(10);
-  for (int i = 0; i < 10; ++i) all[i] = i;
-  EXPECT_EQ(ShardOf(all, {0, 4}), (std::vector<int>{0, 4, 8}));
-  EXPECT_EQ(ShardOf(all, {1, 4}), (std::vector<int>{1, 5, 9}));
-  EXPECT_EQ(ShardOf(all, {2, 4}), (std::vector<int>{2, 6}));
-  EXPECT_EQ(ShardOf(all, {3, 4}), (std::vector<int>{3, 7}));
+TEST(Shard, HashIsFnv1a64) {
+  EXPECT_EQ(TrialIdHash(""), 14695981039346656037ull);  // the offset basis
+  EXPECT_EQ(TrialIdHash("a"), 0xaf63dc4c8601ec8cull);    // FNV-1a's published test vector
+}
+
+// Every trial in exactly one shard, each shard in list order, sizes that differ by at most one;
+// the slice depends on the list only.
+TEST(Shard, DealsTheListOutByHashRank) {
+  std::vector<std::string> all;
+  for (int i = 0; i < 10; ++i) all.push_back("t" + std::to_string(i));
+  EXPECT_EQ(ShardOf(all, {0, 4}), (std::vector<std::string>{"t3", "t7", "t9"}));
+  EXPECT_EQ(ShardOf(all, {1, 4}), (std::vector<std::string>{"t2", "t6", "t8"}));
+  EXPECT_EQ(ShardOf(all, {2, 4}), (std::vector<std::string>{"t1", "t5"}));
+  EXPECT_EQ(ShardOf(all, {3, 4}), (std::vector<std::string>{"t0", "t4"}));
   EXPECT_EQ(ShardOf(all, {0, 1}), all);
-  std::multiset<int> seen;
   for (int n = 1; n <= 12; ++n) {
-    seen.clear();
+    std::multiset<std::string> seen;
     size_t least = all.size(), most = 0;
     for (int k = 0; k < n; ++k) {
       const auto part = ShardOf(all, {k, n});
+      EXPECT_TRUE(std::is_sorted(part.begin(), part.end()));  // t0..t9 sort as listed
       seen.insert(part.begin(), part.end());
       least = std::min(least, part.size());
       most = std::max(most, part.size());
     }
-    EXPECT_EQ(seen, std::multiset<int>(all.begin(), all.end())) << n << " shards";
+    EXPECT_EQ(seen, std::multiset<std::string>(all.begin(), all.end())) << n << " shards";
     EXPECT_LE(most - least, 1u) << n << " shards";
+  }
+}
+
+// The reason for the hash rank: states x two methods in two shards would put every trial of
+// one method in one shard if trials were dealt out by position.
+TEST(Shard, TwoShardsOfStatesTimesTwoMethodsHoldBothMethods) {
+  std::vector<std::string> all;
+  for (int s = 1; s <= 8; ++s)
+    for (const char* m : {"geometry", "clustering"})
+      all.push_back("exp" + std::to_string(s) + "/" + m);
+  for (int k = 0; k < 2; ++k) {
+    int geometry = 0;
+    for (const auto& id : ShardOf(all, {k, 2})) geometry += id.find("geometry") != std::string::npos;
+    EXPECT_GT(geometry, 0) << "shard " << k;
+    EXPECT_LT(geometry, 8) << "shard " << k;
   }
 }
 
@@ -194,10 +215,10 @@ TEST_F(ShardMerge, AShardRunsItsSliceAndRecordsTheWholeList) {
   EXPECT_EQ(rj["trial_ids"].size(), 10u);
   EXPECT_EQ(rj["shard"]["index"], 1);
   EXPECT_EQ(rj["shard"]["count"], 4);
-  EXPECT_EQ(rj["shard"]["trial_ids"], json({"s0/b", "s2/b", "s4/b"}));
+  EXPECT_EQ(rj["shard"]["trial_ids"], json({"s0/a", "s2/b", "s4/a"}));
   std::vector<std::string> ids;
   for (const json& r : Records(dir_ / "s1" / "trials.jsonl")) ids.push_back(r["trial_id"]);
-  EXPECT_EQ(ids, (std::vector<std::string>{"s0/b", "s2/b", "s4/b"}));
+  EXPECT_EQ(ids, (std::vector<std::string>{"s0/a", "s2/b", "s4/a"}));
 }
 
 TEST_F(ShardMerge, ListOnlyPrintsTheShardsIdsAndWritesNothing) {
@@ -206,7 +227,7 @@ TEST_F(ShardMerge, ListOnlyPrintsTheShardsIdsAndWritesNothing) {
   o.list_only = true;
   testing::internal::CaptureStdout();
   const RunnerSummary s = RunSuite(MakeSuite(Dir("l")), Dir("l"), o, "cmd", true);
-  EXPECT_EQ(testing::internal::GetCapturedStdout(), "s1/b\ns3/b\n");
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "s1/a\ns3/b\n");
   EXPECT_EQ(s.run, 0);
   EXPECT_FALSE(fs::exists(dir_ / "l"));
 }
@@ -278,23 +299,23 @@ TEST_F(ShardMerge, RefusesShardsOfOtherOptions) {
 
 TEST_F(ShardMerge, NamesTheMissingTrialsAndTheFolderToResume) {
   auto dirs = FourShards();
-  // shard 1 lost its last record (s4/b), as a task killed mid-run would
+  // shard 1 lost its last record (s4/a), as a task killed mid-run would
   const fs::path t1 = fs::path(dirs[1]) / "trials.jsonl";
   std::string text = ReadText(t1);
   text = text.substr(0, text.rfind('\n', text.size() - 2) + 1);
   WriteText(t1, text);
   EXPECT_EQ(ErrorOf([&] { MergeShards(Dir("m"), dirs, "m"); }),
             "merge: 1 of 10 trials have no record:\n  " + dirs[1] +
-                " (shard 1/4): 1 of 3 trials: s4/b (finish them with the shard's command and "
+                " (shard 1/4): 1 of 3 trials: s4/a (finish them with the shard's command and "
                 "--resume " +
                 dirs[1] + ")");
   // the missing shard's trials are named too
   dirs.erase(dirs.begin() + 3);
   EXPECT_EQ(ErrorOf([&] { MergeShards(Dir("m"), dirs, "m"); }),
             "merge: 3 of 10 trials have no record:\n  " + dirs[1] +
-                " (shard 1/4): 1 of 3 trials: s4/b (finish them with the shard's command and "
+                " (shard 1/4): 1 of 3 trials: s4/a (finish them with the shard's command and "
                 "--resume " +
-                dirs[1] + ")\n  shard 3/4: no folder given, its 2 trials: s1/b, s3/b");
+                dirs[1] + ")\n  shard 3/4: no folder given, its 2 trials: s1/a, s3/b");
   // resuming the shard runs only its missing trial; then the merge completes
   const RunnerSummary r = RunShard(1, 4, "shard-1", 3, /*resume=*/true);
   EXPECT_EQ(r.run, 1);
@@ -342,7 +363,7 @@ TEST_F(ShardMerge, RefusesARecordOfAnotherShard) {
   std::ofstream(fs::path(dirs[2]) / "trials.jsonl", std::ios::app)
       << first.substr(0, first.find('\n') + 1);
   EXPECT_EQ(ErrorOf([&] { MergeShards(Dir("m"), dirs, "m"); }),
-            dirs[2] + "/trials.jsonl:3: trial 's0/a' is not in shard 2/4");
+            dirs[2] + "/trials.jsonl:3: trial 's0/b' is not in shard 2/4");
 }
 
 TEST_F(ShardMerge, RefusesFilesThatDifferAtOnePath) {
