@@ -151,7 +151,7 @@ job_reason() { scontrol show job "$1" | grep -o 'Reason=[^ ]*' | head -1 | cut -
 
 # --- 1. a study as a 4-task array and its merge ----------------------------------------------
 echo
-echo "== the same ${#ARGS[@]}-option study on this machine without Slurm (-j 2)"
+echo "== the study (flatten8 ${ARGS[*]}) on this machine without Slurm (-j 2)"
 t0=$(now)
 "$CB" run flatten8 "${ARGS[@]}" -j 2 --out "$T/local" >"$T/log/local.out" 2>&1 ||
   fail "the local run failed: $(tail -n 5 "$T/log/local.out")"
@@ -218,6 +218,8 @@ n1=$(grep -c . "$shard1/trials.jsonl")
 echo "task ${array}_1 cancelled: $(job_state "${array}_1"), $n1 of 3 trials in its folder;" \
      "task ${array}_0: $(job_state "${array}_0")"
 [ "$n1" -lt 3 ] || fail "the cancelled shard finished all its trials before the cancel"
+grep -hE 'stopped|CANCELLED' "$T"/failing/slurm/logs/shard-1-"$array".out | sed 's/^/task 1 log: /'
+echo "task ${array}_1: $(scontrol show job "${array}_1" | grep -o 'ExitCode=[0-9:]*')"
 m_state=$(job_state "$merge")
 echo "merge job $merge: $m_state ($(job_reason "$merge"))"
 [ "$m_state" = CANCELLED ] || fail "the merge job is $m_state, not CANCELLED"
