@@ -64,8 +64,8 @@ std::vector<std::string> ListTrials(const cluster::SlurmStudy& s) {
   std::string cmd = cluster::ShellQuote(s.program) + " run";
   for (const auto& a : s.run_args) cmd += " " + cluster::ShellQuote(a);
   cmd += " --list-trials";
-  const fs::path err = fs::temp_directory_path() /
-                       ("clothbench-slurm-" + std::to_string(getpid()) + ".err");
+  const fs::path err =
+      fs::temp_directory_path() / ("clothbench-slurm-" + std::to_string(getpid()) + ".err");
   const Captured c = RunCapture(cmd + " 2>" + cluster::ShellQuote(err.string()), false);
   std::ifstream in(err);
   std::ostringstream e;
@@ -75,13 +75,11 @@ std::vector<std::string> ListTrials(const cluster::SlurmStudy& s) {
   if (c.code != 0) {
     std::string why = e.str();
     while (!why.empty() && (why.back() == '\n' || why.back() == '\r')) why.pop_back();
-    throw Error("slurm: the run command does not start: clothbench run" +
-                [&] {
-                  std::string t;
-                  for (const auto& a : s.run_args) t += " " + a;
-                  return t;
-                }() +
-                ": " + why);
+    throw Error("slurm: the run command does not start: clothbench run" + [&] {
+      std::string t;
+      for (const auto& a : s.run_args) t += " " + a;
+      return t;
+    }() + ": " + why);
   }
   std::vector<std::string> ids;
   std::istringstream lines(c.out);
@@ -133,8 +131,7 @@ void RegisterClusterCommands(CLI::App& app) {
       WriteRunReport(m->out, o);
     }
     std::cout << "merged run: " << m->out << "\n"
-              << s.trials << " trials from " << s.shards << " shards, " << s.failed
-              << " failed\n";
+              << s.trials << " trials from " << s.shards << " shards, " << s.failed << " failed\n";
     if (fs::exists(fs::path(m->out) / "tables.md"))
       std::cout << "tables: " << m->out << "/tables.md\n";
   });
@@ -162,18 +159,19 @@ void RegisterClusterCommands(CLI::App& app) {
   slurm->add_option("--shards", a->options.shards, "array tasks N; each runs a slice of the trials")
       ->required();
   slurm->add_option("-o,--out", a->out, "study folder: slurm/, shards/K/, run/")->required();
-  slurm->add_option("--partition", a->options.partition, "sbatch --partition (default: the "
+  slurm->add_option("--partition", a->options.partition,
+                    "sbatch --partition (default: the "
                     "cluster's)");
   slurm->add_option("--time", a->options.time, "sbatch --time of each shard")
       ->capture_default_str();
   slurm->add_option("--mem", a->options.mem, "sbatch --mem of each job, e.g. 4G");
-  slurm->add_option("--cpus", a->options.cpus,
-                    "sbatch --cpus-per-task of each shard, and its -j (unless RUN_ARGS set -j)")
+  slurm
+      ->add_option("--cpus", a->options.cpus,
+                   "sbatch --cpus-per-task of each shard, and its -j (unless RUN_ARGS set -j)")
       ->capture_default_str();
   slurm->add_option("--merge-time", a->options.merge_time, "sbatch --time of the merge job")
       ->capture_default_str();
-  slurm->add_option("--job-name", a->options.job_name, "sbatch --job-name")
-      ->capture_default_str();
+  slurm->add_option("--job-name", a->options.job_name, "sbatch --job-name")->capture_default_str();
   slurm->add_flag("--submit", a->submit,
                   "submit with sbatch: the array, then the merge depending on it");
   slurm->callback([a] {
@@ -194,9 +192,10 @@ void RegisterClusterCommands(CLI::App& app) {
     const size_t least = ids.size() / n, most = (ids.size() + n - 1) / n;
     // each task costs the scheduler about half a second: a shard should be many trials
     if (least < 4)
-      spdlog::warn("slurm: {} trials in {} shards is {} per shard; a task costs Slurm about half "
-                   "a second to schedule, so fewer, larger shards waste less",
-                   ids.size(), n, least);
+      spdlog::warn(
+          "slurm: {} trials in {} shards is {} per shard; a task costs Slurm about half "
+          "a second to schedule, so fewer, larger shards waste less",
+          ids.size(), n, least);
     const fs::path dir = cluster::ScriptFolder(s);
     fs::create_directories(dir / "logs");
     fs::create_directories(fs::path(s.out) / "shards");
@@ -214,8 +213,8 @@ void RegisterClusterCommands(CLI::App& app) {
     const std::string array = Submit(dir / "shards.sbatch", "");
     const std::string merged = Submit(
         dir / "merge.sbatch", "--dependency=afterok:" + array + " --kill-on-invalid-dep=yes ");
-    std::ofstream(dir / "jobs.json") << "{\"array\": " << array << ", \"merge\": " << merged
-                                     << "}\n";
+    std::ofstream(dir / "jobs.json")
+        << "{\"array\": " << array << ", \"merge\": " << merged << "}\n";
     std::cout << "array job " << array << " (" << n << " tasks), merge job " << merged
               << " (after the array succeeds): " << cluster::MergedFolder(s) << "\n";
   });

@@ -13,11 +13,11 @@ namespace cb::cluster {
 
 /// What each job asks of Slurm.
 struct SlurmOptions {
-  int shards = 0;                  ///< array tasks (N of --shard K/N)
-  std::string partition;           ///< sbatch --partition ("" = the cluster's default)
-  std::string time = "04:00:00";   ///< sbatch --time of each shard (Slurm's time formats)
-  std::string mem;                 ///< sbatch --mem of each job, e.g. 4G ("" = the default)
-  int cpus = 2;                    ///< sbatch --cpus-per-task of a shard, and its -j
+  int shards = 0;                       ///< array tasks (N of --shard K/N)
+  std::string partition;                ///< sbatch --partition ("" = the cluster's default)
+  std::string time = "04:00:00";        ///< sbatch --time of each shard (Slurm's time formats)
+  std::string mem;                      ///< sbatch --mem of each job, e.g. 4G ("" = the default)
+  int cpus = 2;                         ///< sbatch --cpus-per-task of a shard, and its -j
   std::string merge_time = "01:00:00";  ///< sbatch --time of the merge job
   std::string job_name = "clothbench";  ///< sbatch --job-name (the merge adds "-merge")
 

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <ctime>
-#include <iomanip>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -134,8 +134,8 @@ MergeSummary MergeShards(const std::string& out_dir, const std::vector<std::stri
     const std::string rev = s.run.value("git_revision", std::string("unknown"));
     const std::string rev0 = first.run.value("git_revision", std::string("unknown"));
     if (rev != rev0)
-      throw Error(file.string() + ": git revision " + Quote(rev) + " differs from " +
-                  Quote(rev0) + " of " + first_json.string() +
+      throw Error(file.string() + ": git revision " + Quote(rev) + " differs from " + Quote(rev0) +
+                  " of " + first_json.string() +
                   ": the shards of one study must come from one build");
     if (s.run.value("suite", std::string()) != first.run.value("suite", std::string()))
       throw Error(file.string() + ": suite " + Quote(s.run.value("suite", std::string())) +
@@ -193,8 +193,8 @@ MergeSummary MergeShards(const std::string& out_dir, const std::vector<std::stri
       missing << "shard " << shard.Name() << ": no folder given, its " << absent.size()
               << " trials: ";
     else
-      missing << it->second->dir.string() << " (shard " << shard.Name() << "): "
-              << absent.size() << " of " << ids.size() << " trials: ";
+      missing << it->second->dir.string() << " (shard " << shard.Name() << "): " << absent.size()
+              << " of " << ids.size() << " trials: ";
     for (size_t i = 0; i < absent.size() && i < kMaxNamed; ++i)
       missing << (i ? ", " : "") << absent[i];
     if (absent.size() > kMaxNamed) missing << " and " << absent.size() - kMaxNamed << " more";
@@ -216,8 +216,9 @@ MergeSummary MergeShards(const std::string& out_dir, const std::vector<std::stri
   if (fs::exists(out / "trials.jsonl")) {
     const json before = ReadRunJson(out);
     if (!before.contains("merged"))
-      throw Error(out_dir + ": holds a run that is not a merge (trials.jsonl without a merged "
-                            "run.json): merge into a new folder");
+      throw Error(out_dir +
+                  ": holds a run that is not a merge (trials.jsonl without a merged "
+                  "run.json): merge into a new folder");
   }
 
   // other files (strips, pictures, states made on demand) at their relative paths; a path that
@@ -230,8 +231,8 @@ MergeSummary MergeShards(const std::string& out_dir, const std::vector<std::stri
       if (seen == copies.end()) {
         copies[rel] = src;
       } else if (ReadBytes(src) != ReadBytes(seen->second)) {
-        throw Error(src.string() + ": differs from " + seen->second.string() +
-                    " (both would be " + (out / rel).string() + ")");
+        throw Error(src.string() + ": differs from " + seen->second.string() + " (both would be " +
+                    (out / rel).string() + ")");
       }
     }
   }
@@ -240,8 +241,7 @@ MergeSummary MergeShards(const std::string& out_dir, const std::vector<std::stri
     fs::create_directories((out / rel).parent_path());
     fs::copy_file(src, out / rel, fs::copy_options::overwrite_existing, ec);
     if (ec)
-      throw Error(src.string() + ": cannot copy to " + (out / rel).string() + ": " +
-                  ec.message());
+      throw Error(src.string() + ": cannot copy to " + (out / rel).string() + ": " + ec.message());
   }
   summary.files_copied = static_cast<int>(copies.size());
 
@@ -295,10 +295,8 @@ MergeSummary MergeShards(const std::string& out_dir, const std::vector<std::stri
   run["trials_run"] = summary.trials;
   run["trials_skipped"] = 0;
   run["trials_failed"] = summary.failed;
-  run["merged"] = {{"shards", count},
-                   {"rule", kShardRule},
-                   {"shard_wall_time_s_sum", wall_sum},
-                   {"from", from}};
+  run["merged"] = {
+      {"shards", count}, {"rule", kShardRule}, {"shard_wall_time_s_sum", wall_sum}, {"from", from}};
   WriteText(out / "trials.jsonl", lines);
   WriteText(out / "run.json", run.dump(2) + "\n");
   return summary;

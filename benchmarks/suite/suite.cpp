@@ -109,6 +109,11 @@ void CheckResumedRun(const fs::path& run_json, const nlohmann::json& now) {
     throw Error(run_json.string() + ": this folder holds " + name(s0) + ", the command asks for " +
                 name(s1) + ": resume with the --shard of the run");
   }
+  const std::string rev0 = before.value("git_revision", std::string("unknown"));
+  const std::string rev1 = now.value("git_revision", std::string("unknown"));
+  if (rev0 != rev1)
+    throw Error(run_json.string() + ": the run was made by revision '" + rev0 +
+                "', this program is '" + rev1 + "': resume with the build that made the run");
   const std::string diff = RunDefinitionDifference(before, now);
   if (!diff.empty())
     throw Error(run_json.string() + ": the run differs from this command's (" + diff +

@@ -13,12 +13,15 @@
 # SKIP_RETURN_CODE) with a message when Slurm is not installed or cannot run here.
 #
 # usage: slurm_cluster_test.sh CLOTHBENCH COMPARE_PY
+# CB_SLURM_STUDY="RUN OPTIONS" replaces the options of the study of part 1 (flatten8 ...), e.g.
+# CB_SLURM_STUDY="--max-iterations 30" for the whole flatten8 benchmark: a throughput figure.
 set -uo pipefail
 
 CB=${1:?usage: slurm_cluster_test.sh CLOTHBENCH COMPARE_PY}
 COMPARE=${2:?usage: slurm_cluster_test.sh CLOTHBENCH COMPARE_PY}
 SKIP=77
 ARGS=(--only exp1,exp2,exp3,exp4 --max-iterations 3)  # 8 trials: 4 states x 2 methods
+if [ -n "${CB_SLURM_STUDY:-}" ]; then read -r -a ARGS <<<"$CB_SLURM_STUDY"; fi
 FAIL_ARGS=(--only exp1,exp2,exp3 --max-iterations 3)   # 6 trials: 2 shards of 3
 
 skip() { echo "SKIPPED: $*"; status=$SKIP; exit "$SKIP"; }
@@ -40,6 +43,12 @@ NAMES=()
 status=1
 cleanup() {
   local i pid
+  # jobs still running (a failure mid-study) would outlive slurmd in their slurmstepd: cancel
+  # every job of this test's cluster (SLURM_CONF names it) and let them end first
+  if [ -n "${SLURM_CONF:-}" ] && [ -n "$(squeue -h 2>/dev/null)" ]; then
+    scancel --quiet --user="$(id -un)" 2>/dev/null
+    for _ in $(seq 150); do [ -n "$(squeue -h 2>/dev/null)" ] || break; sleep 0.1; done
+  fi
   for ((i = ${#PIDS[@]} - 1; i >= 0; i--)); do
     pid=${PIDS[$i]}
     kill -TERM "$pid" 2>/dev/null || continue
@@ -126,7 +135,7 @@ start slurmctld slurmctld -D -f "$T/slurm.conf"
 start slurmd slurmd -D -N localhost -f "$T/slurm.conf"
 up=0
 for _ in $(seq 300); do
-  if sinfo -h -N -o "%T" 2>/dev/null | grep -qx idle; then up=1; break; fi
+  if [ "$(sinfo -h -N -o "%T" 2>/dev/null)" = idle ]; then up=1; break; fi
   for i in "${!PIDS[@]}"; do
     kill -0 "${PIDS[$i]}" 2>/dev/null || fail "${NAMES[$i]} exited during start-up"
   done
@@ -140,7 +149,8 @@ sinfo
 wait_jobs() {
   local ids=$1 limit=$2 t0
   t0=$(now)
-  while squeue -h -j "$ids" 2>/dev/null | grep -q .; do
+  # (captured, not piped into grep -q: with pipefail an early grep exit would end the wait)
+  while [ -n "$(squeue -h -j "$ids" 2>/dev/null)" ]; do
     awk -v a="$t0" -v b="$(now)" -v l="$limit" 'BEGIN { exit !(b - a > l) }' &&
       fail "jobs $ids still queued after $limit s: $(squeue 2>&1)"
     sleep 0.2
@@ -171,8 +181,10 @@ array=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["array"]
 merge=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["merge"])' \
   "$T/study/slurm/jobs.json")
 grep -q -- '--array=0-3' "$T/study/slurm/shards.sbatch" || fail "no --array=0-3 in the script"
-scontrol show job "$merge" | grep -q "Dependency=afterok:${array}_\*" ||
-  fail "merge job $merge does not depend on the array: $(scontrol show job "$merge")"
+echo "submitted in $(since "$t0") s"
+info=$(scontrol show job "$merge")
+[[ "$info" == *"Dependency=afterok:${array}_*"* ]] ||
+  fail "merge job $merge does not depend on the array ($(since "$t0") s after submission): $info"
 wait_jobs "$array" 600
 array_s=$(since "$t0")
 wait_jobs "$merge" 300
@@ -228,7 +240,7 @@ if "$CB" merge "$T/failing/run" "$T"/failing/shards/* --no-png >"$T/log/merge2.o
 fi
 echo "clothbench merge now says:"
 grep -A3 'error' "$T/log/merge2.out"
-grep -q "has no record\|have no record" "$T/log/merge2.out" || fail "merge did not name the missing trial"
+grep -q "trials have no record" "$T/log/merge2.out" || fail "merge did not name the missing trial"
 
 echo "resubmitting task 1 (its script resumes the folder) and the merge after it"
 rid=$(sbatch --parsable --array=1 "$T/failing/slurm/shards.sbatch") || fail "sbatch --array=1"

@@ -2,10 +2,9 @@
 // scripts ask of sbatch, what each task runs, and the refusals. The scripts are run on a real
 // single-node cluster by slurm_cluster_test.sh.
 
-#include "benchmarks/cluster/slurm.h"
-
 #include <gtest/gtest.h>
 
+#include "benchmarks/cluster/slurm.h"
 #include "cell/error.h"
 
 namespace cb::cluster {
@@ -78,8 +77,9 @@ TEST(SlurmScript, MergeJobMergesEveryShard) {
 TEST(SlurmScript, SubmitMakesTheMergeWaitForTheWholeArray) {
   const std::string t = SubmitScript(Study());
   EXPECT_TRUE(Has(t, "array=$(sbatch --parsable '/scratch/study/slurm/shards.sbatch')\n"));
-  EXPECT_TRUE(Has(t, "merge=$(sbatch --parsable --dependency=afterok:\"$array\" "
-                     "--kill-on-invalid-dep=yes '/scratch/study/slurm/merge.sbatch')\n"));
+  EXPECT_TRUE(Has(t,
+                  "merge=$(sbatch --parsable --dependency=afterok:\"$array\" "
+                  "--kill-on-invalid-dep=yes '/scratch/study/slurm/merge.sbatch')\n"));
 }
 
 TEST(SlurmScript, LeavesOutWhatIsNotGiven) {

@@ -8,9 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <algorithm>
 #include <set>
 #include <sstream>
 
@@ -88,8 +88,9 @@ SuiteRun MakeSuite(const std::string& run_dir, int max_iterations = 3) {
 class ShardMerge : public testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("cb_shard_" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ =
+        fs::temp_directory_path() /
+        ("cb_shard_" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -157,7 +158,7 @@ TEST(Shard, RefusesMalformedText) {
 
 TEST(Shard, HashIsFnv1a64) {
   EXPECT_EQ(TrialIdHash(""), 14695981039346656037ull);  // the offset basis
-  EXPECT_EQ(TrialIdHash("a"), 0xaf63dc4c8601ec8cull);    // FNV-1a's published test vector
+  EXPECT_EQ(TrialIdHash("a"), 0xaf63dc4c8601ec8cull);   // FNV-1a's published test vector
 }
 
 // Every trial in exactly one shard, each shard in list order, sizes that differ by at most one;
@@ -194,7 +195,8 @@ TEST(Shard, TwoShardsOfStatesTimesTwoMethodsHoldBothMethods) {
       all.push_back("exp" + std::to_string(s) + "/" + m);
   for (int k = 0; k < 2; ++k) {
     int geometry = 0;
-    for (const auto& id : ShardOf(all, {k, 2})) geometry += id.find("geometry") != std::string::npos;
+    for (const auto& id : ShardOf(all, {k, 2}))
+      geometry += id.find("geometry") != std::string::npos;
     EXPECT_GT(geometry, 0) << "shard " << k;
     EXPECT_LT(geometry, 8) << "shard " << k;
   }
@@ -282,8 +284,8 @@ TEST_F(ShardMerge, RefusesShardsOfAnotherRevision) {
   WriteJson(f, rj);
   const std::string rev0 = ReadJson(fs::path(dirs[0]) / "run.json")["git_revision"];
   EXPECT_EQ(ErrorOf([&] { MergeShards(Dir("m"), dirs, "m"); }),
-            f.string() + ": git revision '0123456789ab' differs from '" + rev0 + "' of " +
-                dirs[0] + "/run.json: the shards of one study must come from one build");
+            f.string() + ": git revision '0123456789ab' differs from '" + rev0 + "' of " + dirs[0] +
+                "/run.json: the shards of one study must come from one build");
   EXPECT_FALSE(fs::exists(dir_ / "m")) << "nothing is written when the merge is refused";
 }
 
@@ -387,7 +389,7 @@ TEST_F(ShardMerge, RefusesToMergeIntoAShardOrARun) {
 
 // --- resuming a shard -----------------------------------------------------------------------
 
-TEST_F(ShardMerge, ResumeRefusesAnotherShardOrOtherOptions) {
+TEST_F(ShardMerge, ResumeRefusesAnotherShardOtherOptionsOrAnotherRevision) {
   RunShard(1, 4, "s");
   const std::string f = Dir("s") + "/run.json";
   EXPECT_EQ(ErrorOf([&] { RunShard(2, 4, "s", 3, true); }),
@@ -403,6 +405,15 @@ TEST_F(ShardMerge, ResumeRefusesAnotherShardOrOtherOptions) {
   EXPECT_EQ(ErrorOf([&] { RunShard(1, 4, "s", 7, true); }),
             f + ": the run differs from this command's (/options/max_iterations: 3 vs 7): resume "
                 "with the options of the run");
+  json rj = ReadJson(f);
+  const json revision = rj["git_revision"];
+  rj["git_revision"] = "0123456789ab";
+  WriteJson(f, rj);
+  EXPECT_EQ(ErrorOf([&] { RunShard(1, 4, "s", 3, true); }),
+            f + ": the run was made by revision '0123456789ab', this program is '" +
+                revision.get<std::string>() + "': resume with the build that made the run");
+  rj["git_revision"] = revision;
+  WriteJson(f, rj);
   const RunnerSummary again = RunShard(1, 4, "s", 3, true);
   EXPECT_EQ(again.run, 0);
   EXPECT_EQ(again.skipped, 3);
