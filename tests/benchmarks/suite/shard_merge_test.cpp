@@ -36,6 +36,13 @@ void WriteText(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary | std::ios::trunc) << text;
 }
 
+// prefix + k (appending, not "s" + std::to_string(k): GCC 12 warns falsely on the latter)
+std::string Numbered(const char* prefix, int k) {
+  std::string name = prefix;
+  name += std::to_string(k);
+  return name;
+}
+
 json ReadJson(const fs::path& p) { return json::parse(ReadText(p)); }
 void WriteJson(const fs::path& p, const json& j) { WriteText(p, j.dump(2) + "\n"); }
 
@@ -58,8 +65,8 @@ SuiteRun MakeSuite(const std::string& run_dir, int max_iterations = 3) {
     for (const std::string m : {"a", "b"}) {
       SuiteTrial t;
       t.identity.suite = run.suite;
-      t.identity.trial_id = "s" + std::to_string(s) + "/" + m;
-      t.identity.config = "s" + std::to_string(s);
+      t.identity.trial_id = Numbered("s", s) + "/" + m;
+      t.identity.config = Numbered("s", s);
       t.identity.config_index = s + 1;
       t.identity.seed = 1000 + s;
       t.identity.method = m;
@@ -165,7 +172,7 @@ TEST(Shard, HashIsFnv1a64) {
 // the slice depends on the list only.
 TEST(Shard, DealsTheListOutByHashRank) {
   std::vector<std::string> all;
-  for (int i = 0; i < 10; ++i) all.push_back("t" + std::to_string(i));
+  for (int i = 0; i < 10; ++i) all.push_back(Numbered("t", i));
   EXPECT_EQ(ShardOf(all, {0, 4}), (std::vector<std::string>{"t3", "t7", "t9"}));
   EXPECT_EQ(ShardOf(all, {1, 4}), (std::vector<std::string>{"t2", "t6", "t8"}));
   EXPECT_EQ(ShardOf(all, {2, 4}), (std::vector<std::string>{"t1", "t5"}));
