@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """Compares two run folders of one study (docs/cluster.md): a run made without shards and the
 merge of its shards. Equal means: the trial records byte for byte once sorted by trial_id and
-stripped of their timings (every "timings" member and "wall_time_s", as bench::WithoutTimings);
-every report file byte for byte, except what records how and how fast the run was made:
-tables.md without its "How this was produced" and "Median timings" sections, summary.json
-without "run" and the median timings, the CSVs without their *_ms columns, and the timing plots.
+stripped of their timings (every "timings" member and "wall_time_s", as bench::WithoutTimings,
+and members named *_ms or *_wall_s); every report file byte for byte, except what records how
+and how fast the run was made: tables.md without what precedes its first section and without
+its "How this was produced" and timing sections, summary.json without "run" and the timings, the
+CSVs without their *_ms and wall_time_s columns, and the timing plots.
 Prints one line per file compared; exit code 1 at the first difference, named.
 
 usage: compare_runs.py RUN_A RUN_B
@@ -15,14 +16,19 @@ import json
 import os
 import sys
 
-PROVENANCE_SECTIONS = ("## How this was produced", "## Median timings")
+PROVENANCE_SECTIONS = ("## How this was produced", "## Median timings", "## Timing")
+TIMING_COLUMNS = ("wall_time_s",)
 SKIPPED = {"run.json", "timings.svg", "timings.png"}
+
+
+def is_timing(key):
+    return key in ("timings", "wall_time_s", "median_timings_ms") or key.endswith(
+        ("_ms", "_wall_s"))
 
 
 def without_timings(j):
     if isinstance(j, dict):
-        return {k: without_timings(v) for k, v in j.items()
-                if k not in ("timings", "wall_time_s", "median_timings_ms")}
+        return {k: without_timings(v) for k, v in j.items() if not is_timing(k)}
     if isinstance(j, list):
         return [without_timings(v) for v in j]
     return j
@@ -39,7 +45,8 @@ def records(path):
 
 
 def tables(path):
-    keep, lines = True, []
+    # the title and what precedes the first section (the dual-arm report's provenance) too
+    keep, lines = False, []
     with open(path, encoding="utf-8") as f:
         for line in f:
             if line.startswith("## "):
@@ -61,7 +68,8 @@ def table_csv(path):
         rows = list(csv.reader(f))
     if not rows:
         return ""
-    keep = [i for i, name in enumerate(rows[0]) if not name.endswith("_ms")]
+    keep = [i for i, name in enumerate(rows[0])
+            if not name.endswith("_ms") and name not in TIMING_COLUMNS]
     out = io.StringIO()
     csv.writer(out).writerows([[r[i] for i in keep if i < len(r)] for r in rows])
     return out.getvalue()
