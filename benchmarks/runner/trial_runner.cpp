@@ -7,6 +7,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -105,11 +106,26 @@ RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& tr
   for (const auto& j : jobs)
     if (!ids.insert(j.trial_id).second) throw Error("duplicate trial id '" + j.trial_id + "'");
 
+  std::string why;
+  if (!options.shard.IsValid(&why)) throw Error("trial runner: " + why);
+  std::vector<std::string> all_ids;
+  for (const auto& j : jobs) all_ids.push_back(j.trial_id);
+  const std::vector<size_t> positions = ShardPositions(all_ids, options.shard);
+  if (options.list_only) {
+    RunnerSummary listed;
+    for (size_t i : positions) {
+      std::cout << jobs[i].trial_id << "\n";
+      ++listed.skipped;
+    }
+    std::cout.flush();
+    return listed;
+  }
   const std::set<std::string> done =
       options.resume ? FinishedTrialIds(trials_path) : std::set<std::string>{};
   std::vector<const TrialJob*> todo;
   RunnerSummary summary;
-  for (const auto& j : jobs) {
+  for (size_t i : positions) {
+    const TrialJob& j = jobs[i];
     if (done.count(j.trial_id)) {
       ++summary.skipped;
     } else {
@@ -169,6 +185,7 @@ RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& tr
   for (int i = 1; i < n; ++i) threads.emplace_back(worker);
   worker();
   for (auto& t : threads) t.join();
+  summary.unfinished = static_cast<int>(todo.size()) - finished;
   if (StopRequested())
     spdlog::warn("stopped on request: {} of {} trials finished; rerun with --resume", finished,
                  todo.size());

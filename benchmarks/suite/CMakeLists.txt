@@ -8,7 +8,7 @@ add_custom_target(cb_revision
                   BYPRODUCTS ${cb_revision_header}
                   COMMENT "git revision for run.json"
                   VERBATIM)
-add_library(cb_suite suite.cpp)
+add_library(cb_suite suite.cpp merge.cpp)
 add_dependencies(cb_suite cb_revision)
 target_include_directories(cb_suite PUBLIC ${CB_INCLUDE}
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
