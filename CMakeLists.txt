@@ -71,6 +71,33 @@ if(CLOTHBENCH_WITH_SIM)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 endif()
 
+# The Python module `clothbench` (python/, docs/python.md): pybind11 and numpy from Debian
+# (python3-pybind11, python3-numpy). It needs the simulated cell, so it is on by default only
+# when the simulator is built and pybind11 is found. The static libraries it links are then
+# compiled position-independent so that they can go into a shared module.
+# Debian's python3-numpy and python3-pybind11 belong to the system interpreter; prefer it over
+# another python3 earlier on PATH (pyenv, a venv) unless Python3_EXECUTABLE is given.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.10 CONFIG QUIET)
+set(CB_PYTHON_DEFAULT OFF)
+if(CLOTHBENCH_WITH_SIM AND pybind11_FOUND AND Python3_FOUND)
+  set(CB_PYTHON_DEFAULT ON)
+endif()
+option(CB_BUILD_PYTHON "Build the clothbench Python module (needs pybind11 and the simulator)"
+       ${CB_PYTHON_DEFAULT})
+if(CB_BUILD_PYTHON)
+  if(NOT CLOTHBENCH_WITH_SIM)
+    message(FATAL_ERROR "CB_BUILD_PYTHON needs CLOTHBENCH_WITH_SIM=ON")
+  endif()
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "CB_BUILD_PYTHON needs pybind11 (Debian: python3-pybind11 pybind11-dev)")
+  endif()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 set(CB_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 include(GNUInstallDirs)
 # Include folders of every library: the source root in the build tree, include/clothbench when
@@ -114,6 +141,9 @@ if(CB_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(CB_BUILD_PYTHON)
+  add_subdirectory(python)  # after enable_testing(): it registers the pytest run
 endif()
 
 # Install (cmake --install): the libraries as clothbench::<name> (cb_perception ->

@@ -15,6 +15,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   librsvg2-bin                       # rsvg-convert: PNG copies of the report's SVG plots
   python3                            # urdf/make_clopema_urdf.py (a test checks the URDF is its output)
+  python3-dev python3-pybind11 pybind11-dev python3-numpy   # the Python module (docs/python.md)
+  python3-pytest                     # its tests (CTest: python_binding)
   clang libclang-rt-14-dev           # scripts/fuzz.sh: libFuzzer, ASan and UBSan runtimes
 )
 

@@ -154,6 +154,8 @@ RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::str
           ? DataPath("scenes/materials/cotton.yaml")
           : options.material;
   auto states = std::make_shared<StateFiles>();
+  const std::string policy_name =
+      options.policy_factory ? options.policy_factory()->Name() : "single-arm-pull";
   for (const auto& c : configs) {
     for (const auto method : options.methods) {
       const std::string mname = perception::ParseMethodName(method);
@@ -164,7 +166,7 @@ RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::str
       t.identity.config_index = c.index;
       t.identity.seed = c.seed;
       t.identity.method = mname;
-      t.identity.policy = "single-arm-pull";
+      t.identity.policy = policy_name;
       t.identity.max_iterations = options.episode.max_iterations;
       t.identity.trial = {
           {"drops", c.drops},
@@ -181,17 +183,22 @@ RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::str
         MadeCell made = MakeCell(spec);
         perception::ParseOptions popt = options.parse;
         popt.method = method;
-        policies::SingleArmPullPolicy policy(options.policy);
+        std::unique_ptr<policies::Policy> policy =
+            options.policy_factory
+                ? options.policy_factory()
+                : std::make_unique<policies::SingleArmPullPolicy>(options.policy);
+        if (!policy) throw Error("flatten suite: the policy factory returned no policy");
+        const auto* built_in = dynamic_cast<const policies::SingleArmPullPolicy*>(policy.get());
         EpisodeOptions eopt = options.episode;
         if (options.write_strips)
-          eopt.picture = [&policy](const Frame& f, const perception::Parse&,
-                                   const policies::Decision* d, policies::HaltReason) {
-            const bool pulled = d && !d->actions.empty();
-            return DepthPicture(f, pulled ? &policy.last() : nullptr);
+          eopt.picture = [built_in](const Frame& f, const perception::Parse&,
+                                    const policies::Decision* d, policies::HaltReason) {
+            const bool pulled = built_in && d && !d->actions.empty();
+            return DepthPicture(f, pulled ? &built_in->last() : nullptr);
           };
         EpisodeResult r = RunEpisode(
             *made.cell, [&popt](const Frame& f) { return PerceiveForFlattening(f, popt); },
-            policy, eopt);
+            *policy, eopt);
         if (options.write_strips && !r.pictures.empty())
           cv::imwrite((fs::path(run_dir) / "strips" / (c.name + "_" + mname + ".png")).string(),
                       PictureStrip(r.pictures));

@@ -4,6 +4,8 @@
 // folder (docs/trials_format.md) through the suite harness (benchmarks/suite/).
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,12 @@ struct FlattenSuiteOptions {
   /// The episode: 30 actions at most (the thesis ran "till no wrinkle"), out-of-view check.
   EpisodeOptions episode;
   policies::SingleArmPolicyOptions policy;
+  /// Makes each trial's policy (called once per trial, on the thread that runs it, plus once
+  /// up front for its Name(), recorded as the trial's "policy"); empty = the built-in
+  /// SingleArmPullPolicy(policy). A policy written elsewhere (e.g. in Python, docs/python.md)
+  /// runs the same states, episodes, records and report. Strips show its decisions' frames
+  /// without the pull drawn (only the built-in policy exposes its pull).
+  std::function<std::unique_ptr<policies::Policy>()> policy_factory;
   perception::ParseOptions parse;  ///< method is set per trial
   /// The cell (camera, its framing, backend options); its state is set per trial.
   CellSpec cell;

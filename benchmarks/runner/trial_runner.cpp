@@ -162,6 +162,8 @@ RunnerSummary RunTrials(const std::vector<TrialJob>& jobs, const std::string& tr
       const double eta = el / finished * static_cast<double>(todo.size() - finished);
       spdlog::info("{} {}/{} {} done{} ({:.0f} s, ETA {:.0f} s)", options.label, finished,
                    todo.size(), job.trial_id, failed ? " [FAILED]" : "", el, eta);
+      if (options.on_trial_done)
+        options.on_trial_done(finished, static_cast<int>(todo.size()), job.trial_id, failed);
     }
   };
   const int n = std::max(1, std::min<int>(options.jobs, static_cast<int>(todo.size())));

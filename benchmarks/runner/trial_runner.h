@@ -27,6 +27,11 @@ struct RunnerOptions {
   int jobs = 1;              ///< threads; results do not depend on it
   bool resume = false;       ///< skip trials whose id is already in the file
   std::string label = "trial";  ///< for progress messages
+  /// Called after each finished trial with (finished, to run, trial id, failed), one call at a
+  /// time (under the runner's lock), on the thread that ran the trial; empty = none. For a
+  /// caller's own progress display (the Python binding, docs/python.md); the log line stays.
+  std::function<void(int finished, int total, const std::string& trial_id, bool failed)>
+      on_trial_done;
 };
 
 struct RunnerSummary {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "benchmarks/episode/episode_record.h"
@@ -63,6 +64,29 @@ TEST(TrialRunnerTest, ParallelRunGivesTheSameRecordsAsSerial) {
   EXPECT_EQ(ra.size(), 20u);
   fs::remove(a);
   fs::remove(b);
+}
+
+TEST(TrialRunnerTest, OnTrialDoneSeesEveryFinishedTrialOnceInOrderOfFinishing) {
+  const std::string p = TempFile("progress");
+  std::vector<TrialJob> jobs = SquareJobs(6, nullptr);
+  jobs[2].run = []() -> nlohmann::json { throw Error("trial two breaks"); };
+  RunnerOptions options{2, false, "t"};
+  std::vector<int> finished;
+  std::set<std::string> ids;
+  int failed = 0, total = -1;
+  options.on_trial_done = [&](int k, int n, const std::string& id, bool f) {
+    finished.push_back(k);  // the runner calls one at a time
+    ids.insert(id);
+    total = n;
+    failed += f;
+  };
+  const RunnerSummary s = RunTrials(jobs, p, options);
+  EXPECT_EQ(finished, (std::vector<int>{1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(ids.size(), 6u);
+  EXPECT_EQ(total, 6);
+  EXPECT_EQ(failed, 1);
+  EXPECT_EQ(s.failed, 1);
+  fs::remove(p);
 }
 
 TEST(TrialRunnerTest, ResumeSkipsFinishedTrialsAndRecoversACutLine) {
