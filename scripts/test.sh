@@ -16,6 +16,17 @@ cmake --build build/downstream -j "$(nproc)"
 CLOTHBENCH_DATA_DIR="$PWD/build/install/share/clothbench" \
   build/downstream/downstream build/downstream/out
 
+if [ -d build/install/lib/python3/dist-packages/clothbench ]; then
+  echo "test: the installed Python module (docs/python.md)" >&2
+  py=python3; [ -x /usr/bin/python3 ] && py=/usr/bin/python3   # the Debian packages' interpreter
+  (cd build && PYTHONPATH="$PWD/install/lib/python3/dist-packages" "$py" -c '
+import clothbench as cb
+f = cb.make_cell().capture()
+assert f.depth.dtype.name == "float32" and f.depth.shape == (480, 640), f.depth.shape
+assert cb.parse(f).flatness.global_percent > 99
+print("installed clothbench module: capture and parse ok")')
+fi
+
 echo "test: the core without the simulator (CLOTHBENCH_WITH_SIM=OFF)" >&2
 cmake -S . -B build-nosim -G Ninja -DCMAKE_BUILD_TYPE=Release -DCLOTHBENCH_WITH_SIM=OFF \
       -DCB_BUILD_BENCHMARKS=OFF >/dev/null

@@ -100,7 +100,8 @@ perception::Parse PerceiveForFlattening(const Frame& frame,
 
 namespace {
 
-nlohmann::json OptionsJson(const FlattenSuiteOptions& o, const CameraModel& camera) {
+nlohmann::json OptionsJson(const FlattenSuiteOptions& o, const CameraModel& camera,
+                           const std::string& policy_name) {
   nlohmann::json methods = nlohmann::json::array();
   for (auto m : o.methods) methods.push_back(perception::ParseMethodName(m));
   const auto& p = o.policy.pull;
@@ -111,13 +112,15 @@ nlohmann::json OptionsJson(const FlattenSuiteOptions& o, const CameraModel& came
           {"flatness_target", o.policy.flatness_target ? *o.policy.flatness_target : 100.0},
           {"jobs", o.runner.jobs},
           {"max_border_pixels", o.episode.max_border_pixels},
-          {"policy",
-           {{"metres_per_score", p.metres_per_score},
-            {"min_pull", p.min_pull},
-            {"max_pull", p.max_pull},
-            {"speed", p.speed},
-            {"grasp_radius", p.grasp_radius},
-            {"border_inset", p.border_inset}}},
+          // a policy from a factory has its own constants: only its name is known here
+          {"policy", o.policy_factory
+                         ? nlohmann::json{{"name", policy_name}}
+                         : nlohmann::json{{"metres_per_score", p.metres_per_score},
+                                          {"min_pull", p.min_pull},
+                                          {"max_pull", p.max_pull},
+                                          {"speed", p.speed},
+                                          {"grasp_radius", p.grasp_radius},
+                                          {"border_inset", p.border_inset}}},
           {"camera",
            {{"width", camera.width},
             {"height", camera.height},
@@ -142,8 +145,10 @@ RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::str
   SuiteRun run;
   run.suite = random ? "flatten-random" : "flatten8";
   run.kind = "flatten";
-  run.options =
-      OptionsJson(options, options.cell.camera.value_or(CameraModel::DefaultOverhead()));
+  const std::string policy_name =
+      options.policy_factory ? options.policy_factory()->Name() : "single-arm-pull";
+  run.options = OptionsJson(options, options.cell.camera.value_or(CameraModel::DefaultOverhead()),
+                            policy_name);
   nlohmann::json seeds = nlohmann::json::array();
   for (const auto& c : configs)
     seeds.push_back({{"config", c.name}, {"seed", c.seed}, {"drops", c.drops}});
@@ -154,8 +159,6 @@ RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::str
           ? DataPath("scenes/materials/cotton.yaml")
           : options.material;
   auto states = std::make_shared<StateFiles>();
-  const std::string policy_name =
-      options.policy_factory ? options.policy_factory()->Name() : "single-arm-pull";
   for (const auto& c : configs) {
     for (const auto method : options.methods) {
       const std::string mname = perception::ParseMethodName(method);

@@ -12,7 +12,7 @@ import clothbench as cb
 
 def _without_timings(parse_json):
     j = json.loads(parse_json) if isinstance(parse_json, str) else parse_json
-    j.pop("timings", None)
+    j.pop("timings_ms")
     return j
 
 

@@ -58,6 +58,29 @@ def test_python_policy_gives_the_built_in_records(tmp_path):
     assert json.loads(line)["policy"] == "python-single-arm"
 
 
+class NudgedSingleArm(PythonSingleArm):
+    """The built-in decision with the pull 1 mm longer: the comparison above must see it."""
+
+    def decide(self, obs):
+        d = super().decide(obs)
+        actions = list(d.actions)
+        for a in actions:
+            a.displacement = a.displacement + [0.001, 0.0]
+        return cb.Decision(actions=actions, kind=d.kind, why=d.why, details=d.details)
+
+
+def test_a_different_decision_gives_different_records(tmp_path):
+    common = dict(only=["exp1"], methods=["geometry"], max_iterations=1, write_strips=False,
+                  write_report=False)
+    cb.run_suite("flatten8", str(tmp_path / "built_in"), **common)
+    cb.run_suite("flatten8", str(tmp_path / "nudged"), policy=NudgedSingleArm, **common)
+    a = _records(tmp_path / "built_in")["exp1/geometry"]
+    b = _records(tmp_path / "nudged")["exp1/geometry"]
+    pa, pb = (r["iterations"][0]["actions"][0]["params"]["displacement"] for r in (a, b))
+    assert pb[0] == pytest.approx(pa[0] + 0.001) and pb[1] == pa[1]
+    assert a["iterations"][1]["referee"] != b["iterations"][1]["referee"]
+
+
 def test_one_policy_object_needs_one_thread(tmp_path):
     with pytest.raises(ValueError, match="threads"):
         cb.run_suite("flatten8", str(tmp_path), policy=PythonSingleArm(), jobs=2)
