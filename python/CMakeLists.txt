@@ -18,13 +18,18 @@ target_link_libraries(_clothbench PRIVATE cb_cell_factory cb_sim_cell cb_flatten
 target_compile_options(_clothbench PRIVATE -Wall -Wextra)
 set_target_properties(_clothbench PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CB_PYTHON_PACKAGE_DIR})
 
-# the pure-Python part, copied next to the extension at build time
+# the pure-Python part, copied next to the extension whenever it changes
 set(CB_PYTHON_SOURCES __init__.py env.py)
+set(CB_PYTHON_COPIES "")
 foreach(f ${CB_PYTHON_SOURCES})
-  add_custom_command(TARGET _clothbench POST_BUILD
-    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/clothbench/${f}
-            ${CB_PYTHON_PACKAGE_DIR}/${f})
+  add_custom_command(OUTPUT ${CB_PYTHON_PACKAGE_DIR}/${f}
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/clothbench/${f}
+            ${CB_PYTHON_PACKAGE_DIR}/${f}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/clothbench/${f})
+  list(APPEND CB_PYTHON_COPIES ${CB_PYTHON_PACKAGE_DIR}/${f})
 endforeach()
+add_custom_target(clothbench_python_files ALL DEPENDS ${CB_PYTHON_COPIES})
+add_dependencies(_clothbench clothbench_python_files)
 
 install(TARGETS _clothbench LIBRARY DESTINATION ${CB_PYTHON_INSTALL_DIR}/clothbench)
 foreach(f ${CB_PYTHON_SOURCES})

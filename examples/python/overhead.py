@@ -35,7 +35,11 @@ def trial_wall(out, state, iters, policy):
                  max_iterations=iters, write_strips=False, write_report=False)
     with open(out + "/trials.jsonl") as f:
         rec = json.loads(f.readline())
-    return rec["wall_time_s"], cb.without_timings(rec)
+    return rec["timings"]["wall_time_s"], cb.without_timings(rec)
+
+
+def describe(rec):
+    return "%d actions, halt %s" % (rec["actions"], rec["halt"])
 
 
 def main():
@@ -63,9 +67,10 @@ def main():
     w_py, r_py = trial_wall(d + "/python", a.state, a.max_iterations, PythonSingleArm)
     r_cpp.pop("policy")
     r_py.pop("policy")
-    print("flatten8 %s/geometry, %d actions at most: built-in %.1f s, Python policy %.1f s "
+    print("flatten8 %s/geometry (%s), %d actions at most: built-in %.2f s, Python policy %.2f s "
           "(ratio %.3f); records equal: %s"
-          % (a.state, a.max_iterations, w_cpp, w_py, w_py / w_cpp, r_cpp == r_py))
+          % (a.state, describe(r_cpp), a.max_iterations, w_cpp, w_py, w_py / w_cpp,
+             r_cpp == r_py))
 
 
 if __name__ == "__main__":

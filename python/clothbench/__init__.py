@@ -36,6 +36,7 @@ from ._clothbench import (  # noqa: E402
     SettleAction, SimStateSpec, SingleArmPullPolicy, Triplet, Wrinkle, action_kind,
     data_path, halt_names, load_frame, load_frame_dir, make_cell, parse, read_camera_yaml,
     run_episode, run_suite, without_timings)
+from ._clothbench import _capture_loop_seconds  # noqa: E402,F401  (docs/python.md, "Overhead")
 from .env import FlattenEnv  # noqa: E402
 
 __all__ = [
