@@ -13,8 +13,8 @@ pybind11_add_module(_clothbench MODULE NO_EXTRAS
   src/bind_policy.cpp
   src/bind_suite.cpp
 )
-target_link_libraries(_clothbench PRIVATE cb_cell_factory cb_sim_cell cb_flatten_suite cb_episode
-                      cb_referee cb_perception cb_policies)
+target_link_libraries(_clothbench PRIVATE cb_cell_factory cb_sim_cell cb_flatten_suite cb_dual_arm
+                      cb_episode cb_referee cb_perception cb_policies cb_policy_dual_arm)
 target_compile_options(_clothbench PRIVATE -Wall -Wextra)
 set_target_properties(_clothbench PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CB_PYTHON_PACKAGE_DIR})
 

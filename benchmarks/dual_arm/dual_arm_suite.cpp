@@ -173,12 +173,17 @@ EpisodeRecord RunDualArmTrial(const DualArmTrialConfig& c, const DualArmSuiteOpt
     popt.calibration.flat_area = truth->FlatArea();
   policies::DualArmOptions pol = o.policy;
   pol.mode = c.mode;
-  policies::DualArmFlatteningPolicy policy(pol);
+  std::unique_ptr<policies::Policy> made_policy =
+      o.policy_factory ? o.policy_factory(c.mode)
+                       : std::make_unique<policies::DualArmFlatteningPolicy>(pol);
+  if (!made_policy) throw Error("dual-arm suite: the policy factory returned no policy");
+  policies::Policy& policy = *made_policy;
+  const auto* built_in = dynamic_cast<const policies::DualArmFlatteningPolicy*>(&policy);
   EpisodeOptions eopt = o.episode;
-  if (o.pictures == "all" || (o.pictures == "first" && c.repeat == 1))
-    eopt.picture = [&policy](const Frame& f, const perception::Parse& p,
-                             const policies::Decision* d, policies::HaltReason halt) {
-      policies::DualArmDecision shown = d ? policy.last() : policies::DualArmDecision{};
+  if (built_in && (o.pictures == "all" || (o.pictures == "first" && c.repeat == 1)))
+    eopt.picture = [built_in](const Frame& f, const perception::Parse& p,
+                              const policies::Decision* d, policies::HaltReason halt) {
+      policies::DualArmDecision shown = d ? built_in->last() : policies::DualArmDecision{};
       // a halt decided before planning (flat, no wrinkle, cap, out of view) is named too
       if (shown.kind == "halt" && shown.halt.empty()) shown.halt = policies::HaltName(halt);
       return PlannedPosesPicture(f, p.wrinkles, shown);
@@ -253,7 +258,9 @@ RunnerSummary RunDualArmSuite(const DualArmSuiteOptions& options, const std::str
     t.identity.config_index = c.index;
     t.identity.seed = c.state_seed;
     t.identity.method = perception::ParseMethodName(perception::ParseMethod::kGeometry);
-    t.identity.policy = c.mode == policies::DualArmMode::kDual ? "dual-arm" : "single-arm";
+    t.identity.policy = options.policy_factory
+                            ? options.policy_factory(c.mode)->Name()
+                            : (c.mode == policies::DualArmMode::kDual ? "dual-arm" : "single-arm");
     t.identity.max_iterations = options.episode.max_iterations;
     t.identity.trial = {{"group", c.group},
                         {"mode", policies::DualArmModeName(c.mode)},

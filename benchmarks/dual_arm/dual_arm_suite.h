@@ -10,6 +10,8 @@
 // results go to a run folder through the suite harness (docs/trials_format.md).
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -54,6 +56,12 @@ struct DualArmSuiteOptions {
   std::vector<std::string> only;  ///< subset of states by name (empty = all)
   EpisodeOptions episode;
   policies::DualArmOptions policy;  ///< mode set per trial
+  /// Makes each trial's policy for its mode (called once per trial while the run is set up, for
+  /// its Name(), recorded as the trial's "policy", and once on the thread that runs it); empty =
+  /// the built-in DualArmFlatteningPolicy(policy). A policy written elsewhere (e.g. in Python,
+  /// docs/python.md) runs the same states, episodes, records and report; pictures are drawn
+  /// only for the built-in policy (only it exposes its planned poses).
+  std::function<std::unique_ptr<policies::Policy>(policies::DualArmMode)> policy_factory;
   perception::ParseOptions parse;
   CellSpec cell;                  ///< cell.urdf empty = urdf/clopema.urdf of the source tree
   std::string scenes_dir;         ///< scenes/dual_arm of the source tree by default

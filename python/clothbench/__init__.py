@@ -30,8 +30,8 @@ if not _os.environ.get("CLOTHBENCH_DATA_DIR"):
         _os.environ["CLOTHBENCH_DATA_DIR"] = _found
 
 from ._clothbench import (  # noqa: E402
-    ArmTrajectory, CameraModel, Cell, CellSpec, Decision, Error, Flatness, Frame,
-    GraspCandidate, GraspLiftDropAction, GripperCommand, GroundTruth, JointWaypoint,
+    ArmTrajectory, CameraModel, Cell, CellSpec, Decision, DualArmFlatteningPolicy, Error,
+    Flatness, Frame, GraspCandidate, GraspLiftDropAction, GripperCommand, GroundTruth, JointWaypoint,
     Observation, Outcome, Parse, Policy, PullAction, RobotMotionAction, RobotState,
     SettleAction, SimStateSpec, SingleArmPullPolicy, Triplet, Wrinkle, action_kind,
     data_path, halt_names, load_frame, load_frame_dir, make_cell, parse, read_camera_yaml,
@@ -40,7 +40,8 @@ from ._clothbench import _capture_loop_seconds  # noqa: E402,F401  (docs/python.
 from .env import FlattenEnv  # noqa: E402
 
 __all__ = [
-    "ArmTrajectory", "CameraModel", "Cell", "CellSpec", "Decision", "Error", "FlattenEnv",
+    "ArmTrajectory", "CameraModel", "Cell", "CellSpec", "Decision", "DualArmFlatteningPolicy",
+    "Error", "FlattenEnv",
     "Flatness", "Frame", "GraspCandidate", "GraspLiftDropAction", "GripperCommand",
     "GroundTruth", "JointWaypoint", "Observation", "Outcome", "Parse", "Policy", "PullAction",
     "RobotMotionAction", "RobotState", "SettleAction", "SimStateSpec", "SingleArmPullPolicy",

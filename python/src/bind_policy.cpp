@@ -9,6 +9,7 @@
 #include "benchmarks/flatten/flatten_suite.h"
 #include "bindings.h"
 #include "cell/error.h"
+#include "policies/dual_arm/dual_arm_flattening_policy.h"
 #include "policies/flattening/single_arm_policy.h"
 #include "python_policy.h"
 
@@ -221,6 +222,22 @@ void BindPolicy(py::module_& m) {
            py::arg("grasp_radius") = policies::SingleArmOptions{}.grasp_radius,
            py::arg("border_inset") = policies::SingleArmOptions{}.border_inset,
            py::arg("flatness_target") = std::optional<double>{});
+
+  py::class_<policies::DualArmFlatteningPolicy, Policy,
+             std::shared_ptr<policies::DualArmFlatteningPolicy>>(
+      m, "DualArmFlatteningPolicy",
+      "The built-in dual-arm flattening (thesis 4.5.2, Alg. 7) with the suites' defaults; mode "
+      "'dual' or 'single' (one arm of the dual-arm cell)")
+      .def(py::init([](const std::string& mode) {
+             policies::DualArmOptions o;
+             try {
+               o.mode = policies::DualArmModeFromName(mode);
+             } catch (const Error& e) {
+               throw py::value_error(e.what());
+             }
+             return std::make_shared<policies::DualArmFlatteningPolicy>(o);
+           }),
+           py::arg("mode") = "dual");
 
   m.def("halt_names", [] {
     std::vector<std::string> names;

@@ -124,3 +124,41 @@ def test_errors_in_a_python_policy(exp1_spec, tmp_path):
     assert s["failed"] == 1
     rec = json.loads((tmp_path / "trials.jsonl").read_text())
     assert rec["status"] == "failed" and "no idea what to do" in rec["failure"]
+
+
+class PythonDualArm:
+    """The built-in dual-arm policy's decisions (thesis 4.5.2) through Python, judge included
+    (it keeps state across decisions through the outcomes)."""
+
+    def __init__(self, mode):
+        self.inner = cb.DualArmFlatteningPolicy(mode)
+        self.name = "python-" + self.inner.name
+
+    def reset(self):
+        self.inner.reset()
+
+    def decide(self, obs):
+        assert obs.has_robot_model and len(obs.robot.joints) == 2
+        d = self.inner.decide(obs)
+        return cb.Decision(actions=list(d.actions), halt=d.halt, why=d.why, kind=d.kind,
+                           observe_next=d.observe_next, stop_on_refusal=d.stop_on_refusal,
+                           details=d.details)
+
+    def judge(self, outcomes):
+        return self.inner.judge(outcomes)
+
+
+def test_python_policy_gives_the_built_in_records_in_the_dual_arm_suite(tmp_path):
+    common = dict(only=["exp1"], modes=["dual"], repeats=1, max_iterations=1,
+                  write_strips=False, write_report=False)
+    built = cb.run_suite("benchmark8", str(tmp_path / "built_in"), **common)
+    python = cb.run_suite("benchmark8", str(tmp_path / "python"), policy=PythonDualArm,
+                          **common)
+    assert built["run"] == python["run"] == 1 and built["failed"] == python["failed"] == 0
+    a, b = _records(tmp_path / "built_in"), _records(tmp_path / "python")
+    assert sorted(a) == sorted(b) and len(a) == 1
+    for trial in a:
+        assert a[trial] == b[trial], trial
+        assert a[trial]["iterations"][0]["actions"][0]["kind"] == "robot_motion"
+    line = (tmp_path / "python" / "trials.jsonl").read_text().splitlines()[0]
+    assert json.loads(line)["policy"] == "python-dual-arm"
