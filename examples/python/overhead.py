@@ -50,8 +50,9 @@ def main():
     a = ap.parse_args()
 
     for rgb in (False, True):
-        cell = cb.make_cell(cb.cell_spec(snapshot=cb.flatten8_state(a.state), framing="follow_cloth",
-                                         table_size=(4, 4), render_rgb=rgb))
+        spec = cb.cell_spec(snapshot=cb.flatten8_state(a.state), framing="follow_cloth",
+                            table_size=(4, 4), render_rgb=rgb)
+        cell = cb.make_cell(spec)
         cell.capture()  # the first frame makes the OSMesa context
         cpp = cb._capture_loop_seconds(cell, a.captures)
         t0 = time.perf_counter()

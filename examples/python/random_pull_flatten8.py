@@ -36,7 +36,8 @@ class RandomPull:
             return cb.Decision(halt="no_action", why="no cloth in view")
         k = self.rng.integers(len(us))
         u, v = float(us[k]), float(vs[k])
-        p = f.camera.world_T_camera @ np.append(f.camera.backproject(u, v, f.depth[vs[k], us[k]]), 1)
+        z = f.depth[vs[k], us[k]]
+        p = f.camera.world_T_camera @ np.append(f.camera.backproject(u, v, z), 1)
         angle, length = self.rng.uniform(0, 2 * np.pi), self.rng.uniform(0.02, 0.08)
         pull = cb.PullAction(grasp_point=p[:3],
                              displacement=[length * np.cos(angle), length * np.sin(angle)],

@@ -31,8 +31,8 @@ if not _os.environ.get("CLOTHBENCH_DATA_DIR"):
 
 from ._clothbench import (  # noqa: E402
     ArmTrajectory, CameraModel, Cell, CellSpec, Decision, DualArmFlatteningPolicy, Error,
-    Flatness, Frame, GraspCandidate, GraspLiftDropAction, GripperCommand, GroundTruth, JointWaypoint,
-    Observation, Outcome, Parse, Policy, PullAction, RobotMotionAction, RobotState,
+    Flatness, Frame, GraspCandidate, GraspLiftDropAction, GripperCommand, GroundTruth,
+    JointWaypoint, Observation, Outcome, Parse, Policy, PullAction, RobotMotionAction, RobotState,
     SettleAction, SimStateSpec, SingleArmPullPolicy, Triplet, Wrinkle, action_kind,
     data_path, halt_names, load_frame, load_frame_dir, make_cell, parse, read_camera_yaml,
     run_episode, run_suite, without_timings)

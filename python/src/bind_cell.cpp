@@ -101,17 +101,18 @@ void BindCell(py::module_& m) {
       .def_property("K", &Intrinsics, &SetIntrinsics, "3 x 3 intrinsic matrix [px]")
       .def_property(
           "world_T_camera",
-          [](const CameraModel& c) { return Eigen::Matrix4d(c.world_T_camera.matrix()); },
-          &SetPose, "4 x 4 pose of the camera frame in the world frame [m]")
+          [](const CameraModel& c) { return Eigen::Matrix4d(c.world_T_camera.matrix()); }, &SetPose,
+          "4 x 4 pose of the camera frame in the world frame [m]")
       .def("scaled", &CameraModel::Scaled, py::arg("factor"))
       .def("backproject", &CameraModel::Backproject, py::arg("u"), py::arg("v"), py::arg("depth"))
       .def("project", &CameraModel::Project, py::arg("p_camera"))
-      .def("is_valid",
-           [](const CameraModel& c) {
-             std::string why;
-             return c.IsValid(&why) ? std::string() : why;
-           },
-           "'' when valid, else why not")
+      .def(
+          "is_valid",
+          [](const CameraModel& c) {
+            std::string why;
+            return c.IsValid(&why) ? std::string() : why;
+          },
+          "'' when valid, else why not")
       .def("__repr__", [](const CameraModel& c) {
         return "CameraModel(" + std::to_string(c.width) + "x" + std::to_string(c.height) +
                ", fx=" + std::to_string(c.fx) + ")";
@@ -119,34 +120,39 @@ void BindCell(py::module_& m) {
 
   py::class_<Frame, FramePtr>(m, "Frame",
                               "One capture: depth (float32 metres, NaN = no data), mask, rgb")
-      .def(py::init(&MakeFrame), py::arg("depth"), py::arg("camera"),
-           py::arg("mask") = py::none(), py::arg("rgb") = py::none(),
-           py::arg("timestamp") = 0.0,
+      .def(py::init(&MakeFrame), py::arg("depth"), py::arg("camera"), py::arg("mask") = py::none(),
+           py::arg("rgb") = py::none(), py::arg("timestamp") = 0.0,
            "A frame from arrays (copied): depth H x W float32 [m], mask H x W uint8, rgb H x W x 3 "
            "uint8 (RGB order)")
-      .def_property_readonly("depth", [](const Frame& f) { return MatView(f.depth); },
-                             "H x W float32 [m], NaN = no data (read-only view, no copy)")
-      .def_property_readonly("mask", [](const Frame& f) { return MatView(f.mask); },
-                             "H x W uint8, 255 on the cloth; None = every pixel with depth")
-      .def_property_readonly("rgb", [](const Frame& f) { return MatView(f.rgb, true); },
-                             "H x W x 3 uint8 in RGB order (a view of the BGR pixels); or None")
+      .def_property_readonly(
+          "depth", [](const Frame& f) { return MatView(f.depth); },
+          "H x W float32 [m], NaN = no data (read-only view, no copy)")
+      .def_property_readonly(
+          "mask", [](const Frame& f) { return MatView(f.mask); },
+          "H x W uint8, 255 on the cloth; None = every pixel with depth")
+      .def_property_readonly(
+          "rgb", [](const Frame& f) { return MatView(f.rgb, true); },
+          "H x W x 3 uint8 in RGB order (a view of the BGR pixels); or None")
       .def_readonly("camera", &Frame::camera)
       .def_readonly("timestamp", &Frame::timestamp)
-      .def("save", [](const Frame& f, const std::string& dir,
-                      bool cloud) { io::SaveFrame(dir, f, cloud); },
-           py::arg("dir"), py::arg("cloud") = false,
-           "Writes depth.png (16-bit mm), camera.yaml, mask.png, rgb.png (docs/formats.md)");
+      .def(
+          "save",
+          [](const Frame& f, const std::string& dir, bool cloud) { io::SaveFrame(dir, f, cloud); },
+          py::arg("dir"), py::arg("cloud") = false,
+          "Writes depth.png (16-bit mm), camera.yaml, mask.png, rgb.png (docs/formats.md)");
 
-  m.def("load_frame",
-        [](const std::string& depth_png, const std::string& camera_yaml,
-           const std::string& mask_png) {
-          return std::make_shared<Frame>(io::LoadFrame(depth_png, camera_yaml, mask_png));
-        },
-        py::arg("depth_png"), py::arg("camera_yaml"), py::arg("mask_png") = "",
-        "A frame from a depth PNG16 (mm, 0 = no data), a camera YAML and an optional mask PNG");
-  m.def("load_frame_dir", [](const std::string& dir) {
-    return std::make_shared<Frame>(io::LoadFrameDir(dir));
-  }, py::arg("dir"), "A frame from a folder written by Frame.save / clothbench render");
+  m.def(
+      "load_frame",
+      [](const std::string& depth_png, const std::string& camera_yaml,
+         const std::string& mask_png) {
+        return std::make_shared<Frame>(io::LoadFrame(depth_png, camera_yaml, mask_png));
+      },
+      py::arg("depth_png"), py::arg("camera_yaml"), py::arg("mask_png") = "",
+      "A frame from a depth PNG16 (mm, 0 = no data), a camera YAML and an optional mask PNG");
+  m.def(
+      "load_frame_dir",
+      [](const std::string& dir) { return std::make_shared<Frame>(io::LoadFrameDir(dir)); },
+      py::arg("dir"), "A frame from a folder written by Frame.save / clothbench render");
   m.def("read_camera_yaml", &io::ReadCameraYaml, py::arg("path"));
 
   py::class_<PullAction>(m, "PullAction", "In-plane pull (thesis 3.7.1); world frame, metres")
@@ -169,8 +175,8 @@ void BindCell(py::module_& m) {
                "])";
       });
   py::class_<GraspLiftDropAction>(m, "GraspLiftDropAction")
-      .def(py::init([](const Eigen::Vector3d& grasp_point, double grasp_radius,
-                       double lift_height, const Eigen::Vector2d& sideways, double speed) {
+      .def(py::init([](const Eigen::Vector3d& grasp_point, double grasp_radius, double lift_height,
+                       const Eigen::Vector2d& sideways, double speed) {
              return GraspLiftDropAction{grasp_point, grasp_radius, lift_height, sideways, speed};
            }),
            py::arg("grasp_point") = Eigen::Vector3d::Zero().eval(),
@@ -207,8 +213,8 @@ void BindCell(py::module_& m) {
       .def_readwrite("arm", &ArmTrajectory::arm)
       .def_readwrite("points", &ArmTrajectory::points);
   py::class_<RobotMotionAction>(m, "RobotMotionAction")
-      .def(py::init([](const std::vector<ArmTrajectory>& arms, double hold_time,
-                       bool settle_after, const std::string& label) {
+      .def(py::init([](const std::vector<ArmTrajectory>& arms, double hold_time, bool settle_after,
+                       const std::string& label) {
              return RobotMotionAction{arms, hold_time, settle_after, label};
            }),
            py::arg("arms"), py::arg("hold_time") = 0.0, py::arg("settle_after") = false,
@@ -248,13 +254,14 @@ void BindCell(py::module_& m) {
       .def_readwrite("perturb_seed", &SimStateSpec::perturb_seed);
   py::class_<CellSpec>(m, "CellSpec", "What cell to make (docs/formats.md, 'Cell YAML')")
       .def(py::init<>())
-      .def_static("from_yaml",
-                  [](const std::string& path) {
-                    CellSpec spec;
-                    io::ReadCellYaml(path, &spec);
-                    return spec;
-                  },
-                  py::arg("path"))
+      .def_static(
+          "from_yaml",
+          [](const std::string& path) {
+            CellSpec spec;
+            io::ReadCellYaml(path, &spec);
+            return spec;
+          },
+          py::arg("path"))
       .def_readwrite("backend", &CellSpec::backend)
       .def_readwrite("urdf", &CellSpec::urdf)
       .def_readwrite("camera", &CellSpec::camera)
@@ -275,89 +282,98 @@ void BindCell(py::module_& m) {
       .def_readwrite("state", &CellSpec::state);
 
   py::class_<GroundTruth>(m, "GroundTruth", "What only a simulator knows (never for policies)")
-      .def("node_positions",
-           [](const GroundTruth& g) {
-             const auto p = g.NodePositions();
-             Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> a(p.size(), 3);
-             for (size_t i = 0; i < p.size(); ++i) a.row(i) = p[i].transpose();
-             return a;
-           },
-           "N x 3 world positions [m]")
+      .def(
+          "node_positions",
+          [](const GroundTruth& g) {
+            const auto p = g.NodePositions();
+            Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> a(p.size(), 3);
+            for (size_t i = 0; i < p.size(); ++i) a.row(i) = p[i].transpose();
+            return a;
+          },
+          "N x 3 world positions [m]")
       .def("held_nodes", &GroundTruth::HeldNodes, py::arg("arm"))
       .def_property_readonly("flat_area", &GroundTruth::FlatArea, "[m^2]")
       .def_property_readonly("sim_time", &GroundTruth::SimTime, "[s]")
       .def_property_readonly("thickness", &GroundTruth::Thickness, "[m]")
-      .def("triangles", [](const GroundTruth& g) {
-        const auto t = g.Triangles();
-        Eigen::Matrix<uint32_t, Eigen::Dynamic, 3, Eigen::RowMajor> a(t.size(), 3);
-        for (size_t i = 0; i < t.size(); ++i)
-          for (int k = 0; k < 3; ++k) a(i, k) = t[i][k];
-        return a;
-      }, "M x 3 node indices");
+      .def(
+          "triangles",
+          [](const GroundTruth& g) {
+            const auto t = g.Triangles();
+            Eigen::Matrix<uint32_t, Eigen::Dynamic, 3, Eigen::RowMajor> a(t.size(), 3);
+            for (size_t i = 0; i < t.size(); ++i)
+              for (int k = 0; k < 3; ++k) a(i, k) = t[i][k];
+            return a;
+          },
+          "M x 3 node indices");
 
   py::class_<Cell>(m, "Cell", "A manipulation cell (make one with make_cell)")
       .def_property_readonly("name", &Cell::Name)
-      .def("capture",
-           [](Cell& c) {
-             Frame f;
-             {
-               py::gil_scoped_release release;
-               f = c.Sensor().Capture();
-             }
-             return std::make_shared<Frame>(std::move(f));
-           },
-           "Captures a frame (renders, without the GIL)")
+      .def(
+          "capture",
+          [](Cell& c) {
+            Frame f;
+            {
+              py::gil_scoped_release release;
+              f = c.Sensor().Capture();
+            }
+            return std::make_shared<Frame>(std::move(f));
+          },
+          "Captures a frame (renders, without the GIL)")
       .def_property_readonly("camera", [](Cell& c) { return c.Sensor().Camera(); })
-      .def("execute",
-           [](Cell& c, const Action& action) {
-             py::gil_scoped_release release;
-             return c.Execute(action);
-           },
-           py::arg("action"),
-           "Executes an action (simulates, without the GIL); a refusal is an Outcome")
+      .def(
+          "execute",
+          [](Cell& c, const Action& action) {
+            py::gil_scoped_release release;
+            return c.Execute(action);
+          },
+          py::arg("action"),
+          "Executes an action (simulates, without the GIL); a refusal is an Outcome")
       .def("robot", &Cell::Robot, "Joints, gripper openings and touch signals now")
       .def("ground_truth", &Cell::ground_truth, py::return_value_policy::reference_internal,
            "The simulator's view of the cloth, or None (a real cell)")
       .def("referee", &RefereeOf,
            "The referee's figures of the cloth now (docs/referee.md), or None without ground "
            "truth")
-      .def("save_snapshot",
-           [](Cell& c, const std::string& path) {
-             sim::SimCell& s = SimCellOf(c, "save_snapshot");
-             py::gil_scoped_release release;
-             s.SaveSnapshot(path);
-           },
-           py::arg("path"), "Writes the cloth state (docs/formats.md, 'Cloth snapshot')");
-
-  m.def("make_cell",
-        [](const CellSpec& spec) {
-          CellSpec s = spec;
-          // the default cell: a flat sheet of the flattening benchmark's cloth (docs/python.md)
-          if (s.state.snapshot.empty() && s.state.material.empty())
-            s.state.material = DataPath("scenes/materials/cotton.yaml");
-          MadeCell made;
-          {
+      .def(
+          "save_snapshot",
+          [](Cell& c, const std::string& path) {
+            sim::SimCell& s = SimCellOf(c, "save_snapshot");
             py::gil_scoped_release release;
-            made = MakeCell(s);
-          }
-          return std::move(made.cell);
-        },
-        py::arg("spec") = CellSpec{},
-        "Makes a cell from a CellSpec; without a state (snapshot or material) a flat sheet of "
-        "scenes/materials/cotton.yaml at rest on the table");
+            s.SaveSnapshot(path);
+          },
+          py::arg("path"), "Writes the cloth state (docs/formats.md, 'Cloth snapshot')");
+
+  m.def(
+      "make_cell",
+      [](const CellSpec& spec) {
+        CellSpec s = spec;
+        // the default cell: a flat sheet of the flattening benchmark's cloth (docs/python.md)
+        if (s.state.snapshot.empty() && s.state.material.empty())
+          s.state.material = DataPath("scenes/materials/cotton.yaml");
+        MadeCell made;
+        {
+          py::gil_scoped_release release;
+          made = MakeCell(s);
+        }
+        return std::move(made.cell);
+      },
+      py::arg("spec") = CellSpec{},
+      "Makes a cell from a CellSpec; without a state (snapshot or material) a flat sheet of "
+      "scenes/materials/cotton.yaml at rest on the table");
   m.def("data_path", &DataPath, py::arg("relative"),
         "A path inside the data folder (scenes/, urdf/; CLOTHBENCH_DATA_DIR)");
 
   // The same loop timed inside C++: a call's cost without the binding, for the overhead figure
   // (docs/python.md, "Overhead").
-  m.def("_capture_loop_seconds",
-        [](Cell& c, int n) {
-          py::gil_scoped_release release;
-          const auto t0 = std::chrono::steady_clock::now();
-          for (int k = 0; k < n; ++k) (void)c.Sensor().Capture();
-          return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        },
-        py::arg("cell"), py::arg("n"));
+  m.def(
+      "_capture_loop_seconds",
+      [](Cell& c, int n) {
+        py::gil_scoped_release release;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int k = 0; k < n; ++k) (void)c.Sensor().Capture();
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      },
+      py::arg("cell"), py::arg("n"));
 }
 
 }  // namespace cb::python

@@ -79,10 +79,11 @@ void BindPerception(py::module_& m) {
       .def_readonly("width", &Triplet::width, "[m]")
       .def_readonly("geodesic", &Triplet::geodesic, "[m]");
   py::class_<Wrinkle>(m, "Wrinkle", "One detected wrinkle (metric: metres, camera frame)")
-      .def_property_readonly("polyline_px", [](const Wrinkle& w) { return Rows<2>(w.polyline_px); },
-                             "N x 2 [px]")
-      .def_property_readonly("polyline", [](const Wrinkle& w) { return Rows<3>(w.polyline); },
-                             "N x 3 camera frame [m]")
+      .def_property_readonly(
+          "polyline_px", [](const Wrinkle& w) { return Rows<2>(w.polyline_px); }, "N x 2 [px]")
+      .def_property_readonly(
+          "polyline", [](const Wrinkle& w) { return Rows<3>(w.polyline); },
+          "N x 3 camera frame [m]")
       .def_readonly("end_a_px", &Wrinkle::end_a_px)
       .def_readonly("end_b_px", &Wrinkle::end_b_px)
       .def_readonly("centre_px", &Wrinkle::centre_px)
@@ -128,30 +129,31 @@ void BindPerception(py::module_& m) {
       .def_property_readonly("maps", &Maps,
                              "Intermediate maps (parse(..., maps=True)) as read-only arrays: "
                              "curvatures [1/m], shape_index, shape_type, ridges, contours, ...")
-      .def("to_json", [](const Parse& p, int indent) { return perception::ParseToJson(p, indent); },
-           py::arg("indent") = 2, "The parse JSON of docs/formats.md (as clothbench parse --json)")
+      .def(
+          "to_json", [](const Parse& p, int indent) { return perception::ParseToJson(p, indent); },
+          py::arg("indent") = 2, "The parse JSON of docs/formats.md (as clothbench parse --json)")
       .def("summary", &Parse::Summary);
 
-  m.def("parse",
-        [](const Frame& frame, const std::string& method, bool maps, bool grasps,
-           bool flatness) {
-          perception::ParseOptions opt;
-          opt.method = MethodFromName(method);
-          opt.keep_maps = maps;
-          opt.compute_grasps = grasps;
-          opt.compute_flatness = flatness;
-          const Frame f = frame;  // shallow: the pixels stay shared, the struct is ours
-          auto result = std::make_shared<Parse>();
-          {
-            py::gil_scoped_release release;
-            *result = perception::ParseFrame(f, opt);
-          }
-          return result;
-        },
-        py::arg("frame"), py::arg("method") = "geometry", py::arg("maps") = false,
-        py::arg("grasps") = true, py::arg("flatness") = true,
-        "Parses a frame with 'geometry' (thesis 3.5/4.4) or 'clustering' (3.4); the default "
-        "options are the thesis's (as clothbench parse)");
+  m.def(
+      "parse",
+      [](const Frame& frame, const std::string& method, bool maps, bool grasps, bool flatness) {
+        perception::ParseOptions opt;
+        opt.method = MethodFromName(method);
+        opt.keep_maps = maps;
+        opt.compute_grasps = grasps;
+        opt.compute_flatness = flatness;
+        const Frame f = frame;  // shallow: the pixels stay shared, the struct is ours
+        auto result = std::make_shared<Parse>();
+        {
+          py::gil_scoped_release release;
+          *result = perception::ParseFrame(f, opt);
+        }
+        return result;
+      },
+      py::arg("frame"), py::arg("method") = "geometry", py::arg("maps") = false,
+      py::arg("grasps") = true, py::arg("flatness") = true,
+      "Parses a frame with 'geometry' (thesis 3.5/4.4) or 'clustering' (3.4); the default "
+      "options are the thesis's (as clothbench parse)");
 }
 
 }  // namespace cb::python

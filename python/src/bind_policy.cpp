@@ -32,8 +32,9 @@ class PythonPolicy : public Policy {
  public:
   explicit PythonPolicy(py::object object) : object_(std::move(object)) {
     if (!py::hasattr(object_, "decide") || !PyCallable_Check(object_.attr("decide").ptr()))
-      throw py::type_error("policy: expected an object with a decide(observation) method, got " +
-                           py::str(py::type::handle_of(object_).attr("__name__")).cast<std::string>());
+      throw py::type_error(
+          "policy: expected an object with a decide(observation) method, got " +
+          py::str(py::type::handle_of(object_).attr("__name__")).cast<std::string>());
     name_ = py::hasattr(object_, "name")
                 ? py::str(object_.attr("name")).cast<std::string>()
                 : py::str(py::type::handle_of(object_).attr("__name__")).cast<std::string>();
@@ -149,9 +150,10 @@ Decision DecisionFrom(py::handle returned, const std::string& policy_name) {
     d.actions.push_back(returned.cast<Action>());
     return d;
   } catch (const py::cast_error&) {
-    throw py::type_error("policy '" + policy_name + "': decide() returned " +
-                         py::str(py::type::handle_of(returned).attr("__name__")).cast<std::string>() +
-                         "; expected a Decision, an action or a list of actions");
+    throw py::type_error(
+        "policy '" + policy_name + "': decide() returned " +
+        py::str(py::type::handle_of(returned).attr("__name__")).cast<std::string>() +
+        "; expected a Decision, an action or a list of actions");
   }
 }
 
@@ -189,15 +191,17 @@ void BindPolicy(py::module_& m) {
   py::class_<Policy, std::shared_ptr<Policy>>(m, "Policy", "A built-in C++ policy")
       .def_property_readonly("name", &Policy::Name)
       .def("reset", &Policy::Reset)
-      .def("decide",
-           [](Policy& p, const PyObservation& o) { return p.Decide(o.View()); },
-           py::arg("observation"))
-      .def("judge", [](Policy& p, const std::vector<Outcome>& outcomes) {
-        return ToPython(p.Judge(outcomes));
-      }, py::arg("outcomes"));
+      .def(
+          "decide", [](Policy& p, const PyObservation& o) { return p.Decide(o.View()); },
+          py::arg("observation"))
+      .def(
+          "judge",
+          [](Policy& p, const std::vector<Outcome>& outcomes) {
+            return ToPython(p.Judge(outcomes));
+          },
+          py::arg("outcomes"));
 
-  py::class_<policies::SingleArmPullPolicy, Policy,
-             std::shared_ptr<policies::SingleArmPullPolicy>>(
+  py::class_<policies::SingleArmPullPolicy, Policy, std::shared_ptr<policies::SingleArmPullPolicy>>(
       m, "SingleArmPullPolicy",
       "The built-in single-arm pull (thesis 3.6): one pull per decision, the flatten8 policy")
       .def(py::init([](double metres_per_score, double min_pull, double max_pull, double speed,
@@ -239,46 +243,52 @@ void BindPolicy(py::module_& m) {
            }),
            py::arg("mode") = "dual");
 
-  m.def("halt_names", [] {
-    std::vector<std::string> names;
-    for (int k = 0; k <= static_cast<int>(HaltReason::kMaxAttempts); ++k)
-      names.push_back(policies::HaltName(static_cast<HaltReason>(k)));
-    return names;
-  }, "The stable halt reason names ('' = go on)");
+  m.def(
+      "halt_names",
+      [] {
+        std::vector<std::string> names;
+        for (int k = 0; k <= static_cast<int>(HaltReason::kMaxAttempts); ++k)
+          names.push_back(policies::HaltName(static_cast<HaltReason>(k)));
+        return names;
+      },
+      "The stable halt reason names ('' = go on)");
 
-  m.def("run_episode",
-        [](Cell& cell, py::object policy, const std::string& method, int max_iterations,
-           int max_border_pixels, bool referee) {
-          std::shared_ptr<Policy> p = PolicyFor(std::move(policy));
-          bench::EpisodeOptions eopt;
-          eopt.max_iterations = max_iterations;
-          eopt.max_border_pixels = max_border_pixels;
-          if (!referee) eopt.referee.reset();
-          std::string why;
-          if (!eopt.IsValid(&why)) throw py::value_error("run_episode: " + why);
-          perception::ParseOptions popt;
-          popt.method = MethodFromName(method);
-          nlohmann::json record;
-          {
-            py::gil_scoped_release release;
-            bench::EpisodeResult r = bench::RunEpisode(
-                cell, [&popt](const Frame& f) { return bench::PerceiveForFlattening(f, popt); },
-                *p, eopt);
-            record = bench::ToJson(r.record);
-            p.reset();  // a Python policy lets go of its object under the GIL itself
-          }
-          return ToPython(record);
-        },
-        py::arg("cell"), py::arg("policy"), py::arg("method") = "geometry",
-        py::arg("max_iterations") = 30, py::arg("max_border_pixels") = 20,
-        py::arg("referee") = true,
-        "One episode of the C++ loop on `cell` with `policy` (a Python object with decide(), or "
-        "a built-in policy), perception as in flatten8; returns the trial record as a dict "
-        "(docs/trials_format.md)");
+  m.def(
+      "run_episode",
+      [](Cell& cell, py::object policy, const std::string& method, int max_iterations,
+         int max_border_pixels, bool referee) {
+        std::shared_ptr<Policy> p = PolicyFor(std::move(policy));
+        bench::EpisodeOptions eopt;
+        eopt.max_iterations = max_iterations;
+        eopt.max_border_pixels = max_border_pixels;
+        if (!referee) eopt.referee.reset();
+        std::string why;
+        if (!eopt.IsValid(&why)) throw py::value_error("run_episode: " + why);
+        perception::ParseOptions popt;
+        popt.method = MethodFromName(method);
+        nlohmann::json record;
+        {
+          py::gil_scoped_release release;
+          bench::EpisodeResult r = bench::RunEpisode(
+              cell, [&popt](const Frame& f) { return bench::PerceiveForFlattening(f, popt); }, *p,
+              eopt);
+          record = bench::ToJson(r.record);
+          p.reset();  // a Python policy lets go of its object under the GIL itself
+        }
+        return ToPython(record);
+      },
+      py::arg("cell"), py::arg("policy"), py::arg("method") = "geometry",
+      py::arg("max_iterations") = 30, py::arg("max_border_pixels") = 20, py::arg("referee") = true,
+      "One episode of the C++ loop on `cell` with `policy` (a Python object with decide(), or "
+      "a built-in policy), perception as in flatten8; returns the trial record as a dict "
+      "(docs/trials_format.md)");
 
-  m.def("without_timings",
-        [](py::handle record) { return ToPython(bench::WithoutTimings(FromPython(record, "record"))); },
-        py::arg("record"), "A trial record without its wall-clock fields (for comparisons)");
+  m.def(
+      "without_timings",
+      [](py::handle record) {
+        return ToPython(bench::WithoutTimings(FromPython(record, "record")));
+      },
+      py::arg("record"), "A trial record without its wall-clock fields (for comparisons)");
 }
 
 }  // namespace cb::python

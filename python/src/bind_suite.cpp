@@ -8,8 +8,8 @@
 
 #include "benchmarks/dual_arm/dual_arm_suite.h"
 #include "benchmarks/flatten/flatten_suite.h"
-#include "cell/error.h"
 #include "bindings.h"
+#include "cell/error.h"
 #include "cell/io/cell_yaml.h"
 #include "python_policy.h"
 
@@ -28,8 +28,9 @@ std::function<std::unique_ptr<policies::Policy>(const std::string& mode)> Factor
   if (policy.is_none()) return {};
   const bool instance = py::hasattr(policy, "decide") && !py::isinstance<py::type>(policy);
   if (!instance && !PyCallable_Check(policy.ptr()))
-    throw py::type_error("run_suite: policy must be an object with decide(observation), a class "
-                         "or a factory of such objects");
+    throw py::type_error(
+        "run_suite: policy must be an object with decide(observation), a class "
+        "or a factory of such objects");
   if (instance && jobs > 1)
     throw py::value_error("run_suite: one policy object cannot run on " + std::to_string(jobs) +
                           " threads; pass its class (or a factory) so each trial gets its own");
@@ -94,8 +95,8 @@ py::dict Summary(const bench::RunnerSummary& s, const std::string& out) {
 py::dict RunDualArm(const std::string& suite, const std::string& out, py::object policy,
                     std::vector<std::string> only, std::optional<int> max_iterations, int jobs,
                     bool resume, bool pictures, bool write_report,
-                    const std::optional<std::string>& cell_yaml, py::object progress,
-                    int repeats, std::vector<std::string> modes) {
+                    const std::optional<std::string>& cell_yaml, py::object progress, int repeats,
+                    std::vector<std::string> modes) {
   bench::DualArmSuiteOptions o;
   o.suite = suite;
   o.only = std::move(only);
@@ -134,61 +135,59 @@ py::dict RunDualArm(const std::string& suite, const std::string& out, py::object
 }  // namespace
 
 void BindSuite(py::module_& m) {
-  m.def("run_suite",
-        [](const std::string& suite, const std::string& out, py::object policy,
-           std::vector<std::string> methods, std::vector<std::string> only,
-           std::optional<int> max_iterations, int jobs, const std::string& configs,
-           uint64_t seed, bool resume, bool write_strips, bool write_report,
-           std::optional<std::string> cell_yaml, py::object progress, int repeats,
-           std::vector<std::string> modes) {
-          if (suite == "benchmark8" || suite == "towels" || suite == "garments")
-            return RunDualArm(suite, out, std::move(policy), std::move(only), max_iterations,
-                              jobs, resume, write_strips, write_report, cell_yaml,
-                              std::move(progress), repeats, std::move(modes));
-          if (suite != "flatten8")
-            throw py::value_error("run_suite: unknown suite '" + suite +
-                                  "' (expected flatten8, benchmark8, towels or garments)");
-          bench::FlattenSuiteOptions o;
-          o.configs = configs;
-          o.seed = seed;
-          o.only = std::move(only);
-          if (!methods.empty()) {
-            o.methods.clear();
-            for (const auto& name : methods) o.methods.push_back(MethodFromName(name));
-          }
-          if (max_iterations) o.episode.max_iterations = *max_iterations;
-          o.runner.jobs = jobs;
-          o.runner.resume = resume;
-          o.write_strips = write_strips;
-          o.write_report = write_report;
-          if (cell_yaml) io::ReadCellYaml(*cell_yaml, &o.cell);
-          o.command_line = "python: clothbench.run_suite('" + suite + "')";
-          if (auto f = FactoryFor(std::move(policy), jobs))
-            o.policy_factory = [f] { return f(""); };
-          o.runner.on_trial_done = ProgressFor(std::move(progress));
-          std::string why;
-          if (!o.IsValid(&why)) throw py::value_error("run_suite: " + why);
-          bench::RunnerSummary s;
-          {
-            py::gil_scoped_release release;
-            s = bench::RunFlattenSuite(o, out);
-            o.policy_factory = nullptr;
-            o.runner.on_trial_done = nullptr;
-          }
-          return Summary(s, out);
-        },
-        py::arg("suite"), py::arg("out"), py::arg("policy") = py::none(),
-        py::arg("methods") = std::vector<std::string>{}, py::arg("only") = std::vector<std::string>{},
-        py::arg("max_iterations") = std::nullopt, py::arg("jobs") = 1,
-        py::arg("configs") = "flatten8",
-        py::arg("seed") = 1, py::arg("resume") = false, py::arg("write_strips") = true,
-        py::arg("write_report") = true, py::arg("cell_yaml") = std::nullopt,
-        py::arg("progress") = py::none(), py::arg("repeats") = 0,
-        py::arg("modes") = std::vector<std::string>{},
-        "Runs flatten8 or a dual-arm suite (benchmark8, towels, garments) into `out` as "
-        "`clothbench run` does (trials.jsonl, run.json, tables.md, CSVs, plots); policy None = "
-        "the suite's built-in policy; max_iterations None = the suite's default. progress(finished, "
-        "total, trial_id, failed) is called after each trial. Returns {run, skipped, failed, dir}");
+  m.def(
+      "run_suite",
+      [](const std::string& suite, const std::string& out, py::object policy,
+         std::vector<std::string> methods, std::vector<std::string> only,
+         std::optional<int> max_iterations, int jobs, const std::string& configs, uint64_t seed,
+         bool resume, bool write_strips, bool write_report, std::optional<std::string> cell_yaml,
+         py::object progress, int repeats, std::vector<std::string> modes) {
+        if (suite == "benchmark8" || suite == "towels" || suite == "garments")
+          return RunDualArm(suite, out, std::move(policy), std::move(only), max_iterations, jobs,
+                            resume, write_strips, write_report, cell_yaml, std::move(progress),
+                            repeats, std::move(modes));
+        if (suite != "flatten8")
+          throw py::value_error("run_suite: unknown suite '" + suite +
+                                "' (expected flatten8, benchmark8, towels or garments)");
+        bench::FlattenSuiteOptions o;
+        o.configs = configs;
+        o.seed = seed;
+        o.only = std::move(only);
+        if (!methods.empty()) {
+          o.methods.clear();
+          for (const auto& name : methods) o.methods.push_back(MethodFromName(name));
+        }
+        if (max_iterations) o.episode.max_iterations = *max_iterations;
+        o.runner.jobs = jobs;
+        o.runner.resume = resume;
+        o.write_strips = write_strips;
+        o.write_report = write_report;
+        if (cell_yaml) io::ReadCellYaml(*cell_yaml, &o.cell);
+        o.command_line = "python: clothbench.run_suite('" + suite + "')";
+        if (auto f = FactoryFor(std::move(policy), jobs)) o.policy_factory = [f] { return f(""); };
+        o.runner.on_trial_done = ProgressFor(std::move(progress));
+        std::string why;
+        if (!o.IsValid(&why)) throw py::value_error("run_suite: " + why);
+        bench::RunnerSummary s;
+        {
+          py::gil_scoped_release release;
+          s = bench::RunFlattenSuite(o, out);
+          o.policy_factory = nullptr;
+          o.runner.on_trial_done = nullptr;
+        }
+        return Summary(s, out);
+      },
+      py::arg("suite"), py::arg("out"), py::arg("policy") = py::none(),
+      py::arg("methods") = std::vector<std::string>{}, py::arg("only") = std::vector<std::string>{},
+      py::arg("max_iterations") = std::nullopt, py::arg("jobs") = 1,
+      py::arg("configs") = "flatten8", py::arg("seed") = 1, py::arg("resume") = false,
+      py::arg("write_strips") = true, py::arg("write_report") = true,
+      py::arg("cell_yaml") = std::nullopt, py::arg("progress") = py::none(), py::arg("repeats") = 0,
+      py::arg("modes") = std::vector<std::string>{},
+      "Runs flatten8 or a dual-arm suite (benchmark8, towels, garments) into `out` as "
+      "`clothbench run` does (trials.jsonl, run.json, tables.md, CSVs, plots); policy None = "
+      "the suite's built-in policy; max_iterations None = the suite's default. progress(finished, "
+      "total, trial_id, failed) is called after each trial. Returns {run, skipped, failed, dir}");
 }
 
 }  // namespace cb::python

@@ -17,8 +17,10 @@ nlohmann::json FromPython(py::handle object, const char* what) {
   try {
     text = py::module_::import("json").attr("dumps")(object).cast<std::string>();
   } catch (py::error_already_set& e) {
-    throw py::type_error(std::string(what) + ": expected JSON-like data (dict, list, str, "
-                         "number, bool, None): " + e.what());
+    throw py::type_error(std::string(what) +
+                         ": expected JSON-like data (dict, list, str, "
+                         "number, bool, None): " +
+                         e.what());
   }
   return nlohmann::json::parse(text);
 }
@@ -35,8 +37,9 @@ perception::ParseMethod MethodFromName(const std::string& name) {
 
 PYBIND11_MODULE(_clothbench, m) {
   namespace py = pybind11;
-  m.doc() = "clothbench: cells, frames as numpy arrays, the perception core, policies and "
-            "suites (docs/python.md)";
+  m.doc() =
+      "clothbench: cells, frames as numpy arrays, the perception core, policies and "
+      "suites (docs/python.md)";
   py::register_exception<cb::Error>(m, "Error", PyExc_RuntimeError);
   cb::python::BindCell(m);
   cb::python::BindPerception(m);

@@ -9,12 +9,18 @@ namespace {
 
 py::dtype DtypeOf(int depth) {
   switch (depth) {
-    case CV_32F: return py::dtype::of<float>();
-    case CV_64F: return py::dtype::of<double>();
-    case CV_8U: return py::dtype::of<uint8_t>();
-    case CV_16U: return py::dtype::of<uint16_t>();
-    case CV_32S: return py::dtype::of<int32_t>();
-    default: throw py::type_error("cv::Mat depth " + std::to_string(depth) + " has no numpy view");
+    case CV_32F:
+      return py::dtype::of<float>();
+    case CV_64F:
+      return py::dtype::of<double>();
+    case CV_8U:
+      return py::dtype::of<uint8_t>();
+    case CV_16U:
+      return py::dtype::of<uint16_t>();
+    case CV_32S:
+      return py::dtype::of<int32_t>();
+    default:
+      throw py::type_error("cv::Mat depth " + std::to_string(depth) + " has no numpy view");
   }
 }
 
@@ -22,8 +28,8 @@ const char* DtypeName(int depth) { return depth == CV_32F ? "float32" : "uint8";
 
 py::array CheckedArray(py::handle object, int want, const char* name, const char* what, int ndim) {
   if (!py::isinstance<py::array>(object))
-    throw py::type_error(std::string(name) + ": expected a numpy array (" + DtypeName(want) +
-                         ", " + what + "), got " +
+    throw py::type_error(std::string(name) + ": expected a numpy array (" + DtypeName(want) + ", " +
+                         what + "), got " +
                          py::str(py::type::handle_of(object).attr("__name__")).cast<std::string>());
   py::array a = py::reinterpret_borrow<py::array>(object);
   const py::dtype need = want == CV_32F ? py::dtype::of<float>() : py::dtype::of<uint8_t>();
@@ -32,7 +38,8 @@ py::array CheckedArray(py::handle object, int want, const char* name, const char
                          "), got " + py::str(a.dtype()).cast<std::string>());
   if (a.ndim() != ndim) {
     std::string shape;
-    for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
+    for (py::ssize_t k = 0; k < a.ndim(); ++k)
+      shape += (k ? ", " : "") + std::to_string(a.shape(k));
     throw py::value_error(std::string(name) + ": expected a " + std::to_string(ndim) +
                           "-D array (" + (ndim == 2 ? "height x width" : "height x width x 3") +
                           "), got shape (" + shape + ")");
@@ -44,7 +51,8 @@ py::array CheckedArray(py::handle object, int want, const char* name, const char
 
 py::object MatView(const cv::Mat& mat, bool reverse_channels) {
   if (mat.empty()) return py::none();
-  auto* keep = new cv::Mat(mat);  // shares the pixels (reference counted), frees them with the array
+  auto* keep =
+      new cv::Mat(mat);  // shares the pixels (reference counted), frees them with the array
   py::capsule owner(keep, [](void* p) { delete static_cast<cv::Mat*>(p); });
   const py::ssize_t elem = static_cast<py::ssize_t>(mat.elemSize1());
   const int channels = mat.channels();
