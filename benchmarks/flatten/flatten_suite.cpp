@@ -100,7 +100,8 @@ perception::Parse PerceiveForFlattening(const Frame& frame,
 
 namespace {
 
-nlohmann::json OptionsJson(const FlattenSuiteOptions& o, const CameraModel& camera) {
+nlohmann::json OptionsJson(const FlattenSuiteOptions& o, const CameraModel& camera,
+                           const std::string& policy_name) {
   nlohmann::json methods = nlohmann::json::array();
   for (auto m : o.methods) methods.push_back(perception::ParseMethodName(m));
   const auto& p = o.policy.pull;
@@ -111,13 +112,15 @@ nlohmann::json OptionsJson(const FlattenSuiteOptions& o, const CameraModel& came
           {"flatness_target", o.policy.flatness_target ? *o.policy.flatness_target : 100.0},
           {"jobs", o.runner.jobs},
           {"max_border_pixels", o.episode.max_border_pixels},
-          {"policy",
-           {{"metres_per_score", p.metres_per_score},
-            {"min_pull", p.min_pull},
-            {"max_pull", p.max_pull},
-            {"speed", p.speed},
-            {"grasp_radius", p.grasp_radius},
-            {"border_inset", p.border_inset}}},
+          // a policy from a factory has its own constants: only its name is known here
+          {"policy", o.policy_factory
+                         ? nlohmann::json{{"name", policy_name}}
+                         : nlohmann::json{{"metres_per_score", p.metres_per_score},
+                                          {"min_pull", p.min_pull},
+                                          {"max_pull", p.max_pull},
+                                          {"speed", p.speed},
+                                          {"grasp_radius", p.grasp_radius},
+                                          {"border_inset", p.border_inset}}},
           {"camera",
            {{"width", camera.width},
             {"height", camera.height},
@@ -142,8 +145,10 @@ RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::str
   SuiteRun run;
   run.suite = random ? "flatten-random" : "flatten8";
   run.kind = "flatten";
-  run.options =
-      OptionsJson(options, options.cell.camera.value_or(CameraModel::DefaultOverhead()));
+  const std::string policy_name =
+      options.policy_factory ? options.policy_factory()->Name() : "single-arm-pull";
+  run.options = OptionsJson(options, options.cell.camera.value_or(CameraModel::DefaultOverhead()),
+                            policy_name);
   nlohmann::json seeds = nlohmann::json::array();
   for (const auto& c : configs)
     seeds.push_back({{"config", c.name}, {"seed", c.seed}, {"drops", c.drops}});
@@ -164,7 +169,7 @@ RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::str
       t.identity.config_index = c.index;
       t.identity.seed = c.seed;
       t.identity.method = mname;
-      t.identity.policy = "single-arm-pull";
+      t.identity.policy = policy_name;
       t.identity.max_iterations = options.episode.max_iterations;
       t.identity.trial = {
           {"drops", c.drops},
@@ -181,17 +186,22 @@ RunnerSummary RunFlattenSuite(const FlattenSuiteOptions& options, const std::str
         MadeCell made = MakeCell(spec);
         perception::ParseOptions popt = options.parse;
         popt.method = method;
-        policies::SingleArmPullPolicy policy(options.policy);
+        std::unique_ptr<policies::Policy> policy =
+            options.policy_factory
+                ? options.policy_factory()
+                : std::make_unique<policies::SingleArmPullPolicy>(options.policy);
+        if (!policy) throw Error("flatten suite: the policy factory returned no policy");
+        const auto* built_in = dynamic_cast<const policies::SingleArmPullPolicy*>(policy.get());
         EpisodeOptions eopt = options.episode;
         if (options.write_strips)
-          eopt.picture = [&policy](const Frame& f, const perception::Parse&,
-                                   const policies::Decision* d, policies::HaltReason) {
-            const bool pulled = d && !d->actions.empty();
-            return DepthPicture(f, pulled ? &policy.last() : nullptr);
+          eopt.picture = [built_in](const Frame& f, const perception::Parse&,
+                                    const policies::Decision* d, policies::HaltReason) {
+            const bool pulled = built_in && d && !d->actions.empty();
+            return DepthPicture(f, pulled ? &built_in->last() : nullptr);
           };
         EpisodeResult r = RunEpisode(
             *made.cell, [&popt](const Frame& f) { return PerceiveForFlattening(f, popt); },
-            policy, eopt);
+            *policy, eopt);
         if (options.write_strips && !r.pictures.empty())
           cv::imwrite((fs::path(run_dir) / "strips" / (c.name + "_" + mname + ".png")).string(),
                       PictureStrip(r.pictures));

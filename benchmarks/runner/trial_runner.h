@@ -34,6 +34,11 @@ struct RunnerOptions {
   /// Print the ids of the shard's jobs to stdout, one a line, and run nothing, touching no file
   /// (`--list-trials`; RunSuite writes no run.json then either).
   bool list_only = false;
+  /// Called after each finished trial with (finished, to run, trial id, failed), one call at a
+  /// time (under the runner's lock), on the thread that ran the trial; empty = none. For a
+  /// caller's own progress display (the Python binding, docs/python.md); the log line stays.
+  std::function<void(int finished, int total, const std::string& trial_id, bool failed)>
+      on_trial_done;
 };
 
 struct RunnerSummary {
