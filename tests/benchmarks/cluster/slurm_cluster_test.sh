@@ -183,8 +183,21 @@ merge=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["merge"]
 grep -q -- '--array=0-3' "$T/study/slurm/shards.sbatch" || fail "no --array=0-3 in the script"
 echo "submitted in $(since "$t0") s"
 info=$(scontrol show job "$merge")
-[[ "$info" == *"Dependency=afterok:${array}_*"* ]] ||
-  fail "merge job $merge does not depend on the array ($(since "$t0") s after submission): $info"
+if [[ "$info" != *"Dependency=afterok:${array}_*"* ]]; then
+  # slurmctld clears a dependency once it is satisfied: on a loaded machine the array may have
+  # ended before scontrol answered. Accept that only if every array task has already ended and
+  # the submission asked for the dependency.
+  for k in 0 1 2 3; do
+    case "$(job_state "${array}_$k")" in
+      PENDING | RUNNING | CONFIGURING | COMPLETING | "")
+        fail "merge job $merge does not depend on the array ($(since "$t0") s after submission): $info" ;;
+    esac
+  done
+  grep -q -- '--dependency=afterok:' "$T/study/slurm/submit.sh" ||
+    fail "submit.sh does not submit the merge with --dependency=afterok"
+  echo "note: the array had ended before the merge's dependency was read ($(since "$t0") s);" \
+       "slurmctld had cleared it"
+fi
 wait_jobs "$array" 600
 array_s=$(since "$t0")
 wait_jobs "$merge" 300
