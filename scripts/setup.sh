@@ -20,6 +20,14 @@ packages=(
   python3-pytest                     # its tests (CTest: python_binding)
   clang libclang-rt-14-dev           # scripts/fuzz.sh: libFuzzer, ASan and UBSan runtimes
   slurmctld slurmd slurm-client munge  # the single-node Slurm cluster of the cluster test
+  libopencv-calib3d-dev              # StereoSGBM (the matcher's peer), stereo and hand-eye calibration
+  libopencv-ml-dev                   # random forest (recognition)
+  libsvm-dev                         # SVM (recognition)
+  libvlfeat-dev                      # vl/lbp.h: the reference uniform-LBP set (recognition tests)
+  libgphoto2-dev                     # the hardware stereo head (two DSLRs)
+  zlib1g-dev                         # reading NumPy .npz ground truth (Motorcycle)
+  opencv-doc                         # test data: Middlebury Aloe pair, 13 chessboard stereo pairs
+  python3-skimage                    # test data: Middlebury 2014 Motorcycle (quarter size)
 )
 
 sudo_cmd=()
