@@ -5,6 +5,7 @@ find_package(assimp REQUIRED)  # garment flat patterns (OBJ/STL), sim/garment_pa
 add_library(cb_sim
   cloth_material.cpp
   cloth_world.cpp
+  layer_contact.cpp
   actions.cpp
   snapshot.cpp
   crumple.cpp

@@ -13,6 +13,7 @@
 
 #include "cell/error.h"
 #include "sim/cloth_topology.h"
+#include "sim/layer_contact.h"
 
 namespace cb::sim {
 namespace {
@@ -66,6 +67,8 @@ bool ClothWorldOptions::IsValid(std::string* why) const {
     return Fail(why, "world: table size must be positive");
   if (!Positive(max_node_speed)) return Fail(why, "world: max_node_speed must be positive");
   if (!Positive(below_table)) return Fail(why, "world: below_table must be positive");
+  if (!(std::isfinite(layer_margin) && layer_margin >= 0 && layer_margin < 0.05))
+    return Fail(why, "world: layer_margin must be in [0, 0.05) m");
   return true;
 }
 
@@ -117,6 +120,7 @@ struct ClothWorld::Impl {
   std::vector<float> push;                 // table contact's normal correction of this step
   btAlignedObjectArray<btVector3> pushed;  // this step's layer-separation displacement
   std::unique_ptr<btSoftBodySolver> soft_solver;
+  std::unique_ptr<LayerContact> layer_contact;  // SelfCollision::kNodeTriangle
 
   ~Impl() {
     if (world && cloth) world->removeSoftBody(cloth);
@@ -356,7 +360,18 @@ struct ClothWorld::Impl {
   // 0, no clusters), with the layer separation inside the iteration loop.
   void SolvePositions() {
     btSoftBody* psb = cloth;
-    if (opt.self_collision) CollectPairs();
+    if (opt.self_collision == SelfCollision::kNodeNode) CollectPairs();
+    LayerContact* faces = opt.self_collision == SelfCollision::kNodeTriangle ? layer_contact.get()
+                                                                             : nullptr;
+    if (faces) {
+      LayerContactParams lp;
+      lp.distance = static_cast<float>(mat.TotalThickness() + opt.layer_margin);
+      lp.mu_static = static_cast<float>(mat.friction_static);
+      lp.mu_kinetic = static_cast<float>(mat.friction_kinetic);
+      lp.floor = static_cast<float>(mat.TotalThickness() / 2);
+      lp.time_step = static_cast<float>(opt.time_step);
+      faces->Collect(*psb, lp);
+    }
     // predicted heights, to measure the table's normal correction for friction (Coulomb: the
     // friction bound is proportional to the normal push, thesis 3.3 / Bridson et al. 2002)
     const int n = psb->m_nodes.size();
@@ -374,6 +389,11 @@ struct ClothWorld::Impl {
       for (int q = 0; q < psb->m_cfg.m_psequence.size(); ++q)
         btSoftBody::getSolver(psb->m_cfg.m_psequence[q])(psb, 1, ti);
       if (!pairs.empty()) SeparateLayers();
+      if (faces) faces->Project(*psb);
+      ProjectOntoTable();
+    }
+    if (faces) {
+      faces->Friction(*psb);
       ProjectOntoTable();
     }
     const float mu_s = static_cast<float>(mat.friction_static);
@@ -410,6 +430,7 @@ struct ClothWorld::Impl {
       nd.m_f.setZero();
     }
     if (!pairs.empty()) RemoveApproach();
+    if (faces) faces->RemoveApproach(*psb);
     // Coulomb table friction on velocities (thesis 3.3: static and sliding friction, Bridson
     // et al. 2002): the normal impulse per mass is push / dt; sliding slower than mu_s times
     // that stops, faster sliding loses mu_k times that. Positions are left to the links, so
@@ -484,6 +505,8 @@ ClothWorld::ClothWorld(const ClothMaterial& material, const ClothWorldOptions& o
   impl_->topo = MakeTopology(material);
   impl_->opt = options;
   impl_->Build(drop_height);
+  if (options.self_collision == SelfCollision::kNodeTriangle)
+    impl_->layer_contact = std::make_unique<LayerContact>(impl_->topo);
   impl_->health = impl_->CheckHealth();
 }
 

@@ -16,6 +16,9 @@
 
 namespace cb::sim {
 
+/// Layer contact model of ClothWorldOptions::self_collision.
+enum class SelfCollision { kOff, kNodeNode, kNodeTriangle };
+
 /// Numerical and scene options of the world (not properties of the cloth).
 struct ClothWorldOptions {
   double time_step = 1.0 / 240.0;  ///< [s] fixed step (240 Hz classic world, docs/simulation.md)
@@ -23,10 +26,15 @@ struct ClothWorldOptions {
   /// nodes per iteration: with table friction, 4 iterations let a pulled corner stretch and
   /// snap back ~6 cm after release, 10 iterations ~2.5 cm, 20 ~1.4 cm (docs/simulation.md).
   int solver_iterations = 10;
-  /// Keep fold layers apart (our node-node pass inside the position iterations; Bullet 3.24's
-  /// classic CL_SELF had no effect). Off by default: it removes interpenetration
-  /// but piles of layers then creep across the table and do not settle (docs/simulation.md).
-  bool self_collision = false;
+  /// How fold layers are kept apart (docs/simulation.md "Self-collision"; Bullet 3.24's
+  /// classic CL_SELF had no effect). kNodeTriangle: node-face contact with the cloth's
+  /// thickness (sim/layer_contact.h). kNodeNode: the earlier node-node spheres of
+  /// `self_collision_distance`, whose piles creep and do not settle. Off: layers pass through
+  /// each other.
+  SelfCollision self_collision = SelfCollision::kOff;
+  /// [m] node-face contact distance = the cloth's total thickness + this (robustness margin:
+  /// the position iterations leave small residual overlaps).
+  double layer_margin = 0.001;
   /// Bullet kKHR, contact hardness against static bodies; 1.0 jitters +-0.5 mm forever,
   /// ~0.1 rests cleanly (measured on a prototype).
   double contact_hardness = 0.1;

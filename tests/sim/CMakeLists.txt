@@ -5,6 +5,7 @@ cb_add_test(sim_test
   snapshot_test.cpp
   crumple_test.cpp
   garment_test.cpp
+  layer_contact_test.cpp
 )
 target_link_libraries(sim_test PRIVATE cb_sim)
 if(TARGET cb_sim_cell)

@@ -430,7 +430,7 @@ TEST(GarmentTest, MeshMetrics) {
 TEST(GarmentTest, SelfCollisionSeparatesAFoldedGarment) {
   const ClothMaterial m = Garment("towel");
   ClothWorldOptions o;
-  o.self_collision = true;
+  o.self_collision = SelfCollision::kNodeNode;
   ClothWorld w(m, o);
   ClothState s = w.State();
   const float contact = static_cast<float>(m.TotalThickness() / 2);

@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
     cb::sim::ClothWorldOptions o;
     o.time_step = kStep;
     o.solver_iterations = kIterations;
-    o.self_collision = self;
+    o.self_collision = self ? cb::sim::SelfCollision::kNodeNode : cb::sim::SelfCollision::kOff;
     std::unique_ptr<cb::sim::ClothWorld> world;
     const double ours = TimeSteps([&] { world = std::make_unique<cb::sim::ClothWorld>(m, o, kDropHeight); },
                                   [&] { world->Step(1); }, steps, repeats);

@@ -8,3 +8,8 @@ if(TARGET cb_sim_robot AND TARGET cb_sim_cell)
   target_link_libraries(sim_robot_speed PRIVATE cb_sim_cell cb_sim_robot)
   target_compile_definitions(sim_robot_speed PRIVATE CB_SOURCE_DIR="${CB_SOURCE_ROOT}")
 endif()
+
+# layer contact models against each other: penetration, drift at rest, step cost (own timing)
+add_executable(self_collision_speed self_collision_speed.cpp)
+target_link_libraries(self_collision_speed PRIVATE cb_sim)
+cb_warnings(self_collision_speed)

@@ -21,7 +21,7 @@ const std::string kState = std::string(CB_SOURCE_DIR) + "/scenes/flatten8/state3
 ClothWorldOptions Options(const benchmark::State& state) {
   ClothWorldOptions o;
   o.solver_iterations = static_cast<int>(state.range(0));
-  o.self_collision = state.range(1) != 0;
+  o.self_collision = static_cast<SelfCollision>(state.range(1));  // 0 off, 1 node-node, 2 node-face
   return o;
 }
 
@@ -36,6 +36,7 @@ BENCHMARK(BM_Step)
     ->Args({4, 0})
     ->Args({10, 0})
     ->Args({4, 1})
+    ->Args({10, 2})
     ->Args({2, 0})
     ->Unit(benchmark::kMillisecond);
 
