@@ -1,6 +1,9 @@
 # benchmarks/: the suites (flatten8, ...), the trial runner, statistics and report writers, and
 # the Google Benchmark speed programs under speed/ (speed targets are met there, never in tests).
 cb_add_subdirs(stats referee report runner episode states suite cluster flatten grasp dual_arm)
+# stereo/: the matcher's evaluation on Middlebury pairs; speed/stereo: its timing program (both
+# without the simulator).
+cb_add_subdirs(stereo speed/stereo)
 
 if(CB_BUILD_BENCHMARKS AND CLOTHBENCH_WITH_SIM)
   function(cb_add_benchmark name)
