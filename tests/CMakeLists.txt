@@ -13,7 +13,7 @@ endfunction()
 cb_add_subdirs(cell robot perception perception/surface perception/wrinkles perception/baseline
                perception/flatness policies policies/grasping policies/dual_arm benchmarks
                benchmarks/runner benchmarks/suite benchmarks/cluster benchmarks/episode benchmarks/stats benchmarks/report
-               benchmarks/referee)
+               benchmarks/referee perception/stereo benchmarks/stereo)
 if(CLOTHBENCH_WITH_SIM)
   cb_add_subdirs(sim sim/render sim/robot benchmarks/flatten benchmarks/grasp benchmarks/dual_arm
                  benchmarks/states apps results)

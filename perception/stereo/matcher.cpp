@@ -50,6 +50,36 @@ void WindowMean(const cv::Mat& src, cv::Mat& dst, const cv::Mat& kernel) {
   cv::sepFilter2D(src, dst, CV_32F, kernel, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
 }
 
+// NCC of Eq. 2.1 (normalised) computed directly at one pixel for one constant disparity, for
+// the sub-pixel neighbours the shifted-warp volume does not hold exactly (where the prediction
+// changes across the band). -2 when the match lies outside the right image.
+float ExactNcc(const cv::Mat& L, const cv::Mat& R, const cv::Mat& kernel, float muL, float varL,
+               int x, int y, int dx, int dy) {
+  const int r = kernel.rows / 2;
+  const int cx = x - dx, cy = y - dy;
+  if (cx < 0 || cx >= R.cols || cy < 0 || cy >= R.rows) return -2.0f;
+  const float* k = kernel.ptr<float>();
+  double sr = 0, srr = 0, slr = 0;
+  for (int v = -r; v <= r; ++v) {
+    const float* l = L.ptr<float>(std::clamp(y + v, 0, L.rows - 1));
+    const float* rr = R.ptr<float>(std::clamp(cy + v, 0, R.rows - 1));
+    double row_r = 0, row_rr = 0, row_lr = 0;
+    for (int u = -r; u <= r; ++u) {
+      const float lv = l[std::clamp(x + u, 0, L.cols - 1)];
+      const float rv = rr[std::clamp(cx + u, 0, R.cols - 1)];
+      row_r += k[u + r] * rv;
+      row_rr += k[u + r] * rv * rv;
+      row_lr += k[u + r] * lv * rv;
+    }
+    sr += k[v + r] * row_r;
+    srr += k[v + r] * row_rr;
+    slr += k[v + r] * row_lr;
+  }
+  const double varR = srr - sr * sr;
+  const double den = static_cast<double>(varL) * varR;
+  return den > 1e-12 ? static_cast<float>((slr - muL * sr) / std::sqrt(den)) : -2.0f;
+}
+
 struct Range2 {
   int x_lo, x_hi, y_lo, y_hi;
 };
@@ -190,11 +220,40 @@ LevelOutput MatchLevel(const cv::Mat& L, const cv::Mat& R, const cv::Mat& pdx,
             if (sm < -1.5f || sp < -1.5f || curv >= 0.0f) return 0.0f;
             return std::clamp(0.5f * (sm - sp) / curv, -0.5f, 0.5f);
           };
+          // the volume's neighbour o -+ 1 is the disparity d -+ 1 only where the prediction
+          // is the same at q - o -+ 1; elsewhere the neighbour is correlated directly
+          const int dxi = static_cast<int>(fx), dyi = static_cast<int>(fy);
+          const float ml = muL.ptr<float>(y)[x];
+          bool exact = false;  // set when a neighbour had to be correlated directly
+          auto neighbour = [&](int c, int sx, int sy) {
+            const int nxs = xs - sx, nys = ys - sy;
+            if (c >= 0 && c < nc && nxs >= 0 && nxs < W && nys >= 0 && nys < H &&
+                pdx.ptr<int>(nys)[nxs] == dxi - ox - sx && pdy.ptr<int>(nys)[nxs] == dyi - oy - sy) {
+              return vol[c].ptr<float>(r)[x];
+            }
+            exact = true;
+            return ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi + sx, dyi + sy);
+          };
+          // the peak itself, directly, when a neighbour was: the parabola then uses one measure
+          auto centre = [&] {
+            return exact ? ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi, dyi) : bs;
+          };
           if (ix > 0 && ix < nx - 1) {
-            fx += parabola(vol[best - 1].ptr<float>(r)[x], bs, vol[best + 1].ptr<float>(r)[x]);
+            const float sm = neighbour(best - 1, -1, 0), sp = neighbour(best + 1, 1, 0);
+            fx += parabola(sm, centre(), sp);
+          } else if (nx > 1) {
+            fx += parabola(ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi - 1, dyi),
+                           ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi, dyi),
+                           ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi + 1, dyi));
           }
           if (iy > 0 && iy < ny - 1) {
-            fy += parabola(vol[best - nx].ptr<float>(r)[x], bs, vol[best + nx].ptr<float>(r)[x]);
+            exact = false;
+            const float sm = neighbour(best - nx, 0, -1), sp = neighbour(best + nx, 0, 1);
+            fy += parabola(sm, centre(), sp);
+          } else if (ny > 1) {
+            fy += parabola(ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi, dyi - 1),
+                           ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi, dyi),
+                           ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi, dyi + 1));
           }
           osc[x] = bs;
           Invalid why = Invalid::kNone;
