@@ -117,6 +117,7 @@ int main(int argc, char** argv) {
   app.add_option("--band", g_base.band_x, "ours: horizontal band [px]");
   app.add_option("--min-correlation", g_base.min_correlation, "ours: smallest NCC");
   app.add_option("--lr-tolerance", g_base.lr_tolerance, "ours: left-right tolerance [px]");
+  app.add_option("--hypotheses", g_base.neighbour_hypotheses, "ours: neighbour hypotheses (0/1)");
   app.add_option("--speckle-size", g_base.speckle_size, "ours: speckle region size [px]");
   CLI11_PARSE(app, argc, argv);
 
@@ -166,7 +167,8 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
     js["command"] = command;
     js["ours_options"] = {{"levels", g_base.levels}, {"window_sigma", g_base.window_sigma},
-                          {"band_x", g_base.band_x}, {"min_correlation", g_base.min_correlation},
+                          {"band_x", g_base.band_x},
+                          {"neighbour_hypotheses", g_base.neighbour_hypotheses}, {"min_correlation", g_base.min_correlation},
                           {"min_texture", g_base.min_texture},
                           {"lr_tolerance", g_base.lr_tolerance},
                           {"speckle_size", g_base.speckle_size},

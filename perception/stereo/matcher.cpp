@@ -20,7 +20,7 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kMinVariance = 1e-6f;
 // Rows per work item: each is matched alone (with a halo of the window radius), so the result
 // does not depend on how many threads run them.
-constexpr int kStripRows = 32;
+constexpr int kStripRows = 64;
 
 cv::Mat ToGrey32(const cv::Mat& in, const char* which) {
   if (in.empty()) throw Error(std::string("stereo: the ") + which + " image is empty");
@@ -60,6 +60,26 @@ float ExactNcc(const cv::Mat& L, const cv::Mat& R, const cv::Mat& kernel, float 
   if (cx < 0 || cx >= R.cols || cy < 0 || cy >= R.rows) return -2.0f;
   const float* k = kernel.ptr<float>();
   double sr = 0, srr = 0, slr = 0;
+  if (x - r >= 0 && x + r < L.cols && y - r >= 0 && y + r < L.rows && cx - r >= 0 &&
+      cx + r < R.cols && cy - r >= 0 && cy + r < R.rows) {
+    // the window inside both images: no clamping, so the inner loop vectorises
+    for (int v = -r; v <= r; ++v) {
+      const float* l = L.ptr<float>(y + v) + x - r;
+      const float* rr = R.ptr<float>(cy + v) + cx - r;
+      float row_r = 0, row_rr = 0, row_lr = 0;
+      for (int u = 0; u <= 2 * r; ++u) {
+        row_r += k[u] * rr[u];
+        row_rr += k[u] * rr[u] * rr[u];
+        row_lr += k[u] * l[u] * rr[u];
+      }
+      sr += k[v + r] * row_r;
+      srr += k[v + r] * row_rr;
+      slr += k[v + r] * row_lr;
+    }
+    const double varR = srr - sr * sr;
+    const double den = static_cast<double>(varL) * varR;
+    return den > 1e-12 ? static_cast<float>((slr - muL * sr) / std::sqrt(den)) : -2.0f;
+  }
   for (int v = -r; v <= r; ++v) {
     const float* l = L.ptr<float>(std::clamp(y + v, 0, L.rows - 1));
     const float* rr = R.ptr<float>(std::clamp(cy + v, 0, R.rows - 1));
@@ -95,7 +115,8 @@ struct LevelOutput {
 
 LevelOutput MatchLevel(const cv::Mat& L, const cv::Mat& R, const cv::Mat& pdx,
                        const cv::Mat& pdy, const Range2& offsets, const Range2& allowed,
-                       const cv::Mat& kernel, double min_corr, double min_texture) {
+                       const cv::Mat& kernel, double min_corr, double min_texture,
+                       bool exact_subpixel) {
   const int H = L.rows, W = L.cols;
   const int Hr = R.rows, Wr = R.cols;
   const int radius = kernel.rows / 2;
@@ -123,6 +144,32 @@ LevelOutput MatchLevel(const cv::Mat& L, const cv::Mat& R, const cv::Mat& pdx,
   WindowMean(Wp.mul(Wp), w2, kernel);
   varW = w2 - muW.mul(muW);
 
+  // where the prediction is constant over a window (+1 px for the band's neighbours) the
+  // volume is the exact NCC of Eq. 2.1; elsewhere the finest level's sub-pixel fit is direct
+  cv::Mat steady;
+  if (exact_subpixel) {
+    cv::Mat fx, fy, lo_x, hi_x, lo_y, hi_y;
+    pdx.convertTo(fx, CV_32F);
+    pdy.convertTo(fy, CV_32F);
+    const cv::Mat box = cv::getStructuringElement(
+        cv::MORPH_RECT, cv::Size(2 * radius + 3 + 2 * offsets.x_hi, 2 * radius + 3 + 2 * offsets.y_hi));
+    cv::erode(fx, lo_x, box);
+    cv::dilate(fx, hi_x, box);
+    cv::erode(fy, lo_y, box);
+    cv::dilate(fy, hi_y, box);
+    steady = (lo_x == hi_x) & (lo_y == hi_y);
+  }
+  // 1 / sigma of both windows (0 where the variance is too small for NCC)
+  auto inverse_sigma = [](const cv::Mat& var) {
+    cv::Mat inv(var.size(), CV_32F);
+    for (int y = 0; y < var.rows; ++y) {
+      const float* v = var.ptr<float>(y);
+      float* o = inv.ptr<float>(y);
+      for (int x = 0; x < var.cols; ++x) o[x] = v[x] > kMinVariance ? 1.0f / std::sqrt(v[x]) : 0.0f;
+    }
+    return inv;
+  };
+  const cv::Mat isL = inverse_sigma(varL), isW = inverse_sigma(varW);
   const int nx = offsets.x_hi - offsets.x_lo + 1;
   const int ny = offsets.y_hi - offsets.y_lo + 1;
   const int nc = nx * ny;
@@ -136,6 +183,9 @@ LevelOutput MatchLevel(const cv::Mat& L, const cv::Mat& R, const cv::Mat& pdx,
   const int strips = (H + kStripRows - 1) / kStripRows;
   cv::parallel_for_(cv::Range(0, strips), [&](const cv::Range& range) {
     std::vector<cv::Mat> vol(nc);
+    std::vector<const float*> vrow(nc);
+    std::vector<int> best_c(W);
+    std::vector<float> best_s(W);
     cv::Mat P, EP;
     for (int s = range.start; s < range.end; ++s) {
       const int y0 = s * kStripRows, y1 = std::min(H, y0 + kStripRows);
@@ -164,9 +214,9 @@ LevelOutput MatchLevel(const cv::Mat& L, const cv::Mat& R, const cv::Mat& pdx,
           }
           const float* ep = EP.ptr<float>(y - a);
           const float* ml = muL.ptr<float>(y);
-          const float* vl = varL.ptr<float>(y);
+          const float* il = isL.ptr<float>(y);
           const float* mw = muW.ptr<float>(ys);
-          const float* vw = varW.ptr<float>(ys);
+          const float* iw = isW.ptr<float>(ys);
           const uchar* in = inside.ptr<uchar>(ys);
           const int* px = pdx.ptr<int>(ys);
           const int* py = pdy.ptr<int>(ys);
@@ -181,10 +231,8 @@ LevelOutput MatchLevel(const cv::Mat& L, const cv::Mat& R, const cv::Mat& pdx,
               v[x] = -2.0f;
               continue;
             }
-            const float den = vl[x] * vw[xs];
-            v[x] = den > kMinVariance * kMinVariance
-                       ? (ep[x] - ml[x] * mw[xs]) / std::sqrt(den)
-                       : -2.0f;
+            const float inv = il[x] * iw[xs];
+            v[x] = inv > 0.0f ? (ep[x] - ml[x] * mw[xs]) * inv : -2.0f;
           }
         }
       }
@@ -196,13 +244,18 @@ LevelOutput MatchLevel(const cv::Mat& L, const cv::Mat& R, const cv::Mat& pdx,
         float* osc = out.score.ptr<float>(y);
         uchar* ore = out.reason.ptr<uchar>(y);
         const float* vl = varL.ptr<float>(y);
-        for (int x = 0; x < W; ++x) {
-          int best = -1;
-          float bs = -1.5f;
-          for (int c = 0; c < nc; ++c) {
-            const float v = vol[c].ptr<float>(r)[x];
-            if (v > bs) bs = v, best = c;
+        for (int c = 0; c < nc; ++c) vrow[c] = vol[c].ptr<float>(r);
+        std::fill(best_c.begin(), best_c.end(), -1);
+        std::fill(best_s.begin(), best_s.end(), -1.5f);
+        for (int c = 0; c < nc; ++c) {
+          const float* v = vrow[c];
+          for (int x = 0; x < W; ++x) {
+            if (v[x] > best_s[x]) best_s[x] = v[x], best_c[x] = c;
           }
+        }
+        for (int x = 0; x < W; ++x) {
+          const int best = best_c[x];
+          const float bs = best_s[x];
           if (best < 0) {
             odx[x] = ody[x] = osc[x] = kNaN;
             ore[x] = static_cast<uchar>(std::sqrt(std::max(vl[x], 0.0f)) < min_texture
@@ -224,13 +277,17 @@ LevelOutput MatchLevel(const cv::Mat& L, const cv::Mat& R, const cv::Mat& pdx,
           // is the same at q - o -+ 1; elsewhere the neighbour is correlated directly
           const int dxi = static_cast<int>(fx), dyi = static_cast<int>(fy);
           const float ml = muL.ptr<float>(y)[x];
-          bool exact = false;  // set when a neighbour had to be correlated directly
+          // set when a neighbour had to be correlated directly
+          bool exact = exact_subpixel && !steady.ptr<uchar>(y)[x];
           auto neighbour = [&](int c, int sx, int sy) {
             const int nxs = xs - sx, nys = ys - sy;
-            if (c >= 0 && c < nc && nxs >= 0 && nxs < W && nys >= 0 && nys < H &&
-                pdx.ptr<int>(nys)[nxs] == dxi - ox - sx && pdy.ptr<int>(nys)[nxs] == dyi - oy - sy) {
+            const bool in_band = c >= 0 && c < nc && nxs >= 0 && nxs < W && nys >= 0 && nys < H;
+            // candidate o + s has disparity o + s + pred(q - o - s): d + s when pred agrees
+            if (in_band && (!exact_subpixel || (!exact && pdx.ptr<int>(nys)[nxs] == dxi - ox &&
+                                                pdy.ptr<int>(nys)[nxs] == dyi - oy))) {
               return vol[c].ptr<float>(r)[x];
             }
+            if (!exact_subpixel) return -2.0f;  // coarse levels: no refinement here
             exact = true;
             return ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi + sx, dyi + sy);
           };
@@ -241,16 +298,16 @@ LevelOutput MatchLevel(const cv::Mat& L, const cv::Mat& R, const cv::Mat& pdx,
           if (ix > 0 && ix < nx - 1) {
             const float sm = neighbour(best - 1, -1, 0), sp = neighbour(best + 1, 1, 0);
             fx += parabola(sm, centre(), sp);
-          } else if (nx > 1) {
+          } else if (nx > 1 && exact_subpixel) {
             fx += parabola(ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi - 1, dyi),
                            ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi, dyi),
                            ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi + 1, dyi));
           }
           if (iy > 0 && iy < ny - 1) {
-            exact = false;
+            exact = exact_subpixel && !steady.ptr<uchar>(y)[x];
             const float sm = neighbour(best - nx, 0, -1), sp = neighbour(best + nx, 0, 1);
             fy += parabola(sm, centre(), sp);
-          } else if (ny > 1) {
+          } else if (ny > 1 && exact_subpixel) {
             fy += parabola(ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi, dyi - 1),
                            ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi, dyi),
                            ExactNcc(L, R, kernel, ml, vl[x], x, y, dxi, dyi + 1));
@@ -311,7 +368,7 @@ void FillHoles(cv::Mat& dx, cv::Mat& dy, float fallback_dx) {
 int AutoLevels(const StereoOptions& o, cv::Size size) {
   const int range = std::max(o.max_dx - o.min_dx, 2 * o.max_dy);
   int levels = 1;
-  while (range / (1 << (levels - 1)) > 24 && std::min(size.width, size.height) >> levels >= 16) {
+  while (range / (1 << (levels - 1)) > 48 && std::min(size.width, size.height) >> levels >= 16) {
     ++levels;
   }
   return levels;
@@ -343,14 +400,42 @@ StereoResult MatchPyramids(const std::vector<cv::Mat>& pl, const std::vector<cv:
       cv::Mat ux, uy;
       cv::resize(fdx, ux, size, 0, 0, cv::INTER_LINEAR);
       cv::resize(fdy, uy, size, 0, 0, cv::INTER_LINEAR);
+      // a median keeps the prediction piecewise constant (fewer steps inside a window)
+      // without moving disparity edges
+      cv::medianBlur(ux, ux, 5);
+      cv::medianBlur(uy, uy, 5);
       ux.convertTo(pdx, CV_32S, 2.0);  // convertTo rounds to nearest
       uy.convertTo(pdy, CV_32S, 2.0);
       const int by = o.max_dy > 0 ? o.band_y : 0;
       offsets = {-o.band_x, o.band_x, -by, by};
     }
-    lo = MatchLevel(pl[k], pr[k], pdx, pdy, offsets, allowed, kernel,
-                    k == 0 ? o.min_correlation : std::min(o.min_correlation, 0.5),
-                    o.min_texture / s);
+    const double min_corr = k == 0 ? o.min_correlation : std::min(o.min_correlation, 0.5);
+    lo = MatchLevel(pl[k], pr[k], pdx, pdy, offsets, allowed, kernel, min_corr,
+                    o.min_texture / s, k == 0);
+    if (k < levels - 1 && o.neighbour_hypotheses) {
+      // thin structures and edges the coarser level blurred away: also try the smallest and
+      // largest prediction around each pixel, keep the best-correlated answer
+      const cv::Mat box = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7));
+      cv::Mat fx;
+      pdx.convertTo(fx, CV_32F);  // morphology has no 32-bit integer path
+      for (int h = 0; h < 2; ++h) {
+        cv::Mat ex, hx;
+        if (h == 0) cv::erode(fx, ex, box); else cv::dilate(fx, ex, box);
+        ex.convertTo(hx, CV_32S);
+        const LevelOutput alt = MatchLevel(pl[k], pr[k], hx, pdy, offsets, allowed, kernel,
+                                           min_corr, o.min_texture / s, k == 0);
+        for (int y = 0; y < size.height; ++y)
+          for (int x = 0; x < size.width; ++x) {
+            const float a = alt.score.at<float>(y, x), b = lo.score.at<float>(y, x);
+            if (!std::isnan(a) && (std::isnan(b) || a > b)) {
+              lo.dx.at<float>(y, x) = alt.dx.at<float>(y, x);
+              lo.dy.at<float>(y, x) = alt.dy.at<float>(y, x);
+              lo.score.at<float>(y, x) = a;
+              lo.reason.at<uchar>(y, x) = alt.reason.at<uchar>(y, x);
+            }
+          }
+      }
+    }
     if (k > 0) {
       fdx = lo.dx.clone();
       fdy = lo.dy.clone();

@@ -21,7 +21,8 @@ struct StereoOptions {
   /// Pyramid levels including the input (1 = no pyramid). Each level halves the image; the
   /// coarsest level searches the whole range, finer ones a band around the coarser estimate
   /// (thesis 2.1.5: "the correlation on the finer scale depends on the disparities estimated
-  /// by its coarser scale"). 0 = chosen so that the coarsest level sees at most ~24 px of range.
+  /// by its coarser scale"). 0 = chosen so that the coarsest level sees at most 48 px of range
+  /// (its full search then costs less than the finest level's bands).
   int levels = 0;
   /// [px] sigma of the Gaussian window w(u, v) of Eq. 2.1, the same at every level (so the
   /// window covers twice the scene at each coarser level). The kernel is cut at 3 sigma.
@@ -36,6 +37,10 @@ struct StereoOptions {
   int band_x = 2;
   /// [px] half-height of the vertical band (used only when max_dy > 0).
   int band_y = 1;
+  /// At the finer levels, also search bands around the smallest and the largest coarser
+  /// estimate within 7x7 px (three hypotheses, about 3x the fine levels' cost): recovers thin
+  /// structures and edges that the coarser levels blur away.
+  bool neighbour_hypotheses = true;
   /// Smallest normalised cross-correlation accepted at the finest level (NCC is in [-1, 1]).
   double min_correlation = 0.5;
   /// [grey levels, 0-255] smallest Gaussian-weighted standard deviation of the left window:
