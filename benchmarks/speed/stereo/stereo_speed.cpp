@@ -28,10 +28,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> sizes{"640x480", "1280x960", "4928x3264"};
   int repeats = 3;
   int max_dx = 64, max_dy = 0;
+  bool hypotheses = true;
   app.add_option("--sizes", sizes, "image sizes WxH");
   app.add_option("--repeats", repeats, "runs per size (the fastest is reported too)");
   app.add_option("--max-dx", max_dx, "horizontal range [0, max_dx] at VGA, scaled with width");
   app.add_option("--max-dy", max_dy, "vertical range +-max_dy");
+  app.add_option("--hypotheses", hypotheses, "StereoOptions::neighbour_hypotheses (0/1)");
   CLI11_PARSE(app, argc, argv);
 
   std::printf("size        range_dx  levels  wall_ms(best)  wall_ms(mean)  cpu_ms(mean)  coverage\n");
@@ -55,6 +57,7 @@ int main(int argc, char** argv) {
     cb::perception::stereo::StereoOptions o;
     o.max_dx = max_dx * w / 640;
     o.max_dy = max_dy;
+    o.neighbour_hypotheses = hypotheses;
     double best = 1e30, sum = 0, cpu = 0, coverage = 0;
     int levels = 0;
     for (int r = 0; r < repeats; ++r) {
