@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cell/error.h"
+#include "perception/stereo/npy.h"
 
 namespace cb::perception::stereo {
 namespace {
@@ -270,6 +271,34 @@ TEST(StereoMatcherTest, BadInputNamesTheProblem) {
   const std::string junk = (std::filesystem::temp_directory_path() / "cb_stereo_junk.png").string();
   { FILE* f = std::fopen(junk.c_str(), "w"); std::fputs("not a png", f); std::fclose(f); }
   EXPECT_EQ(message([&] { ReadStereoImage(junk); }), "stereo: cannot read image '" + junk + "'");
+}
+
+
+// Middlebury 2014 Motorcycle (quarter size) from Debian python3-skimage, against its ground
+// truth: where ours answers it must be right to 2 px almost everywhere (the evaluation,
+// benchmarks/stereo/stereo_eval, reports every figure; docs/stereo.md).
+TEST(StereoMatcherTest, MatchesMiddleburyMotorcycle) {
+  const std::string dir = "/usr/lib/python3/dist-packages/skimage/data/";
+  if (!std::filesystem::exists(dir + "motorcycle_disp.npz")) {
+    GTEST_SKIP() << dir << "motorcycle_* is absent (Debian python3-skimage; scripts/setup.sh)";
+  }
+  const cv::Mat truth = ReadNpz(dir + "motorcycle_disp.npz");
+  StereoOptions o = Range(0, 63);
+  const StereoResult r = MatchStereo(ReadStereoImage(dir + "motorcycle_left.png"),
+                                     ReadStereoImage(dir + "motorcycle_right.png"), o);
+  ASSERT_EQ(r.dx.size(), truth.size());
+  long known = 0, answered = 0, bad2 = 0;
+  for (int y = 0; y < truth.rows; ++y)
+    for (int x = 0; x < truth.cols; ++x) {
+      const float t = truth.at<float>(y, x), d = r.dx.at<float>(y, x);
+      if (!std::isfinite(t)) continue;
+      ++known;
+      if (std::isnan(d)) continue;
+      ++answered;
+      bad2 += std::abs(d - t) > 2.0f;
+    }
+  EXPECT_GT(static_cast<double>(answered) / known, 0.7);
+  EXPECT_LT(static_cast<double>(bad2) / answered, 0.10);
 }
 
 }  // namespace
