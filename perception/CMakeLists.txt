@@ -3,8 +3,9 @@
 #   wrinkles/  cb_perception_wrinkles  tracking, grouping, splitting, triplets, grasp candidates
 #   baseline/  cb_perception_baseline  clustering baseline (thesis 3.4)
 #   flatness/  cb_perception_flatness  global / local flatness, coverage
+#   recognition/  cb_perception_recognition_*  clothing recognition (ch. 5-6): classifiers
 # and cb_perception (this folder's parse.cpp etc.) which composes them.
-cb_add_subdirs(surface wrinkles baseline flatness)
+cb_add_subdirs(surface wrinkles baseline flatness recognition)
 
 # cb_perception: the composed parse (parse.h) and its pictures (viz/), over every stage library.
 add_library(cb_perception

@@ -11,7 +11,7 @@ endfunction()
 
 # The core's tests (no Bullet, no OSMesa), then those of the simulated cell, suites and program.
 cb_add_subdirs(cell robot perception perception/surface perception/wrinkles perception/baseline
-               perception/flatness policies policies/grasping policies/dual_arm benchmarks
+               perception/flatness perception/recognition policies policies/grasping policies/dual_arm benchmarks
                benchmarks/runner benchmarks/suite benchmarks/cluster benchmarks/episode benchmarks/stats benchmarks/report
                benchmarks/referee)
 if(CLOTHBENCH_WITH_SIM)
