@@ -50,7 +50,11 @@ void RandomForestClassifier::Train(const Eigen::MatrixXd& features, const Eigen:
   var_type.at<uchar>(d) = cv::ml::VAR_CATEGORICAL;
   auto data = cv::ml::TrainData::create(ToFloatMat(features), cv::ml::ROW_SAMPLE, responses,
                                         cv::noArray(), cv::noArray(), cv::noArray(), var_type);
-  if (!rf->train(data)) throw Error(std::string(kName) + ": OpenCV RTrees training failed");
+  const cv::RNG saved = cv::theRNG();
+  cv::setRNGSeed(static_cast<int>(options_.seed & 0x7fffffff));
+  const bool ok = rf->train(data);
+  cv::theRNG() = saved;
+  if (!ok) throw Error(std::string(kName) + ": OpenCV RTrees training failed");
   forest_ = std::shared_ptr<cv::ml::RTrees>(rf);
   SetShape(d, classes);
 }

@@ -1,10 +1,12 @@
 #pragma once
 // Random forest by OpenCV ml (cv::ml::RTrees; Debian libopencv-ml-dev), thesis 5.4.2: 2000
 // trees, D/5 features tried at each split. Scores are the trees' vote fractions.
-// Determinism: OpenCV's RTrees seeds its own generator with a fixed value at every training
-// (it does not read cv::theRNG()), so the same data give the same forest; see
-// docs/recognition.md and the test RandomForest.DeterministicAndIgnoresGlobalSeed.
+// Determinism: OpenCV 4.6's RTrees draws from the thread's cv::theRNG() (measured: two trainings
+// after different cv::setRNGSeed calls give different forests), so Train seeds it with
+// options.seed and restores the caller's state afterwards; same seed and data, same forest
+// (test RandomForest.DeterministicWhateverTheGlobalSeed, docs/recognition.md).
 
+#include <cstdint>
 #include <memory>
 
 #include "perception/recognition/classify/classifier.h"
@@ -20,6 +22,7 @@ struct RandomForestOptions {
   int features_per_split = 0;  ///< <= 0 means max(1, D / 5)
   int max_depth = 32;          ///< trees are grown to (nearly) pure leaves
   int min_samples = 1;
+  std::uint64_t seed = 1;      ///< cv::theRNG() seed during training
 };
 
 class RandomForestClassifier : public Classifier {

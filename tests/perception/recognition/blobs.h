@@ -1,6 +1,6 @@
 #pragma once
 // Synthetic Gaussian blobs for the classifier tests: class c has mean `separation` * e_c (in
-// the first C coordinates) and unit isotropic noise in D dimensions.
+// the first C coordinates) and isotropic noise of standard deviation `noise` in D dimensions.
 
 #include <cstdint>
 #include <random>
@@ -14,7 +14,8 @@ struct Blobs {
   Eigen::VectorXi y;
 };
 
-inline Blobs MakeBlobs(int per_class, int classes, int dims, double separation, std::uint64_t seed) {
+inline Blobs MakeBlobs(int per_class, int classes, int dims, double separation, std::uint64_t seed,
+                       double noise = 1.0) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   Blobs b;
@@ -23,7 +24,7 @@ inline Blobs MakeBlobs(int per_class, int classes, int dims, double separation, 
   for (int i = 0; i < per_class * classes; ++i) {
     const int c = i % classes;  // interleaved, so any prefix has every class
     b.y(i) = c;
-    for (int j = 0; j < dims; ++j) b.x(i, j) = normal(rng) + (j == c ? separation : 0.0);
+    for (int j = 0; j < dims; ++j) b.x(i, j) = noise * normal(rng) + (j == c ? separation : 0.0);
   }
   return b;
 }
