@@ -1,6 +1,8 @@
 # benchmarks/: the suites (flatten8, ...), the trial runner, statistics and report writers, and
 # the Google Benchmark speed programs under speed/ (speed targets are met there, never in tests).
 cb_add_subdirs(stats referee report runner episode states suite cluster flatten grasp dual_arm)
+# Timing programs that need neither the simulator nor Google Benchmark.
+cb_add_subdirs(speed/recognition)
 
 if(CB_BUILD_BENCHMARKS AND CLOTHBENCH_WITH_SIM)
   function(cb_add_benchmark name)

@@ -11,8 +11,8 @@ namespace cb::perception::recognition {
 
 struct BfgsOptions {
   int max_iterations = 40;
-  double gradient_tolerance = 1e-4;  ///< stop when |g|_inf < this
-  double value_tolerance = 1e-9;     ///< or when the value improves by less (relative)
+  double gradient_tolerance = 1e-3;  ///< stop when |g|_inf < this
+  double value_tolerance = 1e-7;     ///< or when the value improves by less (relative)
   double max_step = 2.0;             ///< longest first trial step (in parameter units)
 };
 

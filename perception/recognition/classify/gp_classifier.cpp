@@ -47,13 +47,15 @@ std::vector<Eigen::VectorXd> GpClassifier::DefaultStarts(KernelType type,
 
 double GpClassifier::LogMarginal(const Kernel& kernel, const Eigen::MatrixXd& features,
                                  const Eigen::MatrixXd& one_hot, Eigen::VectorXd* gradient,
-                                 const LaplaceOptions& laplace) {
+                                 const LaplaceOptions& laplace, MulticlassLaplaceMode* warm) {
   const Eigen::MatrixXd k = kernel.Gram(features);
-  const MulticlassLaplaceMode mode = FindMulticlassMode(k, one_hot, laplace);
+  MulticlassLaplaceMode mode = FindMulticlassMode(k, one_hot, laplace, warm);
   if (gradient != nullptr) {
     *gradient = MulticlassLogMarginalGradient(mode, k, kernel.GramDerivatives(features, k), one_hot);
   }
-  return mode.log_marginal;
+  const double lq = mode.log_marginal;
+  if (warm != nullptr && std::isfinite(lq)) *warm = std::move(mode);
+  return lq;
 }
 
 void GpClassifier::Train(const Eigen::MatrixXd& features, const Eigen::VectorXi& labels) {
@@ -77,13 +79,14 @@ void GpClassifier::Train(const Eigen::MatrixXd& features, const Eigen::VectorXi&
     double best = -std::numeric_limits<double>::infinity();
     for (const Eigen::VectorXd& s : starts) {
       Kernel trial = kernel_;
+      MulticlassLaplaceMode warm;  // empty: the first evaluation starts from f = 0
       auto objective = [&](const Eigen::VectorXd& p, Eigen::VectorXd* g) {
         // Keep the search in a sane box (exp(+-20) of the data scale); outside it the Gram
         // matrix is numerically constant or the identity.
         if ((p.array().abs() > 40.0).any()) return std::numeric_limits<double>::infinity();
         trial.log_params = p;
         Eigen::VectorXd grad;
-        const double lq = LogMarginal(trial, x_, y_, &grad, options_.laplace);
+        const double lq = LogMarginal(trial, x_, y_, &grad, options_.laplace, &warm);
         *g = -grad;
         return std::isfinite(lq) ? -lq : std::numeric_limits<double>::infinity();
       };

@@ -57,9 +57,13 @@ class GpClassifier : public Classifier {
 
   /// log q(y|X, theta) and (if `gradient`) its gradient w.r.t. kernel.log_params, on n x D
   /// features and n x C one-hot targets.
+  /// `warm` (optional): Newton starts from warm->a and the new mode is stored there (the
+  /// hyper-parameter search passes the previous mode; the result differs only within the
+  /// Newton tolerance).
   static double LogMarginal(const Kernel& kernel, const Eigen::MatrixXd& features,
                             const Eigen::MatrixXd& one_hot, Eigen::VectorXd* gradient,
-                            const LaplaceOptions& laplace = {});
+                            const LaplaceOptions& laplace = {},
+                            MulticlassLaplaceMode* warm = nullptr);
   /// RBF: log alpha 0 with log beta = log(median pairwise distance x {0.5, 1, 2});
   /// linear: alpha^2 mean |x|^2 in {0.1, 1, 10}.
   static std::vector<Eigen::VectorXd> DefaultStarts(KernelType type, const Eigen::MatrixXd& features);

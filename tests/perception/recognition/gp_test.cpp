@@ -151,7 +151,11 @@ TEST(GpClassifier, SeparatedBlobsAreClassifiedAndProbabilitiesSumToOne) {
   GpClassifier gp;  // default: RBF, BFGS from three starts
   gp.Train(train.x, train.y);
   EXPECT_EQ(gp.search().size(), 3u);
-  for (const GpRestart& r : gp.search()) EXPECT_GE(gp.mode().log_marginal, r.log_marginal - 1e-9);
+  // The kept parameters are the best restart's (the search warm-starts Newton, so its values
+  // match a fresh mode only to the Newton tolerance).
+  for (const GpRestart& r : gp.search()) {
+    EXPECT_GE(gp.mode().log_marginal, r.log_marginal - 1e-7 * std::abs(r.log_marginal));
+  }
   const MatrixXd p = gp.PredictScores(test.x);
   EXPECT_LT((p.rowwise().sum().array() - 1.0).abs().maxCoeff(), 1e-12);
   EXPECT_GE(p.minCoeff(), 0.0);
