@@ -56,6 +56,7 @@ void MakeFeatures(int n, int d, int classes, std::uint64_t seed, Eigen::MatrixXd
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines appear as they are measured
   int n = 525, d = 539, classes = 5;
   bool search = true;
   int positional = 0;

@@ -4,7 +4,7 @@
 // Determinism: OpenCV 4.6's RTrees draws from the thread's cv::theRNG() (measured: two trainings
 // after different cv::setRNGSeed calls give different forests), so Train seeds it with
 // options.seed and restores the caller's state afterwards; same seed and data, same forest
-// (test RandomForest.DeterministicWhateverTheGlobalSeed, docs/recognition.md).
+// (test RecognitionRandomForest.DeterministicWhateverTheGlobalSeed, docs/recognition.md).
 
 #include <cstdint>
 #include <memory>

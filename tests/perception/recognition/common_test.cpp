@@ -27,7 +27,7 @@ void ThesisLayout(std::vector<int>* groups, std::vector<int>* labels) {
       }
 }
 
-TEST(GroupKFold, NoGroupLeaksAndEverySampleIsTestedOncePerRepeat) {
+TEST(RecognitionGroupKFold, NoGroupLeaksAndEverySampleIsTestedOncePerRepeat) {
   std::vector<int> groups, labels;
   ThesisLayout(&groups, &labels);
   const auto folds = RepeatedGroupKFold(groups, labels, 5, 10, 3);
@@ -57,7 +57,7 @@ TEST(GroupKFold, NoGroupLeaksAndEverySampleIsTestedOncePerRepeat) {
   EXPECT_EQ(GroupKFold(groups, labels, 5, 3)[0].test, folds[0].test);
 }
 
-TEST(GroupKFold, BadInputThrows) {
+TEST(RecognitionGroupKFold, BadInputThrows) {
   std::vector<int> groups{1, 1, 2, 2, 3};
   EXPECT_THROW(GroupKFold(groups, {}, 4, 1), Error);  // more folds than groups
   EXPECT_THROW(GroupKFold(groups, {}, 1, 1), Error);
@@ -65,7 +65,7 @@ TEST(GroupKFold, BadInputThrows) {
   EXPECT_THROW(RepeatedGroupKFold(groups, {}, 2, 0, 1), Error);
 }
 
-TEST(CrossValidation, SeparableBlobsScoreOne) {
+TEST(RecognitionCrossValidation, SeparableBlobsScoreOne) {
   const auto b = testing::MakeBlobs(20, 4, 10, 1.0, 3, 0.1);
   std::vector<int> groups, labels;
   for (Eigen::Index i = 0; i < b.y.size(); ++i) {
@@ -76,7 +76,7 @@ TEST(CrossValidation, SeparableBlobsScoreOne) {
   EXPECT_EQ(CrossValidatedAccuracy([] { return std::make_unique<SvmClassifier>(); }, b.x, b.y, folds), 1.0);
 }
 
-TEST(TrainingChecks, MessagesNameTheProblem) {
+TEST(RecognitionTrainingChecks, MessagesNameTheProblem) {
   Eigen::MatrixXd x = Eigen::MatrixXd::Random(6, 3);
   Eigen::VectorXi y(6);
   y << 0, 1, 0, 1, 0, 1;
@@ -97,7 +97,7 @@ TEST(TrainingChecks, MessagesNameTheProblem) {
   EXPECT_NE(message(Eigen::MatrixXd(0, 3), Eigen::VectorXi(0)).find("empty"), std::string::npos);
 }
 
-TEST(ModelFile, MalformedFilesThrowNamingTheFile) {
+TEST(RecognitionModelFile, MalformedFilesThrowNamingTheFile) {
   const std::string dir = ::testing::TempDir();
   EXPECT_THROW(LoadClassifier(dir + "no_such_model.cbm", 3, "x"), Error);
   const std::string bad = dir + "bad_model.cbm";

@@ -29,7 +29,7 @@ Kernel Rbf(double log_alpha, double log_beta) {
   return k;
 }
 
-TEST(GpLaplace, MulticlassModeSatisfiesFixedPointAndDenseMarginal) {
+TEST(RecognitionGpLaplace, MulticlassModeSatisfiesFixedPointAndDenseMarginal) {
   const auto b = MakeBlobs(6, 3, 4, 1.5, 11);
   const MatrixXd y = GpClassifier::OneHot(b.y, 3);
   const MatrixXd k = Rbf(0.5, 0.3).Gram(b.x);
@@ -57,7 +57,7 @@ TEST(GpLaplace, MulticlassModeSatisfiesFixedPointAndDenseMarginal) {
   EXPECT_NEAR(m.log_marginal, dense, 1e-8 * std::abs(dense));
 }
 
-TEST(GpLaplace, BinaryModeSatisfiesFixedPoint) {
+TEST(RecognitionGpLaplace, BinaryModeSatisfiesFixedPoint) {
   const auto b = MakeBlobs(10, 2, 3, 1.0, 5);
   const VectorXd t = b.y.cast<double>();
   const MatrixXd k = Rbf(0.7, 0.2).Gram(b.x);
@@ -89,7 +89,7 @@ void CheckGradient(const Kernel& kernel, const MatrixXd& x, const MatrixXd& y) {
   }
 }
 
-TEST(GpLaplace, MulticlassGradientMatchesFiniteDifferences) {
+TEST(RecognitionGpLaplace, MulticlassGradientMatchesFiniteDifferences) {
   const auto b = MakeBlobs(8, 4, 5, 2.0, 21);
   const MatrixXd y = GpClassifier::OneHot(b.y, 4);
   for (const auto& p : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1.0, 0.8), Eigen::Vector2d(-0.5, 1.5),
@@ -109,7 +109,7 @@ TEST(GpLaplace, MulticlassGradientMatchesFiniteDifferences) {
 // independent of g a priori and untouched by the data. So the Laplace mode has f2 = -f1 and
 // g^ = binary mode for 2K, log q equals the binary log q for 2K, and mu1 - mu2, Sigma11 +
 // Sigma22 - 2 Sigma12 are the binary predictive mean and variance for 2K, exactly.
-TEST(GpLaplace, TwoClassSoftmaxEqualsBinaryWithDoubledKernel) {
+TEST(RecognitionGpLaplace, TwoClassSoftmaxEqualsBinaryWithDoubledKernel) {
   const auto train = MakeBlobs(15, 2, 3, 1.2, 31);
   const auto test = MakeBlobs(20, 2, 3, 1.2, 32);
   const Kernel kern = Rbf(0.3, 0.4);
@@ -145,7 +145,7 @@ GpOptions FixedRbf(double log_alpha, double log_beta) {
   return o;
 }
 
-TEST(GpClassifier, SeparatedBlobsAreClassifiedAndProbabilitiesSumToOne) {
+TEST(RecognitionGpClassifier, SeparatedBlobsAreClassifiedAndProbabilitiesSumToOne) {
   const auto train = MakeBlobs(12, 5, 8, 6.0, 41);
   const auto test = MakeBlobs(40, 5, 8, 6.0, 42);
   GpClassifier gp;  // default: RBF, BFGS from three starts
@@ -171,7 +171,7 @@ TEST(GpClassifier, SeparatedBlobsAreClassifiedAndProbabilitiesSumToOne) {
 // Reliability: on overlapping blobs, in bins of predicted confidence (max probability), the
 // observed accuracy is within 3 binomial standard errors (from the bin count) plus 0.05 of the
 // bin's mean confidence.
-TEST(GpClassifier, OverlappingBlobsGiveCalibratedConfidence) {
+TEST(RecognitionGpClassifier, OverlappingBlobsGiveCalibratedConfidence) {
   const auto train = MakeBlobs(60, 3, 2, 1.5, 51);
   const auto test = MakeBlobs(1000, 3, 2, 1.5, 52);
   GpClassifier gp;
@@ -198,7 +198,7 @@ TEST(GpClassifier, OverlappingBlobsGiveCalibratedConfidence) {
   EXPECT_GE(checked, 3);
 }
 
-TEST(GpClassifier, DeterministicAndModelFileRoundTrip) {
+TEST(RecognitionGpClassifier, DeterministicAndModelFileRoundTrip) {
   const auto train = MakeBlobs(10, 3, 4, 2.0, 61);
   const auto test = MakeBlobs(10, 3, 4, 2.0, 62);
   GpClassifier a, b;
@@ -216,7 +216,7 @@ TEST(GpClassifier, DeterministicAndModelFileRoundTrip) {
   std::remove(path.c_str());
 }
 
-TEST(GpClassifier, LinearKernelSeparatesLinearBlobs) {
+TEST(RecognitionGpClassifier, LinearKernelSeparatesLinearBlobs) {
   const auto train = MakeBlobs(10, 3, 6, 5.0, 71);
   const auto test = MakeBlobs(30, 3, 6, 5.0, 72);
   GpOptions o;
@@ -226,7 +226,7 @@ TEST(GpClassifier, LinearKernelSeparatesLinearBlobs) {
   EXPECT_GE(Accuracy(gp.PredictLabels(test.x), test.y), 0.97);
 }
 
-TEST(GpClassifier, BadInputThrows) {
+TEST(RecognitionGpClassifier, BadInputThrows) {
   const auto b = MakeBlobs(5, 3, 4, 2.0, 81);
   GpClassifier gp(FixedRbf(0, 0));
   EXPECT_THROW(gp.PredictScores(b.x), Error);  // not trained

@@ -20,7 +20,7 @@ namespace {
 using testing::Accuracy;
 using testing::MakeBlobs;
 
-TEST(Svm, SeparableBlobsWithDefaultsAndLinear) {
+TEST(RecognitionSvm, SeparableBlobsWithDefaultsAndLinear) {
   // Feature scale like the thesis' normalised histograms, where gamma = 10 / D is sensible.
   const auto train = MakeBlobs(15, 5, 20, 1.0, 1, 0.1);
   const auto test = MakeBlobs(40, 5, 20, 1.0, 2, 0.1);
@@ -39,7 +39,7 @@ TEST(Svm, SeparableBlobsWithDefaultsAndLinear) {
 // One-versus-all: column c of the scores is the machine "class c against the rest"; trained on
 // its own as a 2-class problem (c -> 1, rest -> 0) it gives the same decision values, and the
 // label is their argmax.
-TEST(Svm, OneVersusAllIsArgmaxOfBinaryMachines) {
+TEST(RecognitionSvm, OneVersusAllIsArgmaxOfBinaryMachines) {
   const auto train = MakeBlobs(20, 4, 4, 1.5, 3);  // overlapping: the argmax matters
   const auto test = MakeBlobs(30, 4, 4, 1.5, 4);
   SvmClassifier ova;
@@ -64,7 +64,7 @@ TEST(Svm, OneVersusAllIsArgmaxOfBinaryMachines) {
 
 // Two concentric rings (radius 1 and 2, noise 0.15): a linear-like tiny gamma cannot separate
 // them and a huge gamma only memorises, so grouped cross-validation must pick a middle gamma.
-TEST(Svm, GridSearchPicksTheGoodGammaRegion) {
+TEST(RecognitionSvm, GridSearchPicksTheGoodGammaRegion) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> noise(0.0, 0.15);
   std::uniform_real_distribution<double> angle(0.0, 2 * M_PI);
@@ -93,7 +93,7 @@ TEST(Svm, GridSearchPicksTheGoodGammaRegion) {
   }
 }
 
-TEST(Svm, ModelFileRoundTripAndBadInput) {
+TEST(RecognitionSvm, ModelFileRoundTripAndBadInput) {
   const auto train = MakeBlobs(10, 3, 6, 2.0, 6);
   const auto test = MakeBlobs(10, 3, 6, 2.0, 7);
   SvmClassifier svm;
@@ -115,7 +115,7 @@ RandomForestOptions SmallForest() {
   return o;
 }
 
-TEST(RandomForest, SeparableBlobsAndVoteFractions) {
+TEST(RecognitionRandomForest, SeparableBlobsAndVoteFractions) {
   const auto train = MakeBlobs(15, 5, 20, 1.0, 11, 0.1);
   const auto test = MakeBlobs(40, 5, 20, 1.0, 12, 0.1);
   RandomForestClassifier rf;  // defaults: 2000 trees, D/5 features per split
@@ -130,7 +130,7 @@ TEST(RandomForest, SeparableBlobsAndVoteFractions) {
 // Finding (OpenCV 4.6): RTrees draws from the thread's cv::theRNG(), so two trainings differ
 // unless it is seeded; RandomForestClassifier seeds it with its own seed for the training and
 // restores it after, so the same seed gives the same forest whatever the caller's RNG state.
-TEST(RandomForest, DeterministicWhateverTheGlobalSeed) {
+TEST(RecognitionRandomForest, DeterministicWhateverTheGlobalSeed) {
   const auto train = MakeBlobs(20, 3, 10, 1.0, 13);
   const auto test = MakeBlobs(30, 3, 10, 1.0, 14);
   cv::setRNGSeed(1);
@@ -152,7 +152,7 @@ TEST(RandomForest, DeterministicWhateverTheGlobalSeed) {
   EXPECT_NE(pa, c.PredictScores(test.x));
 }
 
-TEST(RandomForest, ModelFileRoundTripAndBadInput) {
+TEST(RecognitionRandomForest, ModelFileRoundTripAndBadInput) {
   const auto train = MakeBlobs(10, 3, 6, 2.0, 15);
   const auto test = MakeBlobs(10, 3, 6, 2.0, 16);
   RandomForestClassifier rf(SmallForest());
