@@ -192,6 +192,7 @@ TEST(RecognitionGpClassifier, OverlappingBlobsGiveCalibratedConfidence) {
     if (count[bin] < 50) continue;
     const double mc = conf[bin] / count[bin], acc = hits[bin] / count[bin];
     const double se = std::sqrt(mc * (1 - mc) / count[bin]);
+    std::printf("bin %d: n %4.0f, mean confidence %.3f, accuracy %.3f\n", bin, count[bin], mc, acc);
     EXPECT_NEAR(acc, mc, 3 * se + 0.05) << "bin " << bin << " n " << count[bin];
     ++checked;
   }
