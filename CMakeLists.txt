@@ -121,7 +121,7 @@ if(CB_BUILD_BENCHMARKS)
 endif()
 
 add_subdirectory(cell)
-cb_add_subdirs(robot)
+cb_add_subdirs(robot hardware)
 if(CLOTHBENCH_WITH_SIM)
   add_subdirectory(sim)
   add_subdirectory(cell_factory)
@@ -174,7 +174,7 @@ endforeach()
 install(TARGETS ${CB_LIBRARIES} EXPORT clothbenchTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clothbench)
-install(DIRECTORY cell cell_factory perception policies robot sim benchmarks
+install(DIRECTORY cell cell_factory hardware perception policies robot sim benchmarks
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clothbench
         FILES_MATCHING PATTERN "*.h" PATTERN "speed" EXCLUDE)
 install(DIRECTORY scenes urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/clothbench)

@@ -1,0 +1,11 @@
+# cb_hardware: the physical cell's backend (docs/hardware.md): the MotoROS simple_message codec,
+# TCP clients of the Motoman controller (state reader, motion client) with their safety checks,
+# and the emulated controller the tests drive. Depends on cell/ and robot/, never on sim/.
+find_package(Threads REQUIRED)
+add_library(cb_hardware
+  simple_message/simple_message.cpp
+  simple_message/decoder.cpp
+)
+target_include_directories(cb_hardware PUBLIC ${CB_INCLUDE})
+target_link_libraries(cb_hardware PUBLIC cb_cell cb_robot Threads::Threads PRIVATE spdlog::spdlog)
+cb_warnings(cb_hardware)
