@@ -5,6 +5,11 @@ find_package(Threads REQUIRED)
 add_library(cb_hardware
   simple_message/simple_message.cpp
   simple_message/decoder.cpp
+  simple_message/link.cpp
+  net/tcp.cpp
+  motoman/state_reader.cpp
+  motoman/motion_client.cpp
+  emulator/controller_emulator.cpp
 )
 target_include_directories(cb_hardware PUBLIC ${CB_INCLUDE})
 target_link_libraries(cb_hardware PUBLIC cb_cell cb_robot Threads::Threads PRIVATE spdlog::spdlog)

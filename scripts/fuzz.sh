@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 runs=${1:-1000000}
 shift || true
 all_targets=(snapshot_fuzz material_yaml_fuzz garment_pattern_fuzz camera_yaml_fuzz
-             depth_png_fuzz urdf_fuzz trials_reader_fuzz)
+             depth_png_fuzz urdf_fuzz trials_reader_fuzz simple_message_fuzz)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 timeout_s=${FUZZ_TIMEOUT:-10}

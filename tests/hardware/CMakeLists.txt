@@ -1,2 +1,2 @@
-cb_add_test(hardware_test simple_message_test.cpp)
+cb_add_test(hardware_test simple_message_test.cpp motoman_test.cpp)
 target_link_libraries(hardware_test PRIVATE cb_hardware)
