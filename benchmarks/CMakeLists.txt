@@ -12,3 +12,8 @@ if(CB_BUILD_BENCHMARKS AND CLOTHBENCH_WITH_SIM)
   cb_add_subdirs(speed/sim speed/render speed/perception speed/perception_parse speed/robot)
   cb_add_subdirs(speed/pcl_compare speed/peer)
 endif()
+
+# The hardware link's loopback latency (a plain timing program; needs no simulator).
+if(CB_BUILD_BENCHMARKS)
+  cb_add_subdirs(speed/hardware)
+endif()

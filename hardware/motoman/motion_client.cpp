@@ -363,7 +363,9 @@ MotionResult MotionClient::Execute(const RobotMotionAction& motion) {
     if (const std::string p = state_problem(); !p.empty()) return abort(p);
     const double elapsed = std::chrono::duration<double>(Clock::now() - motion_start).count();
     const ControllerState s = state_reader_->Snapshot();
-    bool there = elapsed >= duration;
+    // there: the time is up, every joint within tolerance and the controller says it has
+    // stopped (STOP_TRAJ_MODE while it still moves would cut the last few millimetres)
+    bool there = elapsed >= duration && s.status && s.status->in_motion != 1;
     for (const ArmTrajectory& a : motion.arms)
       for (int i = 0; i < 6; ++i)
         there = there && std::abs(s.groups[a.arm].pos[i] - a.points.back().q[i]) <=

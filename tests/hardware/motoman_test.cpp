@@ -230,6 +230,8 @@ TEST_F(Motoman, BusyStormBeyondTheRetriesAborts) {
   const MotionResult r = Run(Motion({Move(0, 0.1, 0.3)}), o);
   EXPECT_EQ(r.state, MotionState::kAborted);
   EXPECT_EQ(r.reason, "JOINT_TRAJ_PT_FULL seq 2 t=0.120: controller still BUSY after 3 resends");
+  EXPECT_EQ(r.busy_replies, 4);  // the first try and three resends
+  EXPECT_EQ(emu_->stats().busy_replies, 4);
   EXPECT_EQ(emu_->stats().stop_motion, 1);
   EXPECT_EQ(r.ToOutcome().status, OutcomeStatus::kFailed);
   ExpectSafeStopAndNothingReplayed();

@@ -72,6 +72,16 @@ TEST(SimpleMessage, CheckMotionReadyMatchesHandComputedBytes) {
   EXPECT_EQ(Encode(m), want);
 }
 
+TEST(SimpleMessage, RobotStatusFieldsAreInTheProtocolsOrder) {
+  // length 12 + 28 = 40, type 13, topic; then drives_powered, e_stopped, error_code, in_error,
+  // in_motion, mode, motion_possible
+  const std::vector<uint8_t> b = Encode(Topic(RobotStatus{1, 0, 0x1234, 1, 0, 2, -1}));
+  const std::vector<uint8_t> want = {40, 0, 0, 0, 13, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0,
+                                     1, 0, 0, 0, 0, 0, 0, 0, 0x34, 0x12, 0, 0, 1, 0, 0, 0,
+                                     0, 0, 0, 0, 2, 0, 0, 0, 0xff, 0xff, 0xff, 0xff};
+  EXPECT_EQ(b, want);
+}
+
 TEST(SimpleMessage, TrajectoryPointFloatsAreLittleEndianIeee) {
   JointTrajPtFull p;
   p.group = 1;
