@@ -14,3 +14,8 @@ add_library(cb_hardware
 target_include_directories(cb_hardware PUBLIC ${CB_INCLUDE})
 target_link_libraries(cb_hardware PUBLIC cb_cell cb_robot Threads::Threads PRIVATE spdlog::spdlog)
 cb_warnings(cb_hardware)
+
+# The emulated controller as a program, to try the clients without a robot.
+add_executable(cb_motoros_emulator emulator/emulator_main.cpp)
+target_link_libraries(cb_motoros_emulator PRIVATE cb_hardware CLI11::CLI11)
+cb_warnings(cb_motoros_emulator)
