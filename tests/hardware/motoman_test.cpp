@@ -29,6 +29,10 @@ using motoman::MotionState;
 using motoman::StateReader;
 using motoman::StateReaderOptions;
 
+// stale_after of the tests: the default; on a loaded 2-core machine the 100 Hz stream was seen
+// to pause for 0.18 s, so anything near that would fail motions that are fine
+constexpr double kStale = 0.5;
+
 const robot::RobotModel& Model() {
   static const robot::RobotModel m = robot::RobotModel::LoadDefault();
   return m;
@@ -74,20 +78,21 @@ class Motoman : public testing::Test {
     emu_ = std::make_unique<ControllerEmulator>(o);
     StateReaderOptions so;
     so.port = emu_->state_port();
-    so.stale_after = 0.15;
+    so.stale_after = kStale;
+    so.rate_window = 100;  // 1 s at 100 Hz: one scheduler pause does not halve the rate
     reader_ = std::make_unique<StateReader>(so);
     reader_->Start();
     // wait for both groups and a status
-    for (int i = 0; i < 100 && !motoman::StateProblem(reader_->Snapshot(), 0.15).empty() ; ++i)
+    for (int i = 0; i < 100 && !motoman::StateProblem(reader_->Snapshot(), kStale).empty(); ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    ASSERT_EQ(motoman::StateProblem(reader_->Snapshot(), 0.15), "");
+    ASSERT_EQ(motoman::StateProblem(reader_->Snapshot(), kStale), "");
   }
 
   MotionClientOptions ClientOptions() const {
     MotionClientOptions o;
     o.port = emu_->motion_port();
     o.reply_timeout = 0.3;
-    o.stale_after = 0.15;
+    o.stale_after = kStale;
     o.finish_margin = 0.5;
     return o;
   }
@@ -283,7 +288,7 @@ TEST_F(Motoman, EStopMidTrajectoryAborts) {
 
 TEST_F(Motoman, StalledStateStreamAbortsAndStopsTheArm) {
   emu_->Inject({FaultKind::kStallState, 6});  // once every point is queued
-  const MotionResult r = Run(Motion({Move(0, 0.3, 1.0)}));
+  const MotionResult r = Run(Motion({Move(0, 0.3, 2.0)}));
   EXPECT_EQ(r.state, MotionState::kAborted);
   EXPECT_EQ(r.reason.rfind("state stream stale: no feedback for", 0), 0u) << r.reason;
   EXPECT_EQ(emu_->stats().stop_motion, 1);  // the motion link still worked
@@ -333,11 +338,11 @@ TEST_F(Motoman, NoControllerIsAClearFailure) {
 }
 
 TEST_F(Motoman, StateReaderTracksRateAndStaleness) {
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
   motoman::ControllerState s = reader_->Snapshot();
-  EXPECT_GT(s.rate_hz, 50);  // configured 100 Hz
-  EXPECT_LT(s.rate_hz, 150);
-  EXPECT_LT(s.feedback_age, 0.15);
+  EXPECT_GT(s.rate_hz, 60);  // configured 100 Hz
+  EXPECT_LT(s.rate_hz, 140);
+  EXPECT_LT(s.feedback_age, kStale);
   ASSERT_TRUE(s.status);
   EXPECT_EQ(s.status->motion_possible, 1);
   EXPECT_NEAR(s.groups[1].pos[0], Model().arm(1).home[0], 1e-6);
