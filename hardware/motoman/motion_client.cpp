@@ -90,6 +90,7 @@ bool MotionClientOptions::IsValid(std::string* why) const {
   if (!(start_tolerance > 0) || !(goal_tolerance > 0)) return fail("tolerances must be positive");
   if (!(finish_margin >= 0)) return fail("finish_margin must not be negative");
   if (!(stale_after > 0)) return fail("stale_after must be positive");
+  if (!collision.IsValid(why)) return false;
   return true;
 }
 
@@ -170,8 +171,25 @@ std::string MotionClient::Validate(const RobotMotionAction& motion) const {
   }
   if (!std::isfinite(motion.hold_time) || motion.hold_time < 0)
     return "hold_time must be finite and not negative";
+  // arm-arm and arm-table collisions along the motion (robot/collision.h), the arms that do
+  // not move held where the feedback says (or at home, without a state reader)
+  std::optional<ControllerState> state;
+  if (state_reader_) state = state_reader_->Snapshot();
+  std::vector<ArmJoints> start;
+  for (int a = 0; a < model_.ArmCount(); ++a) {
+    ArmJoints q = model_.arm(a).home;
+    for (const ArmTrajectory& t : motion.arms)
+      if (t.arm == a) q = t.points[0].q;
+    if (state && state->groups[a].seen)
+      for (int i = 0; i < 6; ++i) q[i] = state->groups[a].pos[i];
+    start.push_back(q);
+  }
+  // the moving arms' start is their first waypoint here (the feedback is compared below)
+  for (const ArmTrajectory& t : motion.arms) start[t.arm] = t.points[0].q;
+  if (std::string why; !robot::CheckDualMotion(model_, motion.arms, start, options_.collision, &why))
+    return "collision: " + why;
   if (state_reader_) {
-    const ControllerState s = state_reader_->Snapshot();
+    const ControllerState& s = *state;
     for (const ArmTrajectory& a : motion.arms) {
       const GroupState& g = s.groups[a.arm];
       if (!g.seen) return "arm " + std::to_string(a.arm) + ": no feedback from group " +

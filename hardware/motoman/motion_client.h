@@ -18,6 +18,7 @@
 #include "cell/action.h"
 #include "cell/outcome.h"
 #include "hardware/motoman/state_reader.h"
+#include "robot/collision.h"
 #include "robot/robot_model.h"
 
 namespace cb::hardware::motoman {
@@ -37,6 +38,7 @@ struct MotionClientOptions {
   /// Validate and log every point, never connect or send (`state` may be null then: the
   /// start is checked against the feedback only when a state reader is given).
   bool dry_run = false;
+  robot::CollisionOptions collision;  ///< for the arm-arm and arm-table check of every motion
   bool IsValid(std::string* why) const;
 };
 
@@ -92,7 +94,7 @@ class MotionClient {
   const MotionClientOptions& options() const { return options_; }
 
   /// Why the motion must not be sent (empty when it may): arms, times, joint and velocity
-  /// limits, gripper commands, the start vs the feedback.
+  /// limits, gripper commands, collisions along the motion, the start vs the feedback.
   std::string Validate(const RobotMotionAction& motion) const;
 
  private:

@@ -13,6 +13,7 @@
 #include "hardware/emulator/controller_emulator.h"
 #include "hardware/motoman/motion_client.h"
 #include "hardware/motoman/state_reader.h"
+#include "robot/ik.h"
 #include "robot/robot_model.h"
 
 namespace cb::hardware {
@@ -216,6 +217,31 @@ TEST_F(Motoman, LimitsAreCheckedBeforeAnythingIsSent) {
   r = Run(Motion({grip}));
   EXPECT_EQ(r.state, MotionState::kRefused);
   EXPECT_EQ(r.ToOutcome().status, OutcomeStatus::kRefused);
+  EXPECT_EQ(emu_->stats().motion_connections, 0);
+}
+
+TEST_F(Motoman, CollidingMotionIsRefusedBeforeAnythingIsSent) {
+  // both arms driven to gripper-down poses 2 cm apart over the table centre (the pair
+  // robot/collision_test.cpp shows colliding), slowly enough for the velocity limits
+  auto down = [](double x) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translate(Eigen::Vector3d(x, 0.0, 0.1));
+    t.rotate(Eigen::AngleAxisd(3.14159265358979323846, Eigen::Vector3d::UnitY()));
+    return t;
+  };
+  std::vector<ArmTrajectory> arms;
+  for (int a = 0; a < 2; ++a) {
+    const robot::IkResult ik = robot::SolveIk(Model(), a, down(a == 0 ? 0.0 : 0.02),
+                                              Model().arm(a).home);
+    ASSERT_TRUE(ik.ok) << ik.why;
+    ArmTrajectory t;
+    t.arm = a;
+    t.points = {{0.0, Model().arm(a).home}, {20.0, ik.q}};
+    arms.push_back(t);
+  }
+  const MotionResult r = Run(Motion(arms));
+  EXPECT_EQ(r.state, MotionState::kRefused);
+  EXPECT_EQ(r.reason.rfind("collision: ", 0), 0u) << r.reason;
   EXPECT_EQ(emu_->stats().motion_connections, 0);
 }
 
