@@ -10,9 +10,10 @@ add_executable(clothbench
   clothbench/grasp_commands.cpp
   clothbench/run_folder.cpp
   clothbench/cluster_commands.cpp
+  clothbench/calibration_commands.cpp
 )
 target_link_libraries(clothbench PRIVATE cb_cell CLI11::CLI11 spdlog::spdlog)
-target_link_libraries(clothbench PRIVATE cb_perception)
+target_link_libraries(clothbench PRIVATE cb_perception cb_perception_stereo nlohmann_json::nlohmann_json)
 target_link_libraries(clothbench PRIVATE cb_report cb_suite cb_cluster)
 cb_warnings(clothbench)
 target_link_libraries(clothbench PRIVATE cb_sim_cell)

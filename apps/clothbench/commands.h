@@ -16,6 +16,10 @@ void RegisterSimCommands(CLI::App& app);
 /// clothbench parse (perception_commands.cpp).
 void RegisterPerceptionCommands(CLI::App& app);
 
+/// clothbench calibrate stereo (calibration_commands.cpp); call after
+/// RegisterPerceptionCommands, which makes `calibrate`.
+void RegisterCalibrationCommands(CLI::App& app);
+
 /// clothbench report (report_commands.cpp).
 void RegisterReportCommands(CLI::App& app);
 /// The report of the run in `run_dir` by its kind (grasp, dual arm, else flattening, whose

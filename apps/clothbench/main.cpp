@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   cb::app::RegisterSimCommands(app);
   cb::app::RegisterPerceptionCommands(app);
+  cb::app::RegisterCalibrationCommands(app);
   cb::app::RegisterReportCommands(app);
   cb::app::RegisterRunCommands(app, argc, argv);
   cb::app::RegisterDualArmCommands(app, argc, argv);

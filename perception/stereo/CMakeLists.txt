@@ -13,6 +13,8 @@ find_package(ZLIB REQUIRED)
 
 add_library(cb_perception_stereo
   calibration.cpp
+  chessboard_calibration.cpp
+  hand_eye.cpp
   matcher.cpp
   npy.cpp
 )
