@@ -2,7 +2,24 @@
 
 #include <cmath>
 
+#include "cell/error.h"
+
 namespace cb {
+
+const char* SensorKindName(SensorKind kind) {
+  switch (kind) {
+    case SensorKind::kIdeal: return "ideal";
+    case SensorKind::kXtion: return "xtion";
+    case SensorKind::kStereoHead: return "stereo-head";
+  }
+  return "?";
+}
+
+SensorKind SensorKindFromName(std::string_view name) {
+  for (SensorKind k : {SensorKind::kIdeal, SensorKind::kXtion, SensorKind::kStereoHead})
+    if (name == SensorKindName(k)) return k;
+  throw Error("unknown sensor '" + std::string(name) + "' (expected ideal, xtion or stereo-head)");
+}
 
 bool CellSpec::IsValid(std::string* why) const {
   auto fail = [why](const std::string& m) {
@@ -20,6 +37,9 @@ bool CellSpec::IsValid(std::string* why) const {
   if (table_size && !((*table_size)[0] > 0 && (*table_size)[1] > 0 && (*table_size)[0] < 100 &&
                       (*table_size)[1] < 100))
     return fail("table_size must be two lengths in (0, 100) m");
+  if (sensor != SensorKind::kIdeal && sensor != SensorKind::kXtion &&
+      sensor != SensorKind::kStereoHead)
+    return fail("sensor is not a known sensor kind");
   if (camera && !camera->IsValid(why)) return false;
   return true;
 }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "cell/camera_model.h"
 
@@ -23,6 +24,18 @@ struct SimStateSpec {
   std::optional<std::uint64_t> perturb_seed;
 };
 
+/// Which depth sensor the cell has (docs/sensors.md). Adding one: a value here, its name in
+/// SensorKindName / SensorKindFromName, and its construction in MakeCell.
+enum class SensorKind {
+  kIdeal,       ///< the exact renderer (sim/render/): the default, unchanged
+  kXtion,       ///< Xtion / Kinect-class structured light (sim/sensors/xtion.h)
+  kStereoHead,  ///< the thesis's stereo head (2.2); named here, not built yet: MakeCell refuses it
+};
+/// "ideal" / "xtion" / "stereo-head".
+const char* SensorKindName(SensorKind kind);
+/// Parses a sensor name; throws cb::Error naming the accepted names otherwise.
+SensorKind SensorKindFromName(std::string_view name);
+
 struct CellSpec {
   std::string backend = "sim";  ///< "sim" (the hardware backend is not part of this build)
   std::string urdf;             ///< the arms' URDF; "" = no arms (the pull-only cell)
@@ -30,6 +43,9 @@ struct CellSpec {
   /// Fixed where `camera` says, or moved over the cloth before each capture (sim only).
   CameraFraming camera_framing = CameraFraming::kFixed;
   bool render_rgb = true;       ///< sim: render colour too (perception reads depth and mask)
+  SensorKind sensor = SensorKind::kIdeal;  ///< the depth sensor (docs/sensors.md)
+  /// Seed of a noisy sensor's random streams (capture k uses a stream from seed and k).
+  std::uint64_t sensor_seed = 0;
   /// sim: [m/s] a resting cloth is not stepped while arms move through free space and no node
   /// is faster than this (SimRobotOptions::freeze_speed); empty = the backend's default.
   std::optional<double> freeze_speed;

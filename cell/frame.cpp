@@ -19,6 +19,8 @@ bool Frame::IsValid(std::string* why) const {
     return fail("mask must be CV_8U of the depth's size");
   if (!rgb.empty() && (rgb.type() != CV_8UC3 || rgb.size() != depth.size()))
     return fail("rgb must be CV_8UC3 of the depth's size");
+  std::string noise_why;
+  if (!noise.IsValid(&noise_why)) return fail(noise_why);
   return true;
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cell/camera_model.h"
+#include "cell/depth_noise.h"
 
 namespace cb {
 
@@ -17,6 +18,8 @@ struct Frame {
   CameraModel camera;
   cv::Mat rgb;
   double timestamp = 0.0;  ///< seconds: simulated time in the sim, capture time on hardware
+  /// The sensor's depth error model (cell/depth_noise.h); zero for the ideal renderer.
+  DepthNoise noise;
 
   /// Checks types and sizes (depth, mask, rgb agree with the camera) without touching pixels.
   bool IsValid(std::string* why) const;

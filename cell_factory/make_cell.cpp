@@ -18,8 +18,13 @@ sim::SimCellOptions SimOptions(const CellSpec& spec) {
   sim::SimCellOptions o;
   o.urdf = spec.urdf;
   if (spec.camera) o.camera = *spec.camera;
+  // the xtion's own VGA intrinsics where the default overhead camera stands (docs/sensors.md)
+  if (!spec.camera && spec.sensor == SensorKind::kXtion)
+    o.camera = sim::XtionCamera(o.camera.world_T_camera);
   o.framing = spec.camera_framing;
   o.render.render_rgb = spec.render_rgb;
+  o.sensor = spec.sensor;
+  o.sensor_seed = spec.sensor_seed;
   if (spec.freeze_speed) o.robot.freeze_speed = *spec.freeze_speed;
   if (spec.solver_iterations) o.world.solver_iterations = *spec.solver_iterations;
   if (spec.table_size) {
@@ -76,6 +81,10 @@ MadeCell MakeSimCell(const CellSpec& spec) {
 MadeCell MakeCell(const CellSpec& spec) {
   std::string why;
   if (!spec.IsValid(&why)) throw Error("cell spec: " + why);
+  // docs/sensors.md: a sensor that is named but not built is refused, never replaced.
+  if (spec.sensor == SensorKind::kStereoHead)
+    throw Error("cell spec: sensor 'stereo-head' is not implemented in this build (choose ideal "
+                "or xtion)");
   return MakeSimCell(spec);
 }
 

@@ -4,7 +4,7 @@
 #   baseline/  cb_perception_baseline  clustering baseline (thesis 3.4)
 #   flatness/  cb_perception_flatness  global / local flatness, coverage
 # and cb_perception (this folder's parse.cpp etc.) which composes them.
-cb_add_subdirs(surface wrinkles baseline flatness)
+cb_add_subdirs(surface wrinkles baseline flatness segment)
 
 # cb_perception: the composed parse (parse.h) and its pictures (viz/), over every stage library.
 add_library(cb_perception
@@ -12,6 +12,6 @@ add_library(cb_perception
   viz/viz.cpp
 )
 target_link_libraries(cb_perception PUBLIC cb_perception_surface cb_perception_wrinkles
-                      cb_perception_baseline cb_perception_flatness opencv_imgproc opencv_imgcodecs
+                      cb_perception_baseline cb_perception_flatness cb_perception_segment opencv_imgproc opencv_imgcodecs
                       PRIVATE nlohmann_json::nlohmann_json)
 cb_warnings(cb_perception)

@@ -1,6 +1,6 @@
 # The simulated cell. render/ (OSMesa depth camera) is its own library, cb_render; the Bullet
 # cloth world, actions, snapshots and SimCell form cb_sim.
-cb_add_subdirs(render)
+cb_add_subdirs(render sensors)
 find_package(assimp REQUIRED)  # garment flat patterns (OBJ/STL), sim/garment_pattern.cpp
 add_library(cb_sim
   cloth_material.cpp
@@ -23,7 +23,7 @@ cb_add_subdirs(robot)
 # SimCell: cb::Cell over the cloth world and the OSMesa depth camera (cb_render).
 if(TARGET cb_render)
   add_library(cb_sim_cell sim_cell.cpp)
-  target_link_libraries(cb_sim_cell PUBLIC cb_sim cb_render)
+  target_link_libraries(cb_sim_cell PUBLIC cb_sim cb_render cb_sensors)
   if(TARGET cb_sim_robot)
     target_link_libraries(cb_sim_cell PUBLIC cb_sim_robot)
   endif()

@@ -12,6 +12,15 @@ bool SimCellOptions::IsValid(std::string* why) const {
 #ifdef CB_WITH_SIM_ROBOT
   if (!urdf.empty() && !robot.IsValid(why)) return false;
 #endif
+  if (sensor == SensorKind::kStereoHead) {
+    if (why) *why = "sensor 'stereo-head' is not implemented in the simulated cell yet";
+    return false;
+  }
+  if (sensor != SensorKind::kIdeal && sensor != SensorKind::kXtion) {
+    if (why) *why = "sensor: not a sensor kind the simulated cell knows";
+    return false;
+  }
+  if (sensor == SensorKind::kXtion && !xtion.IsValid(why)) return false;
   return true;
 }
 
@@ -112,18 +121,30 @@ SimCell::SimCell(const ClothMaterial& material, const SimCellOptions& options)
       world_(std::make_unique<ClothWorld>(material, options_.world, 0.0)),
       arms_(MakeArms(options_)),
       sensor_(std::make_unique<Sensor_>(world_.get(), arms_.get(), &options_)),
-      truth_(std::make_unique<GroundTruth_>(world_.get())) {}
+      truth_(std::make_unique<GroundTruth_>(world_.get())) {
+  MakeSensor();
+}
 
 SimCell::SimCell(const Snapshot& snapshot, const SimCellOptions& options)
     : options_(Checked(options)),
       world_(WorldFromSnapshot(snapshot, options_.world)),
       arms_(MakeArms(options_)),
       sensor_(std::make_unique<Sensor_>(world_.get(), arms_.get(), &options_)),
-      truth_(std::make_unique<GroundTruth_>(world_.get())) {}
+      truth_(std::make_unique<GroundTruth_>(world_.get())) {
+  MakeSensor();
+}
 
 SimCell::~SimCell() = default;
 
-DepthSensor& SimCell::Sensor() { return *sensor_; }
+void SimCell::MakeSensor() {
+  if (options_.sensor == SensorKind::kXtion)
+    xtion_ = std::make_unique<XtionSensor>(sensor_.get(), options_.xtion, options_.sensor_seed);
+}
+
+DepthSensor& SimCell::Sensor() {
+  if (xtion_) return *xtion_;
+  return *sensor_;
+}
 
 const GroundTruth* SimCell::ground_truth() const { return truth_.get(); }
 

@@ -2,14 +2,17 @@
 // SimCell: the simulated manipulation cell (cb::Cell over a ClothWorld and a virtual depth
 // camera). No Bullet or OSMesa type appears here: the world and the renderer are pimpls.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
 #include "cell/cell.h"
+#include "cell/cell_spec.h"
 #include "sim/actions.h"
 #include "sim/cloth_world.h"
 #include "sim/render/depth_renderer.h"
 #include "sim/robot/sim_arms.h"
+#include "sim/sensors/xtion.h"
 #include "sim/snapshot.h"
 
 namespace cb::sim {
@@ -23,6 +26,12 @@ struct SimCellOptions {
   /// centre (height, orientation, intrinsics of `camera` kept; cell/camera_model.h).
   CameraFraming framing = CameraFraming::kFixed;
   DepthRendererOptions render;
+  /// The depth sensor (docs/sensors.md): kIdeal = the renderer's exact depth (bit for bit as
+  /// before sensors could be chosen); kXtion = the renderer wrapped by XtionSensor with `xtion`
+  /// and `sensor_seed`. kStereoHead is not built yet and is refused.
+  SensorKind sensor = SensorKind::kIdeal;
+  std::uint64_t sensor_seed = 0;
+  XtionOptions xtion;
   /// URDF of the cell's arms (e.g. urdf/clopema.urdf, docs/robot.md). Empty: no arms, the
   /// pull-only cell of the flattening benchmark (bit for bit as before the arms existed).
   std::string urdf;
@@ -72,11 +81,13 @@ class SimCell : public Cell {
  private:
   class Sensor_;
   class GroundTruth_;
+  void MakeSensor();
   SimCellOptions options_;
   std::unique_ptr<ClothWorld> world_;
   std::unique_ptr<SimArms> arms_;
   std::unique_ptr<Sensor_> sensor_;
   std::unique_ptr<GroundTruth_> truth_;
+  std::unique_ptr<XtionSensor> xtion_;  ///< wraps sensor_ when options.sensor is kXtion
 };
 
 }  // namespace cb::sim

@@ -10,11 +10,11 @@ function(cb_add_test name)
 endfunction()
 
 # The core's tests (no Bullet, no OSMesa), then those of the simulated cell, suites and program.
-cb_add_subdirs(cell robot perception perception/surface perception/wrinkles perception/baseline
+cb_add_subdirs(cell robot perception perception/surface perception/segment perception/wrinkles perception/baseline
                perception/flatness policies policies/grasping policies/dual_arm benchmarks
                benchmarks/runner benchmarks/suite benchmarks/cluster benchmarks/episode benchmarks/stats benchmarks/report
                benchmarks/referee)
 if(CLOTHBENCH_WITH_SIM)
-  cb_add_subdirs(sim sim/render sim/robot benchmarks/flatten benchmarks/grasp benchmarks/dual_arm
+  cb_add_subdirs(sim sim/render sim/sensors sim/robot benchmarks/flatten benchmarks/grasp benchmarks/dual_arm
                  benchmarks/states apps results)
 endif()

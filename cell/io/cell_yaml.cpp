@@ -53,7 +53,8 @@ void ReadCellYaml(const std::string& path, CellSpec* spec) {
     throw Error(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }
   if (!root.IsMap()) throw Error(path + ": expected a map of cell fields");
-  OnlyKnown(path, root, {"backend", "urdf", "camera", "camera_framing", "render_rgb", "sim"});
+  OnlyKnown(path, root, {"backend", "urdf", "camera", "camera_framing", "render_rgb", "sensor",
+                         "sensor_seed", "sim"});
   CellSpec s = *spec;
   if (root["backend"]) s.backend = As<std::string>(path, root["backend"], "backend", "a string");
   if (root["urdf"])
@@ -70,6 +71,18 @@ void ReadCellYaml(const std::string& path, CellSpec* spec) {
       throw Error(Where(path, root["camera_framing"]) + ": field 'camera_framing': " + e.what());
     }
   }
+  if (root["sensor"]) {
+    const std::string name =
+        As<std::string>(path, root["sensor"], "sensor", "ideal, xtion or stereo-head");
+    try {
+      s.sensor = SensorKindFromName(name);
+    } catch (const Error& e) {
+      throw Error(Where(path, root["sensor"]) + ": field 'sensor': " + e.what());
+    }
+  }
+  if (root["sensor_seed"])
+    s.sensor_seed = As<std::uint64_t>(path, root["sensor_seed"], "sensor_seed",
+                                      "a non-negative whole number");
   if (root["render_rgb"]) s.render_rgb = As<bool>(path, root["render_rgb"], "render_rgb", "true or false");
   if (const YAML::Node sim = root["sim"]) {
     if (!sim.IsMap()) throw Error(Where(path, sim) + ": field 'sim': expected a map");

@@ -72,7 +72,7 @@ TEST(CellYaml, MistakesNameTheFileLineAndField) {
   const fs::path d = Dir();
   std::string f = Write(d / "a.yaml", "backend: sim\ncolour: red\n");
   EXPECT_EQ(ErrorOf(f), f + ":2: unknown field 'colour' (expected one of: backend, camera, "
-                            "camera_framing, render_rgb, sim, urdf)");
+                            "camera_framing, render_rgb, sensor, sensor_seed, sim, urdf)");
   f = Write(d / "b.yaml", "sim:\n  freeze_speed: fast\n");
   EXPECT_EQ(ErrorOf(f), f + ":2: field 'sim.freeze_speed': expected a speed [m/s]");
   f = Write(d / "c.yaml", "backend: hardware\n");
@@ -103,6 +103,39 @@ TEST(CellYaml, FramingAndTableSizeAreRead) {
   ASSERT_TRUE(s.table_size.has_value());
   EXPECT_DOUBLE_EQ((*s.table_size)[0], 3.5);
   EXPECT_DOUBLE_EQ((*s.table_size)[1], 2.5);
+}
+
+// docs/sensors.md: the sensor is chosen by name; the default stays the ideal renderer.
+TEST(CellYaml, SensorIsReadAndDefaultsToIdeal) {
+  const fs::path d = Dir();
+  CellSpec s;
+  ReadCellYaml(Write(d / "none.yaml", "backend: sim\n"), &s);
+  EXPECT_EQ(s.sensor, SensorKind::kIdeal);
+  EXPECT_EQ(s.sensor_seed, 0u);
+  ReadCellYaml(Write(d / "x.yaml", "sensor: xtion\nsensor_seed: 42\n"), &s);
+  EXPECT_EQ(s.sensor, SensorKind::kXtion);
+  EXPECT_EQ(s.sensor_seed, 42u);
+  ReadCellYaml(Write(d / "s.yaml", "sensor: stereo-head\n"), &s);  // named; MakeCell refuses it
+  EXPECT_EQ(s.sensor, SensorKind::kStereoHead);
+  ReadCellYaml(Write(d / "i.yaml", "sensor: ideal\n"), &s);
+  EXPECT_EQ(s.sensor, SensorKind::kIdeal);
+}
+
+TEST(CellYaml, BadSensorNamesTheFileAndTheField) {
+  const fs::path d = Dir();
+  std::string f = Write(d / "a.yaml", "backend: sim\nsensor: kinect9\n");
+  EXPECT_EQ(ErrorOf(f), f + ":2: field 'sensor': unknown sensor 'kinect9' (expected ideal, xtion "
+                            "or stereo-head)");
+  f = Write(d / "b.yaml", "sensor: [xtion]\n");
+  EXPECT_EQ(ErrorOf(f), f + ":1: field 'sensor': expected ideal, xtion or stereo-head");
+  f = Write(d / "c.yaml", "sensor_seed: lots\n");
+  EXPECT_EQ(ErrorOf(f), f + ":1: field 'sensor_seed': expected a non-negative whole number");
+}
+
+TEST(SensorKind, NamesRoundTrip) {
+  for (SensorKind k : {SensorKind::kIdeal, SensorKind::kXtion, SensorKind::kStereoHead})
+    EXPECT_EQ(SensorKindFromName(SensorKindName(k)), k);
+  EXPECT_THROW(SensorKindFromName("Xtion"), Error);
 }
 
 }  // namespace

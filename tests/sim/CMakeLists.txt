@@ -9,5 +9,5 @@ cb_add_test(sim_test
 target_link_libraries(sim_test PRIVATE cb_sim)
 if(TARGET cb_sim_cell)
   cb_add_test(sim_cell_test sim_cell_test.cpp)
-  target_link_libraries(sim_cell_test PRIVATE cb_sim_cell)
+  target_link_libraries(sim_cell_test PRIVATE cb_sim_cell cb_cell_factory)
 endif()

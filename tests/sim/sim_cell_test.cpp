@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+
+#include "cell/error.h"
+#include "cell_factory/make_cell.h"
 
 namespace cb::sim {
 namespace {
@@ -72,6 +76,54 @@ TEST(SimCellTest, AFollowingCameraFramesTheClothWhereverItLies) {
       EXPECT_NEAR(cell.Sensor().Camera().world_T_camera.translation().x(), 0.4, 1e-6);
     }
   }
+}
+
+// docs/sensors.md: the cell YAML's sensor reaches the cell; ideal is the renderer unchanged.
+CellSpec FlatCottonSpec(SensorKind sensor, std::uint64_t seed) {
+  CellSpec spec;
+  spec.state.material = std::string(CB_SOURCE_DIR) + "/scenes/materials/cotton.yaml";
+  spec.sensor = sensor;
+  spec.sensor_seed = seed;
+  return spec;
+}
+
+bool SameDepth(const Frame& a, const Frame& b) {
+  return a.depth.size() == b.depth.size() &&
+         std::memcmp(a.depth.data, b.depth.data, a.depth.total() * 4) == 0;
+}
+
+TEST(SimCellTest, MakeCellBuildsTheChosenSensor) {
+  const Frame ideal = MakeCell(FlatCottonSpec(SensorKind::kIdeal, 0)).cell->Sensor().Capture();
+  SimCell direct(LoadMaterialYaml(std::string(CB_SOURCE_DIR) + "/scenes/materials/cotton.yaml"));
+  EXPECT_TRUE(SameDepth(ideal, direct.Sensor().Capture()));  // bit for bit the renderer
+  EXPECT_TRUE(ideal.noise.None());
+
+  MadeCell x1 = MakeCell(FlatCottonSpec(SensorKind::kXtion, 3));
+  const Frame a = x1.cell->Sensor().Capture(), b = x1.cell->Sensor().Capture();
+  EXPECT_FALSE(a.noise.None());
+  EXPECT_DOUBLE_EQ(a.camera.fx, 570.3);
+  EXPECT_FALSE(SameDepth(a, b));  // capture 1 has its own stream
+  const Frame again = MakeCell(FlatCottonSpec(SensorKind::kXtion, 3)).cell->Sensor().Capture();
+  EXPECT_TRUE(SameDepth(a, again));
+  const Frame other = MakeCell(FlatCottonSpec(SensorKind::kXtion, 4)).cell->Sensor().Capture();
+  EXPECT_FALSE(SameDepth(a, other));
+  // the flat cloth 1 m below: the centre reads within a few sigma (1.6 mm) plus a step (3 mm)
+  float centre = a.depth.at<float>(240, 320);
+  EXPECT_NEAR(centre, 1.0, 0.012);
+}
+
+TEST(SimCellTest, AnUnbuiltSensorIsRefusedNotReplaced) {
+  try {
+    MakeCell(FlatCottonSpec(SensorKind::kStereoHead, 0));
+    FAIL() << "stereo-head was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("sensor 'stereo-head' is not implemented"),
+              std::string::npos)
+        << e.what();
+  }
+  SimCellOptions o;
+  o.sensor = SensorKind::kStereoHead;
+  EXPECT_THROW(SimCell(ClothMaterial{}, o), Error);
 }
 
 }  // namespace

@@ -1,0 +1,8 @@
+# cb_sensors: depth sensors other than the ideal renderer (docs/sensors.md). Pure functions on a
+# depth image and its camera (no Bullet, no OpenGL), and DepthSensor wrappers applying them.
+add_library(cb_sensors
+  xtion.cpp
+)
+target_include_directories(cb_sensors PUBLIC ${CB_INCLUDE})
+target_link_libraries(cb_sensors PUBLIC cb_cell Eigen3::Eigen opencv_core)
+cb_warnings(cb_sensors)
