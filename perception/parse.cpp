@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "cell/error.h"
@@ -48,6 +50,7 @@ bool ParseOptions::IsValid(std::string* why) const {
     if (compute_flatness && !surface.IsValid(&w)) return fail("surface");
     if (compute_flatness && !wrinkles.IsValid(&w)) return fail("wrinkles");
   }
+  if (follow_noise_model && !table_mask.IsValid(&w)) return fail("table_mask");
   if (compute_flatness) {
     if (!flatness.IsValid(&w)) return fail("flatness");
     if (!calibration.IsValid(&w)) return fail("calibration");
@@ -78,12 +81,60 @@ std::string Parse::Summary() const {
   return s;
 }
 
-Parse ParseFrame(const Frame& frame, const ParseOptions& options) {
+ParseOptions NoiseAwareOptions(const ParseOptions& options, const DepthNoise& noise, double z,
+                               double height_sigmas) {
+  ParseOptions o = options;
+  if (noise.None() || !(z > 0) || !std::isfinite(z)) return o;
+  double& h = o.wrinkles.measure.min_mean_height;
+  h = std::max(h, height_sigmas * noise.TotalSigma(z));
+  if (noise.QuantisationStep(z) > 0) {
+    int& patch = o.surface.bspline.patch_size;
+    patch = std::max(patch, SurfaceOptions::KinectVga().bspline.patch_size);
+  }
+  // the clustering baseline's wrinkle-pixel threshold above the noise's own feature
+  o.clustering.sigma1 =
+      std::max(o.clustering.sigma1, ClusteringOptions::ForDepthNoise(noise.TotalSigma(z)).sigma1);
+  // the global flatness's smoothing and normal baseline for this sensor (flatness.h)
+  o.flatness = FlatnessOptions::ForDepthNoise(noise.TotalSigma(z));
+  return o;
+}
+
+namespace {
+
+// Median depth over the mask's pixels with depth (0 when there are none).
+double MedianDepth(const Frame& f) {
+  std::vector<float> z;
+  for (int r = 0; r < f.depth.rows; r += 2)
+    for (int c = 0; c < f.depth.cols; c += 2) {
+      const float d = f.depth.at<float>(r, c);
+      if (std::isfinite(d) && d > 0 && (f.mask.empty() || f.mask.at<uint8_t>(r, c))) z.push_back(d);
+    }
+  if (z.empty()) return 0;
+  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+  return z[z.size() / 2];
+}
+
+}  // namespace
+
+Parse ParseFrame(const Frame& input, const ParseOptions& input_options) {
   const auto t_start = std::chrono::steady_clock::now();
   std::string why;
-  if (!frame.IsValid(&why)) throw Error("parse: invalid frame: " + why);
-  if (!options.IsValid(&why)) throw Error("parse: invalid options: " + why);
+  if (!input.IsValid(&why)) throw Error("parse: invalid frame: " + why);
+  if (!input_options.IsValid(&why)) throw Error("parse: invalid options: " + why);
   Parse p;
+  // docs/sensors.md: a noisy frame without a mask gets one from depth, and noise-aware options.
+  const bool noisy = input_options.follow_noise_model && !input.noise.None();
+  Frame masked;
+  if (noisy && input.mask.empty()) {
+    masked = input;
+    p.depth_mask =
+        SegmentClothFromDepth(input.depth, input.camera, input.noise, input_options.table_mask);
+    masked.mask = p.depth_mask.mask;  // all 0 when no table was found: an empty parse
+  }
+  const Frame& frame = masked.depth.empty() ? input : masked;
+  const ParseOptions options =
+      noisy ? NoiseAwareOptions(input_options, input.noise, MedianDepth(frame)) : input_options;
+  if (!options.IsValid(&why)) throw Error("parse: invalid noise-aware options: " + why);
   p.method = options.method;
   if (options.method == ParseMethod::kGeometry) {
     auto t = std::chrono::steady_clock::now();

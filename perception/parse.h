@@ -18,6 +18,7 @@
 #include "cell/frame.h"
 #include "perception/baseline/clustering.h"
 #include "perception/flatness/flatness.h"
+#include "perception/segment/table_mask.h"
 #include "perception/surface/surface.h"
 #include "perception/types.h"
 #include "perception/wrinkles/grasp.h"
@@ -49,6 +50,11 @@ struct ParseOptions {
   bool compute_flatness = true;
   /// Keep the intermediate maps (SurfaceMaps / ClusteringDebug) in the result for pictures.
   bool keep_maps = true;
+  /// For a frame that carries a noise model (Frame::noise not None; docs/sensors.md): without a
+  /// mask, segment the cloth from depth (perception/segment/), and raise the thresholds to the
+  /// noise (NoiseAwareOptions). Frames of the ideal renderer are never affected.
+  bool follow_noise_model = true;
+  TableMaskOptions table_mask;  ///< the depth-only cloth mask
 
   /// True when every part is valid (why names the first bad field).
   bool IsValid(std::string* why) const;
@@ -78,9 +84,22 @@ struct Parse {
   WrinkleTimings wrinkle_timings;      ///< geometry
   std::vector<HoughSplit> splits;      ///< geometry (when keep_maps): Alg. 6 splits, Fig. 4.6
   ClusteringDebug clustering;          ///< clustering (when keep_maps): maps for pictures
+  /// The frame had a noise model and no mask: the depth-only cloth mask (ok false: no table
+  /// found, the parse is empty; `reason` says why). Unused otherwise (ok false, empty reason).
+  TableMask depth_mask;
   /// A few lines: method, wrinkle count and the largest one, grasps, flatness, timings.
   std::string Summary() const;
 };
+
+/// The options for a frame whose depth has the noise `noise` at the cloth's depth `z` [m]
+/// (docs/sensors.md, "Thresholds"): the wrinkle's minimum mean height rises to
+/// height_sigmas x noise.TotalSigma(z) (never below `options`' own), and with disparity
+/// quantisation the B-spline patches widen to SurfaceOptions::KinectVga's (terraces of the step
+/// size read as curvature in narrower patches); the clustering baseline's sigma_1 rises to
+/// ClusteringOptions::ForDepthNoise's; the flatness uses FlatnessOptions::ForDepthNoise.
+/// Unchanged options for a noise-free frame.
+ParseOptions NoiseAwareOptions(const ParseOptions& options, const DepthNoise& noise, double z,
+                               double height_sigmas = 3.0);
 
 /// Parses one frame. Throws cb::Error for a malformed frame (types, sizes disagreeing with the
 /// camera) or invalid options; a frame without usable cloth (empty mask, all-NaN depth, 1 x 1)

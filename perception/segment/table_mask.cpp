@@ -52,7 +52,8 @@ bool TableMaskOptions::IsValid(std::string* why) const {
   if (ransac_iterations < 1 || sample_stride < 1) return fail("iterations and stride must be >= 1");
   if (!(min_plane_fraction > 0 && min_plane_fraction <= 1))
     return fail("min_plane_fraction must be in (0, 1]");
-  if (open_radius < 0 || close_radius < 0) return fail("radii must be >= 0");
+  if (open_radius < 0 || close_radius < 0 || median_radius < 0 || median_radius > 20)
+    return fail("radii must be >= 0 (median_radius <= 20)");
   if (!(min_component_fraction >= 0 && min_component_fraction <= 1) || max_components < 1)
     return fail("min_component_fraction in [0, 1], max_components >= 1");
   return true;
@@ -123,6 +124,28 @@ TableMask SegmentClothFromDepth(const cv::Mat& depth, const CameraModel& camera,
     if (!FitPlane(in, &refined)) break;
     plane = refined;
   }
+  // The bend: least squares of the inliers' heights over the quadratic, twice.
+  for (int pass = 0; o.fit_bend && pass < 2; ++pass) {
+    Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
+    int n = 0;
+    for (const Sample& s : samples) {
+      const double h = plane.Height(s.p);
+      if (std::abs(h) > s.tolerance) continue;
+      const double a = s.p.x() / s.p.z(), b = s.p.y() / s.p.z();
+      Eigen::Matrix<double, 6, 1> row;
+      row << 1, a, b, a * a, a * b, b * b;
+      // the residual to the plane alone, so the fit is of the whole bend
+      const double r = plane.normal.dot(s.p) + plane.offset;
+      ata += row * row.transpose();
+      atb += row * r;
+      ++n;
+    }
+    if (n < 12) break;
+    const Eigen::Matrix<double, 6, 1> c = ata.ldlt().solve(atb);
+    if (!c.allFinite()) break;
+    plane.bend = c;
+  }
   double ss = 0;
   int n_in = 0;
   for (const Sample& s : samples)
@@ -131,8 +154,8 @@ TableMask SegmentClothFromDepth(const cv::Mat& depth, const CameraModel& camera,
   out.table_inliers = n_in;
   out.table_rms = n_in > 0 ? std::sqrt(ss / n_in) : 0;
 
-  // Cloth: higher above the table than the noise explains.
-  cv::Mat raw = cv::Mat::zeros(rows, cols, CV_8U), nodata = cv::Mat::zeros(rows, cols, CV_8U);
+  // Cloth: the median height is higher above the table than the noise explains.
+  cv::Mat height(rows, cols, CV_32F, cv::Scalar(0)), nodata = cv::Mat::zeros(rows, cols, CV_8U);
   for (int v = 0; v < rows; ++v)
     for (int u = 0; u < cols; ++u) {
       const float z = depth.at<float>(v, u);
@@ -140,8 +163,25 @@ TableMask SegmentClothFromDepth(const cv::Mat& depth, const CameraModel& camera,
         nodata.at<uint8_t>(v, u) = 255;
         continue;
       }
-      const double h = plane.Height(camera.Backproject(u, v, z));
-      if (h > o.cloth_sigmas * noise.TotalSigma(z) + o.cloth_margin) raw.at<uint8_t>(v, u) = 255;
+      height.at<float>(v, u) = static_cast<float>(plane.Height(camera.Backproject(u, v, z)));
+    }
+  const int r = o.median_radius;
+  const double shrink = r > 0 ? 1.2533 / (2 * r + 1) : 1.0;
+  cv::Mat raw = cv::Mat::zeros(rows, cols, CV_8U);
+  std::vector<float> window;
+  window.reserve(static_cast<size_t>((2 * r + 1) * (2 * r + 1)));
+  for (int v = 0; v < rows; ++v)
+    for (int u = 0; u < cols; ++u) {
+      if (nodata.at<uint8_t>(v, u)) continue;
+      window.clear();
+      for (int y = std::max(0, v - r); y <= std::min(rows - 1, v + r); ++y)
+        for (int x = std::max(0, u - r); x <= std::min(cols - 1, u + r); ++x)
+          if (!nodata.at<uint8_t>(y, x)) window.push_back(height.at<float>(y, x));
+      std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
+      const double h = window[window.size() / 2];
+      const double z = depth.at<float>(v, u);
+      if (h > o.cloth_sigmas * shrink * noise.TotalSigma(z) + o.cloth_margin)
+        raw.at<uint8_t>(v, u) = 255;
     }
   // Dropouts enclosed by cloth count as cloth before the morphology (a band of missing data
   // along a fold would otherwise split it).

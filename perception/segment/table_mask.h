@@ -17,10 +17,19 @@ namespace cb::perception {
 
 /// A plane in the camera frame: height(p) = normal . p + offset [m], positive on the camera's
 /// side (unit normal pointing towards the camera).
+/// With `bend`: minus a quadratic in the normalised image coordinates (x / z, y / z), the
+/// low-frequency bend a Kinect-class sensor leaves on a plane (its depth distortion grows
+/// towards the image border; Herrera, Kannala and Heikkila 2012 model it per pixel).
 struct TablePlane {
   Eigen::Vector3d normal = Eigen::Vector3d(0, 0, -1);
   double offset = 0;
-  double Height(const Eigen::Vector3d& p) const { return normal.dot(p) + offset; }
+  /// c0 + c1 a + c2 b + c3 a^2 + c4 a b + c5 b^2 [m] at a = x / z, b = y / z; zero = a plane.
+  Eigen::Matrix<double, 6, 1> bend = Eigen::Matrix<double, 6, 1>::Zero();
+  double Height(const Eigen::Vector3d& p) const {
+    const double a = p.x() / p.z(), b = p.y() / p.z();
+    return normal.dot(p) + offset -
+           (bend[0] + bend[1] * a + bend[2] * b + bend[3] * a * a + bend[4] * a * b + bend[5] * b * b);
+  }
 };
 
 /// Options of SegmentClothFromDepth.
@@ -29,10 +38,18 @@ struct TableMaskOptions {
   /// = DepthNoise::TotalSigma (3 sigma keeps 99.7 % of a Gaussian sensor's table points).
   double inlier_sigmas = 3.0;
   double inlier_margin = 0.001;  ///< [m] the floor for a noise-free sensor
-  /// The cloth: height > cloth_sigmas x sigma(z) + cloth_margin (4 sigma: 3 in 100 000 table
-  /// pixels pass by chance before the open removes isolated ones).
+  /// [px] the height above the table is the median over a (2 r + 1)^2 window of the pixels with
+  /// depth (edges stay where they are; 0 = per pixel). The median of n Gaussian samples has a
+  /// spread of 1.2533 sigma / sqrt(n) (asymptotic efficiency 2 / pi): 0.14 sigma for r = 4.
+  int median_radius = 4;
+  /// The cloth: median height > cloth_sigmas x 1.2533 sigma(z) / (2 r + 1) + cloth_margin
+  /// (4 sigma: 3 in 100 000 table pixels pass by chance before the open removes specks).
   double cloth_sigmas = 4.0;
-  double cloth_margin = 0.002;   ///< [m] above the table: thinner than any cloth lying on it
+  /// [m] above the table: thinner than a garment lying on it, above the low-frequency bend a
+  /// Kinect-class sensor leaves on a plane (the CTU maps' table, docs/sensors.md).
+  double cloth_margin = 0.003;
+  /// Fit the quadratic bend of TablePlane after the plane (off: a plane only).
+  bool fit_bend = true;
   int ransac_iterations = 300;   ///< 3-point hypotheses (deterministic from `seed`)
   std::uint64_t seed = 1;
   int sample_stride = 4;         ///< [px] the RANSAC scores every stride-th pixel in u and v

@@ -1,5 +1,5 @@
 # The composed parse (perception/parse.h), its JSON and pictures, on synthetic and real maps.
-cb_add_test(perception_parse_test parse_test.cpp)
+cb_add_test(perception_parse_test parse_test.cpp noise_parse_test.cpp)
 target_link_libraries(perception_parse_test PRIVATE cb_perception nlohmann_json::nlohmann_json)
 # `clothbench parse` end to end (bad input must give exit code 1 and a clear message).
 if(TARGET clothbench)

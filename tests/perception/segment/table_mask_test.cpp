@@ -7,9 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "cell/error.h"
+#include "cell/io/depth_png.h"
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
 
 namespace cb::perception {
 namespace {
@@ -112,6 +116,26 @@ TEST(TableMask, DeterministicFromTheSeed) {
   const TableMask b = SegmentClothFromDepth(d, Cam(), DepthNoise::Kinect(570.3));
   EXPECT_EQ(cv::countNonZero(a.mask != b.mask), 0);
   EXPECT_EQ(a.plane.offset, b.plane.offset);
+}
+
+// The three real CTU Kinect maps (garments spread on a table, camera looking down; fx 570.3
+// assumed, see the data README): a table is found, and the garment fills a plausible part of
+// the view. Pictures in the temp folder for inspection (docs/sensors.md shows the counts).
+TEST(TableMask, RealKinectMapsFindTheTableAndAGarment) {
+  for (const char* name : {"cloD00023.png", "cloD01158.png", "cloD02321.png"}) {
+    const cv::Mat d =
+        io::ReadDepthPng16(std::string(CB_SHARED_DIR) + "/data/ctu-spread-garments/" + name);
+    const TableMask m = SegmentClothFromDepth(d, Cam(), DepthNoise::Kinect(570.3));
+    ASSERT_TRUE(m.ok) << name << ": " << m.reason;
+    const int cloth = cv::countNonZero(m.mask);
+    std::cout << name << ": table rms " << m.table_rms * 1e3 << " mm, cloth " << cloth << " px ("
+              << 100.0 * cloth / m.depth_pixels << " % of the pixels with depth)\n";
+    cv::imwrite((std::filesystem::temp_directory_path() / (std::string("cb_mask_") + name)).string(),
+                m.mask);
+    EXPECT_GT(cloth, m.depth_pixels / 20) << name;
+    EXPECT_LT(cloth, m.depth_pixels / 2) << name;
+    EXPECT_LT(m.table_rms, 2 * DepthNoise::Kinect(570.3).TotalSigma(1.3)) << name;
+  }
 }
 
 }  // namespace
