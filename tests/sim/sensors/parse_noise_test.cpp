@@ -17,8 +17,8 @@ using perception::ParseOptions;
 
 CameraModel Cam() { return XtionCamera(CameraModel::DefaultOverhead().world_T_camera); }
 
-perception::testing::SyntheticOptions Shallow() {
-  perception::testing::SyntheticOptions o;
+cb::testing::SyntheticOptions Shallow() {
+  cb::testing::SyntheticOptions o;
   o.z_max = 0.03;
   return o;
 }
@@ -43,8 +43,8 @@ Frame Xtion(const Frame& ideal, std::uint64_t seed) {
 // ideal frame; the xtion frames give false wrinkles with the noise-free thresholds (printed) and
 // none with the noise-aware ones.
 TEST(ParseUnderXtion, FlatClothHasNoFalseWrinkles) {
-  const Frame ideal = perception::testing::RenderHeightField(
-      Cam(), [](double, double) { return 0.005; }, perception::testing::Rectangle(0.5, 0.4),
+  const Frame ideal = cb::testing::RenderHeightField(
+      Cam(), [](double, double) { return 0.005; }, cb::testing::Rectangle(0.5, 0.4),
       Shallow());
   EXPECT_EQ(ParseFrame(ideal, Options(true)).wrinkles.size(), 0u);
   int before = 0, after = 0;
@@ -62,9 +62,9 @@ TEST(ParseUnderXtion, FlatClothHasNoFalseWrinkles) {
 
 // A 2 cm Gaussian ridge (sigma 1.5 cm) on the cloth survives the noise-aware thresholds.
 TEST(ParseUnderXtion, ARealWrinkleIsStillFound) {
-  const Frame ideal = perception::testing::RenderHeightField(
-      Cam(), perception::testing::GaussianRidge(0.02, 0.015, 0.5, 0.02, -0.01),
-      perception::testing::Rectangle(0.5, 0.4), Shallow());
+  const Frame ideal = cb::testing::RenderHeightField(
+      Cam(), cb::testing::GaussianRidge(0.02, 0.015, 0.5, 0.02, -0.01),
+      cb::testing::Rectangle(0.5, 0.4), Shallow());
   for (std::uint64_t s : {1, 2, 3}) {
     const auto p = ParseFrame(Xtion(ideal, s), Options(true));
     ASSERT_GE(p.wrinkles.size(), 1u) << "seed " << s;
@@ -75,9 +75,9 @@ TEST(ParseUnderXtion, ARealWrinkleIsStillFound) {
 
 // The depth-only mask of a cloth raised 3 cm (a folded garment) under the xtion model.
 TEST(ParseUnderXtion, DepthOnlyMaskOfANoisyCloth) {
-  const Frame ideal = perception::testing::RenderHeightField(
-      Cam(), [](double, double) { return 0.03; }, perception::testing::Rectangle(0.4, 0.3),
-      perception::testing::SyntheticOptions{});
+  const Frame ideal = cb::testing::RenderHeightField(
+      Cam(), [](double, double) { return 0.03; }, cb::testing::Rectangle(0.4, 0.3),
+      cb::testing::SyntheticOptions{});
   const Frame f = Xtion(ideal, 9);
   const perception::TableMask m = perception::SegmentClothFromDepth(f.depth, f.camera, f.noise);
   ASSERT_TRUE(m.ok) << m.reason;
