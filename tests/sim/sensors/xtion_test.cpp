@@ -45,6 +45,14 @@ struct Plane {
   }
 };
 
+// Nguyen, Izadi and Lovell 2012, written out here (not the model's own function), and the
+// Khoshelham and Elberink 2012 step z^2 / (8 f b) with b = 0.075 m.
+double NguyenSigma(double z, double theta) {
+  const double g = theta / (kPi / 2 - theta);
+  return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4) + 0.0001 / std::sqrt(z) * g * g;
+}
+double KinectStep(double z, double fx) { return z * z * 0.125 / (fx * 0.075); }
+
 struct Residuals {
   int n = 0;
   double mean_normalised = 0, std_normalised = 0;  // residual / expected sigma
@@ -53,16 +61,16 @@ struct Residuals {
 
 // Residuals of the measured depth to the true plane over the central `half` px square.
 Residuals Measure(const cv::Mat& noisy, const Plane& p, const CameraModel& c, int half,
-                  const XtionOptions& o, bool with_quantisation) {
+                  bool with_quantisation) {
   std::vector<double> r, q;
   for (int v = c.height / 2 - half; v < c.height / 2 + half; ++v)
     for (int u = c.width / 2 - half; u < c.width / 2 + half; ++u) {
       const float z = noisy.at<float>(v, u);
       if (!std::isfinite(z)) continue;
       const double zt = p.DepthAt(c, u, v);
-      double s = o.AxialSigma(zt, p.IncidenceAt(c, u, v));
+      double s = NguyenSigma(zt, p.IncidenceAt(c, u, v));
       if (with_quantisation) {
-        const double step = zt * zt * o.disparity_step / (c.fx * o.baseline);
+        const double step = KinectStep(zt, c.fx);
         s = std::sqrt(s * s + step * step / 12);
       }
       r.push_back(z - zt);
@@ -99,14 +107,14 @@ TEST(XtionNoise, AxialSpreadFollowsNguyenWithoutBias) {
     for (double tilt_deg : {0.0, 30.0, 60.0}) {
       const Plane p{z0, tilt_deg * kPi / 180};
       const cv::Mat noisy = ApplyXtionNoise(p.Depth(c), c, o, 7, 0);
-      const Residuals r = Measure(noisy, p, c, 60, o, false);
+      const Residuals r = Measure(noisy, p, c, 60, false);
       SCOPED_TRACE("z0 " + std::to_string(z0) + " tilt " + std::to_string(tilt_deg));
       ASSERT_GT(r.n, 14000);  // 120 x 120 px minus nothing: no dropout at <= 60 deg, no edge
       const double tol_sd = 5.0 / std::sqrt(2.0 * r.n), tol_mean = 5.0 / std::sqrt(r.n);
       EXPECT_NEAR(r.std_normalised, 1.0, tol_sd);
       EXPECT_NEAR(r.mean_normalised, 0.0, tol_mean);
       // and the raw spread near the centre is the formula's (within the spread of theta, z)
-      const double s_centre = o.AxialSigma(z0, tilt_deg * kPi / 180);
+      const double s_centre = NguyenSigma(z0, tilt_deg * kPi / 180);
       EXPECT_NEAR(r.std_metres / s_centre, 1.0, 0.15);
     }
 }
@@ -119,7 +127,7 @@ TEST(XtionNoise, QuantisedSpreadAddsTheRoundingError) {
   o.lateral = false;
   for (double z0 : {0.6, 1.0, 1.5}) {
     const Plane p{z0, 0.0};
-    const Residuals r = Measure(ApplyXtionNoise(p.Depth(c), c, o, 3, 0), p, c, 60, o, true);
+    const Residuals r = Measure(ApplyXtionNoise(p.Depth(c), c, o, 3, 0), p, c, 60, true);
     SCOPED_TRACE("z0 " + std::to_string(z0));
     EXPECT_NEAR(r.std_normalised, 1.0, 0.05);  // Sheppard's approximation: a few % at 1.5 m
     EXPECT_NEAR(r.mean_normalised, 0.0, 5.0 / std::sqrt(r.n));
@@ -145,7 +153,7 @@ TEST(XtionNoise, QuantisationStepsHaveThePredictedSize) {
     const std::vector<float> l(levels.begin(), levels.end());
     for (size_t k = 1; k < l.size(); ++k) {
       const double mid = 0.5 * (l[k] + l[k - 1]);
-      const double predicted = mid * mid * o.disparity_step / fb;
+      const double predicted = KinectStep(mid, c.fx);
       EXPECT_NEAR((l[k] - l[k - 1]) / predicted, 1.0, 0.02) << "z0 " << z0 << " level " << k;
       // every level is f b / d for a d on the 1/8 px grid
       const double disparity = fb / l[k] / o.disparity_step;
