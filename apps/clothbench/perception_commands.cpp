@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "apps/clothbench/commands.h"
+#include "cell/cell_spec.h"
 #include "cell/error.h"
 #include "cell/io/frame_io.h"
 #include "perception/parse.h"
@@ -24,6 +25,8 @@ namespace {
 
 struct ParseArgs {
   std::string input, camera, mask, method = "geometry", json, viz, calibration;
+  std::string sensor = "ideal";
+  std::uint64_t sensor_seed = 0;
 };
 
 void RunParse(const ParseArgs& a) {
@@ -31,13 +34,28 @@ void RunParse(const ParseArgs& a) {
   using namespace cb::perception;
   const std::string ext = fs::path(a.input).extension().string();
   Frame frame;
+  SensorKind sensor;
+  try {
+    sensor = SensorKindFromName(a.sensor);
+  } catch (const Error& e) {
+    throw Error(std::string("--sensor: ") + e.what());
+  }
+  if (sensor == SensorKind::kStereoHead)
+    throw Error("--sensor stereo-head: not implemented in this build (choose ideal or xtion)");
   if (ext == ".snap") {
-    // A cloth snapshot: the simulated cell's virtual camera renders it (default overhead).
-    sim::SimCell cell(sim::LoadSnapshot(a.input));
+    // A cloth snapshot: the simulated cell's virtual camera renders it (default overhead), or
+    // the xtion model on top of it (docs/sensors.md).
+    sim::SimCellOptions so;
+    so.sensor = sensor;
+    so.sensor_seed = a.sensor_seed;
+    if (sensor == SensorKind::kXtion) so.camera = sim::XtionCamera(so.camera.world_T_camera);
+    sim::SimCell cell(sim::LoadSnapshot(a.input), so);
     frame = cell.Sensor().Capture();
   } else {
     if (a.camera.empty()) throw Error(a.input + ": --camera CAM.yaml is required for a depth PNG");
     frame = io::LoadFrame(a.input, a.camera, a.mask);
+    // a depth map from a Kinect-class sensor: its noise model (docs/sensors.md)
+    if (sensor == SensorKind::kXtion) frame.noise = DepthNoise::Kinect(frame.camera.fx);
   }
   // A frame without a pixel to perceive gives an empty parse with undefined (NaN) flatness
   // (docs/perception.md); it is most often a wrong file, so say which instead of only "nan %".
@@ -60,6 +78,14 @@ void RunParse(const ParseArgs& a) {
   opt.method = ParseMethodFromName(a.method);
   if (!a.calibration.empty()) opt.calibration = ReadFlatnessCalibration(a.calibration);
   const Parse p = ParseFrame(frame, opt);
+  if (!frame.noise.None() && frame.mask.empty()) {
+    if (p.depth_mask.ok)
+      spdlog::info("cloth mask from depth: {} px above the table plane (table rms {:.1f} mm)",
+                   cv::countNonZero(p.depth_mask.mask), p.depth_mask.table_rms * 1e3);
+    else
+      spdlog::warn("{}: cloth mask from depth: {}; the parse is empty", a.input,
+                   p.depth_mask.reason);
+  }
   if (!a.json.empty()) {
     std::ofstream out(a.json);
     if (!out) throw Error(a.json + ": cannot write the parse JSON");
@@ -68,7 +94,9 @@ void RunParse(const ParseArgs& a) {
     spdlog::info("wrote {}", a.json);
   }
   if (!a.viz.empty()) {
-    const auto files = viz::WriteParsePictures(a.viz, frame, p, opt.flatness);
+    Frame shown = frame;  // the pictures show the depth-only mask when the parse made one
+    if (p.depth_mask.ok && frame.mask.empty()) shown.mask = p.depth_mask.mask;
+    const auto files = viz::WriteParsePictures(a.viz, shown, p, opt.flatness);
     spdlog::info("wrote {} pictures to {}", files.size(), a.viz);
   }
   std::cout << p.Summary() << "\n";
@@ -167,6 +195,12 @@ void RegisterPerceptionCommands(CLI::App& app) {
   parse->add_option("--camera", args->camera, "camera YAML (K, D, width, height, world_T_camera)");
   parse->add_option("--mask", args->mask, "cloth mask PNG (default: every pixel with depth)");
   parse->add_option("--method", args->method, "geometry | clustering")->capture_default_str();
+  parse->add_option("--sensor", args->sensor,
+                    "ideal | xtion: the sensor the depth came from; xtion follows its noise "
+                    "model and, without --mask, finds the cloth from depth (docs/sensors.md)")
+      ->capture_default_str();
+  parse->add_option("--sensor-seed", args->sensor_seed, "noise seed of --sensor xtion on a .snap")
+      ->capture_default_str();
   parse->add_option("--json", args->json, "write the parse as JSON here");
   parse->add_option("--viz", args->viz, "write pictures (PNG) into this folder");
   parse->add_option("--calibration", args->calibration,
