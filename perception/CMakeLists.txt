@@ -6,7 +6,7 @@
 #   stereo/    cb_perception_stereo    C3D-style stereo matcher, calibration, triangulation
 #   recognition/  cb_perception_recognition_*  clothing recognition (ch. 5-6): classifiers
 # and cb_perception (this folder's parse.cpp etc.) which composes them.
-cb_add_subdirs(surface wrinkles baseline flatness stereo recognition)
+cb_add_subdirs(surface wrinkles baseline flatness segment stereo recognition)
 
 # cb_perception: the composed parse (parse.h) and its pictures (viz/), over every stage library.
 add_library(cb_perception
@@ -14,6 +14,6 @@ add_library(cb_perception
   viz/viz.cpp
 )
 target_link_libraries(cb_perception PUBLIC cb_perception_surface cb_perception_wrinkles
-                      cb_perception_baseline cb_perception_flatness opencv_imgproc opencv_imgcodecs
+                      cb_perception_baseline cb_perception_flatness cb_perception_segment opencv_imgproc opencv_imgcodecs
                       PRIVATE nlohmann_json::nlohmann_json)
 cb_warnings(cb_perception)
