@@ -3,6 +3,7 @@
 #   wrinkles/  cb_perception_wrinkles  tracking, grouping, splitting, triplets, grasp candidates
 #   baseline/  cb_perception_baseline  clustering baseline (thesis 3.4)
 #   flatness/  cb_perception_flatness  global / local flatness, coverage
+#   segment/   cb_perception_segment   cloth mask from depth alone (table plane)
 #   stereo/    cb_perception_stereo    C3D-style stereo matcher, calibration, triangulation
 #   recognition/  cb_perception_recognition_*  clothing recognition (ch. 5-6): classifiers
 # and cb_perception (this folder's parse.cpp etc.) which composes them.
