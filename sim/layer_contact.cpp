@@ -227,22 +227,41 @@ void LayerContact::FindCandidates(const btSoftBody& cloth) {
   }
 }
 
+// A pair's geometry now: the face's vertices, its unit normal towards the node's side, the
+// node's distance along it and its barycentric coordinates (unclamped) over the face.
+struct LayerContact::PairView {
+  btSoftBody::Node* v[3];
+  btSoftBody::Node* node;
+  btVector3 normal;
+  btScalar dist;
+  btScalar b[3];
+  bool OverFace() const { return b[0] >= -kEdgeSlack && b[1] >= -kEdgeSlack && b[2] >= -kEdgeSlack; }
+};
+
+bool LayerContact::View(btSoftBody& cloth, const Pair& pr, PairView* out) const {
+  const auto& t = topo_.triangles[pr.face];
+  PairView& w = *out;
+  for (int i = 0; i < 3; ++i) w.v[i] = &cloth.m_nodes[t[i]];
+  w.node = &cloth.m_nodes[pr.node];
+  w.normal = (w.v[1]->m_x - w.v[0]->m_x).cross(w.v[2]->m_x - w.v[0]->m_x);
+  const btScalar len = w.normal.length();
+  if (len <= 1e-12f) return false;
+  w.normal *= pr.side / len;
+  w.dist = btDot(w.node->m_x - w.v[0]->m_x, w.normal);
+  return Barycentric(w.node->m_x, w.v[0]->m_x, w.v[1]->m_x, w.v[2]->m_x, &w.b[0], &w.b[1], &w.b[2]);
+}
+
 void LayerContact::Project(btSoftBody& cloth) {
   const btScalar floor = params_.floor + 0.0005f;
   for (Pair& pr : pairs_) {
-    const auto& t = topo_.triangles[pr.face];
-    btSoftBody::Node* v[3] = {&cloth.m_nodes[t[0]], &cloth.m_nodes[t[1]], &cloth.m_nodes[t[2]]};
-    btSoftBody::Node& np = cloth.m_nodes[pr.node];
-    btVector3 nrm = (v[1]->m_x - v[0]->m_x).cross(v[2]->m_x - v[0]->m_x);
-    const btScalar len = nrm.length();
-    if (len <= 1e-12f) continue;
-    nrm *= pr.side / len;  // towards the node's side
-    const btScalar dist = btDot(np.m_x - v[0]->m_x, nrm);
+    PairView pv;
+    if (!View(cloth, pr, &pv) || pv.dist >= pr.target || !pv.OverFace()) continue;
+    btSoftBody::Node* const* v = pv.v;
+    btSoftBody::Node& np = *pv.node;
+    const btVector3& nrm = pv.normal;
+    const btScalar dist = pv.dist;
     const btScalar d = pr.target;
-    if (dist >= d) continue;
-    btScalar b[3];
-    if (!Barycentric(np.m_x, v[0]->m_x, v[1]->m_x, v[2]->m_x, &b[0], &b[1], &b[2])) continue;
-    if (b[0] < -kEdgeSlack || b[1] < -kEdgeSlack || b[2] < -kEdgeSlack) continue;
+    btScalar (&b)[3] = pv.b;
     for (btScalar& bi : b) bi = std::clamp<btScalar>(bi, 0, 1);
     // held nodes do not move; a node lying on the table is not pushed into it
     const btScalar wp = np.m_im > 0 && !(np.m_x.z() <= floor && nrm.z() < 0) ? np.m_im : 0;
@@ -270,15 +289,12 @@ void LayerContact::Friction(btSoftBody& cloth) const {
   const btScalar mu_s = params_.mu_static, mu_k = params_.mu_kinetic;
   for (const Pair& pr : pairs_) {
     if (pr.push <= 0) continue;
-    const auto& t = topo_.triangles[pr.face];
-    btSoftBody::Node* v[3] = {&cloth.m_nodes[t[0]], &cloth.m_nodes[t[1]], &cloth.m_nodes[t[2]]};
-    btSoftBody::Node& np = cloth.m_nodes[pr.node];
-    btVector3 nrm = (v[1]->m_x - v[0]->m_x).cross(v[2]->m_x - v[0]->m_x);
-    const btScalar len = nrm.length();
-    if (len <= 1e-12f) continue;
-    nrm /= len;
-    btScalar b[3];
-    if (!Barycentric(np.m_x, v[0]->m_x, v[1]->m_x, v[2]->m_x, &b[0], &b[1], &b[2])) continue;
+    PairView pv;
+    if (!View(cloth, pr, &pv)) continue;
+    btSoftBody::Node* const* v = pv.v;
+    btSoftBody::Node& np = *pv.node;
+    const btVector3& nrm = pv.normal;
+    btScalar (&b)[3] = pv.b;
     btScalar sum = 0;
     for (btScalar& bi : b) sum += (bi = std::clamp<btScalar>(bi, 0, 1));
     if (sum <= 0) continue;
@@ -305,17 +321,12 @@ void LayerContact::Friction(btSoftBody& cloth) const {
 void LayerContact::RemoveApproach(btSoftBody& cloth) const {
   const btScalar reach = params_.distance * 1.05f;
   for (const Pair& pr : pairs_) {
-    const auto& t = topo_.triangles[pr.face];
-    btSoftBody::Node* v[3] = {&cloth.m_nodes[t[0]], &cloth.m_nodes[t[1]], &cloth.m_nodes[t[2]]};
-    btSoftBody::Node& np = cloth.m_nodes[pr.node];
-    btVector3 nrm = (v[1]->m_x - v[0]->m_x).cross(v[2]->m_x - v[0]->m_x);
-    const btScalar len = nrm.length();
-    if (len <= 1e-12f) continue;
-    nrm *= pr.side / len;
-    if (btDot(np.m_x - v[0]->m_x, nrm) >= reach) continue;
-    btScalar b[3];
-    if (!Barycentric(np.m_x, v[0]->m_x, v[1]->m_x, v[2]->m_x, &b[0], &b[1], &b[2])) continue;
-    if (b[0] < -kEdgeSlack || b[1] < -kEdgeSlack || b[2] < -kEdgeSlack) continue;
+    PairView pv;
+    if (!View(cloth, pr, &pv) || pv.dist >= reach || !pv.OverFace()) continue;
+    btSoftBody::Node* const* v = pv.v;
+    btSoftBody::Node& np = *pv.node;
+    const btVector3& nrm = pv.normal;
+    btScalar (&b)[3] = pv.b;
     for (btScalar& bi : b) bi = std::clamp<btScalar>(bi, 0, 1);
     btVector3 vrel = np.m_v;
     for (int i = 0; i < 3; ++i) vrel -= v[i]->m_v * b[i];

@@ -64,6 +64,9 @@ class LayerContact {
     float push;  // [m] normal correction accumulated this step
     float vn0;   // [m/s] normal velocity of the node from the face before contact this step
   };
+  // The pair's geometry now (layer_contact.cpp); false for a degenerate face.
+  struct PairView;
+  bool View(btSoftBody& cloth, const Pair& pair, PairView* view) const;
   // True when node p and a vertex of face f are within two rings (kept apart by the links).
   bool Neighbours(int p, int f) const;
   // Broad phase: every node-face pair within distance + margin (spatial grid of node cells).
