@@ -1,7 +1,7 @@
 #pragma once
 // The subset of the ROS-Industrial simple_message protocol that MotoROS (the DX100 controller's
 // ROS server, thesis 2.1.3) speaks: typed messages and their little-endian wire form.
-// docs/hardware.md lists every layout; DESIGN.md section 6 gives the sources.
+// docs/hardware.md lists every layout and the public sources they follow.
 //
 // A frame on the wire: int32 length (of header + body, the length field excluded), then the
 // header (int32 msg_type, comm_type, reply_code), then the body. Every field is a

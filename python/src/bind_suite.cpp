@@ -92,6 +92,22 @@ py::dict Summary(const bench::RunnerSummary& s, const std::string& out) {
 }
 
 // The dual-arm suites (benchmarks/dual_arm/dual_arm_suite.h, thesis 4.6.2).
+// Checks the suite's options, runs it with the GIL released (the policy and progress callables
+// take it back themselves) and drops those callables before the GIL returns, as the run does.
+template <typename Options, typename RunFn>
+py::dict RunReleased(Options& o, const std::string& out, RunFn run) {
+  std::string why;
+  if (!o.IsValid(&why)) throw py::value_error("run_suite: " + why);
+  bench::RunnerSummary s;
+  {
+    py::gil_scoped_release release;
+    s = run(o, out);
+    o.policy_factory = nullptr;
+    o.runner.on_trial_done = nullptr;
+  }
+  return Summary(s, out);
+}
+
 py::dict RunDualArm(const std::string& suite, const std::string& out, py::object policy,
                     std::vector<std::string> only, std::optional<int> max_iterations, int jobs,
                     bool resume, bool pictures, bool write_report,
@@ -120,16 +136,7 @@ py::dict RunDualArm(const std::string& suite, const std::string& out, py::object
       return f(policies::DualArmModeName(mode));
     };
   o.runner.on_trial_done = ProgressFor(std::move(progress));
-  std::string why;
-  if (!o.IsValid(&why)) throw py::value_error("run_suite: " + why);
-  bench::RunnerSummary s;
-  {
-    py::gil_scoped_release release;
-    s = bench::RunDualArmSuite(o, out);
-    o.policy_factory = nullptr;
-    o.runner.on_trial_done = nullptr;
-  }
-  return Summary(s, out);
+  return RunReleased(o, out, bench::RunDualArmSuite);
 }
 
 }  // namespace
@@ -166,16 +173,7 @@ void BindSuite(py::module_& m) {
         o.command_line = "python: clothbench.run_suite('" + suite + "')";
         if (auto f = FactoryFor(std::move(policy), jobs)) o.policy_factory = [f] { return f(""); };
         o.runner.on_trial_done = ProgressFor(std::move(progress));
-        std::string why;
-        if (!o.IsValid(&why)) throw py::value_error("run_suite: " + why);
-        bench::RunnerSummary s;
-        {
-          py::gil_scoped_release release;
-          s = bench::RunFlattenSuite(o, out);
-          o.policy_factory = nullptr;
-          o.runner.on_trial_done = nullptr;
-        }
-        return Summary(s, out);
+        return RunReleased(o, out, bench::RunFlattenSuite);
       },
       py::arg("suite"), py::arg("out"), py::arg("policy") = py::none(),
       py::arg("methods") = std::vector<std::string>{}, py::arg("only") = std::vector<std::string>{},
