@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <mutex>
@@ -106,19 +107,73 @@ std::mutex& MakeCurrentMutex() {
 }
 uint8_t g_dummy_pixel[4] = {0, 0, 0, 0};
 
-constexpr const char* kVertexShader = R"(#version 330 core
+constexpr const char* kVertexShaderBody = R"(
 layout(location = 0) in vec3 a_position;  // world frame [m]
 layout(location = 1) in vec3 a_normal;    // world frame, any length (0 = unknown)
 uniform mat4 u_camera_T_world;
 uniform mat4 u_clip_T_camera;
 out vec3 v_position;  // camera frame (OpenCV: x right, y down, z forward) [m]
 out vec3 v_normal;    // camera frame
+#ifdef CB_TEXTURE
+out vec3 v_world;     // world frame [m], for the solid texture
+#endif
 void main() {
   vec4 p = u_camera_T_world * vec4(a_position, 1.0);
   v_position = p.xyz;
   v_normal = mat3(u_camera_T_world) * a_normal;
+#ifdef CB_TEXTURE
+  v_world = a_position;
+#endif
   gl_Position = u_clip_T_camera * p;
 }
+)";
+
+// The procedural texture (SurfaceTexture): value noise on an integer lattice hashed with a
+// 32-bit integer mixer (the "lowbias32" constants of Wellons' hash-prospector), trilinear with
+// a smoothstep fade, three octaves; woven warp / weft modulation on cloth. Constants arrive as
+// #defines (CB_SEED, CB_SCALE, CB_WEAVE, CB_CONTRAST), so the program is fixed per renderer.
+constexpr const char* kTextureFunctions = R"(
+#ifdef CB_TEXTURE
+in vec3 v_world;
+uint cb_mix(uint x) {
+  x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
+  return x;
+}
+float cb_lattice(ivec3 c, uint salt) {
+  uint h = cb_mix(uint(c.x) ^ cb_mix(uint(c.y) ^ cb_mix(uint(c.z) ^ cb_mix(CB_SEED ^ salt))));
+  return float(h >> 8) * (1.0 / 16777215.0);
+}
+float cb_noise(vec3 p, uint salt) {
+  vec3 f = floor(p);
+  vec3 t = p - f;
+  t = t * t * (3.0 - 2.0 * t);
+  ivec3 c = ivec3(f);
+  float a = mix(cb_lattice(c, salt), cb_lattice(c + ivec3(1, 0, 0), salt), t.x);
+  float b = mix(cb_lattice(c + ivec3(0, 1, 0), salt), cb_lattice(c + ivec3(1, 1, 0), salt), t.x);
+  float d = mix(cb_lattice(c + ivec3(0, 0, 1), salt), cb_lattice(c + ivec3(1, 0, 1), salt), t.x);
+  float e = mix(cb_lattice(c + ivec3(0, 1, 1), salt), cb_lattice(c + ivec3(1, 1, 1), salt), t.x);
+  return mix(mix(a, b, t.y), mix(d, e, t.y), t.z);
+}
+// albedo factor in [1 - CB_CONTRAST, 1]
+float cb_albedo(vec3 w, bool cloth) {
+  float n;
+  if (cloth) {
+    vec3 p = w / CB_SCALE;
+    n = 0.45 * cb_noise(p * 0.25, 1u) + 0.35 * cb_noise(p * 0.5, 2u) + 0.2 * cb_noise(p, 3u);
+    // warp and weft: two raised-cosine stripe sets, crossing, over the noise
+    float k = 6.283185307 / CB_WEAVE;
+    float weave = 0.5 + 0.25 * (cos(k * w.x) + cos(k * w.y));
+    n = 0.7 * n + 0.3 * weave;
+  } else {
+    vec3 p = w / (2.0 * CB_SCALE);
+    p.x *= 0.25;  // grain along world x
+    n = 0.5 * cb_noise(p * 0.25, 11u) + 0.3 * cb_noise(p * 0.5, 12u) + 0.2 * cb_noise(p, 13u);
+  }
+  // stretch the noise's concentrated middle towards [0, 1] before the contrast
+  n = clamp((n - 0.5) * 2.2 + 0.5, 0.0, 1.0);
+  return 1.0 - CB_CONTRAST * (1.0 - n);
+}
+#endif
 )";
 
 // Output 0 (R32F): camera z [m], negated on kCloth meshes, so that one float target carries both
@@ -144,7 +199,11 @@ void main() {
   float pp = dot(v_position, v_position);
   if (nn > 1e-30 && pp > 1e-30)
     lambert = abs(dot(v_normal, v_position)) * inversesqrt(nn * pp);
+#ifdef CB_TEXTURE
+  o_bgr = vec4(u_bgr * cb_albedo(v_world, u_is_cloth > 0.5) * (0.25 + 0.75 * lambert), 1.0);
+#else
   o_bgr = vec4(u_bgr * (0.25 + 0.75 * lambert), 1.0);
+#endif
 #endif
 }
 )";
@@ -195,6 +254,18 @@ std::string GlErrorName(GLenum e) {
 
 }  // namespace
 
+bool SurfaceTexture::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(std::isfinite(scale) && scale > 0)) return fail("texture scale must be positive and finite");
+  if (!(std::isfinite(weave_period) && weave_period > 0))
+    return fail("texture weave_period must be positive and finite");
+  if (!(contrast >= 0 && contrast <= 1)) return fail("texture contrast must be in [0, 1]");
+  return true;
+}
+
 bool DepthRendererOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
@@ -207,6 +278,7 @@ bool DepthRendererOptions::IsValid(std::string* why) const {
   if (depth_source != DepthSource::kEyeZFloat && depth_source != DepthSource::kDepthBuffer32F &&
       depth_source != DepthSource::kDepthBuffer24)
     return fail("depth_source is not a known DepthSource");
+  if (texture.enabled && !texture.IsValid(why)) return false;
   return true;
 }
 
@@ -314,10 +386,22 @@ struct DepthRenderer::Impl {
                   std::to_string(camera.height) + " exceeds the GL limit " +
                   std::to_string(limit_w) + "x" + std::to_string(limit_h));
 
-    const GLuint vs = Compile(GL_VERTEX_SHADER, kVertexShader);
+    const bool texture = options.render_rgb && options.texture.enabled;
+    std::string defines;
+    if (texture) {
+      char buf[256];
+      std::snprintf(buf, sizeof(buf),
+                    "#define CB_TEXTURE 1\n#define CB_SEED %uu\n#define CB_SCALE %.9g\n"
+                    "#define CB_WEAVE %.9g\n#define CB_CONTRAST %.9g\n",
+                    static_cast<unsigned>(options.texture.seed), options.texture.scale,
+                    options.texture.weave_period, options.texture.contrast);
+      defines = buf;
+    }
+    const std::string vs_source = std::string("#version 330 core\n") + defines + kVertexShaderBody;
+    const GLuint vs = Compile(GL_VERTEX_SHADER, vs_source.c_str());
     const std::string fs_source = std::string("#version 330 core\n") +
-                                  (options.render_rgb ? "#define CB_RGB 1\n" : "") +
-                                  kFragmentShaderBody;
+                                  (options.render_rgb ? "#define CB_RGB 1\n" : "") + defines +
+                                  (texture ? kTextureFunctions : "") + kFragmentShaderBody;
     const GLuint fs = Compile(GL_FRAGMENT_SHADER, fs_source.c_str());
     program = gl.glCreateProgram();
     gl.glAttachShader(program, vs);

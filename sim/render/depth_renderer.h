@@ -23,6 +23,21 @@ enum class DepthSource : uint8_t {
   kDepthBuffer24 = 2,
 };
 
+/// A procedural surface texture for the colour image: a stereo matcher needs texture on the
+/// cloth and the table (thesis 2.1.5; docs/stereo.md "Rendered stereo pairs"). A solid texture
+/// in world coordinates, so that every camera sees the same pattern on the same surface point.
+/// Cloth meshes get a woven pattern (warp and weft at `weave_period`) over multi-octave value
+/// noise; the table gets noise stretched along world x (a grain) at twice the scale.
+struct SurfaceTexture {
+  bool enabled = false;       ///< off: plain Lambert colour (the default, unchanged images)
+  std::uint32_t seed = 0;     ///< seed of the value-noise lattice (same seed: same pattern)
+  double scale = 0.004;       ///< [m] lattice spacing of the finest noise octave on the cloth
+  double weave_period = 0.008;  ///< [m] period of the cloth's warp / weft modulation
+  double contrast = 0.6;      ///< modulation depth in [0, 1]: albedo in [1 - contrast, 1]
+  /// True when scale and weave_period are positive and finite and contrast is in [0, 1].
+  bool IsValid(std::string* why) const;
+};
+
 /// Options of the virtual depth camera (thesis 3.3: a depth camera over the table).
 struct DepthRendererOptions {
   /// [m] near clipping plane; surfaces closer read as no data. 5 cm: nothing in the cell comes
@@ -34,6 +49,8 @@ struct DepthRendererOptions {
   bool render_rgb = true;
   /// See DepthSource; the default is the precise one.
   DepthSource depth_source = DepthSource::kEyeZFloat;
+  /// Texture of the colour image (used when render_rgb); off by default.
+  SurfaceTexture texture;
 
   /// True when 0 < near_clip < far_clip, both finite.
   bool IsValid(std::string* why) const;
