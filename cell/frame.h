@@ -20,6 +20,9 @@ struct Frame {
   double timestamp = 0.0;  ///< seconds: simulated time in the sim, capture time on hardware
   /// The sensor's depth error model (cell/depth_noise.h); zero for the ideal renderer.
   DepthNoise noise;
+  /// Empty when the sensor produced depth; otherwise why this frame has none (its depth is all
+  /// NaN), e.g. a stereo pair without texture to match (sim/sensors/stereo_head.h).
+  std::string fault;
 
   /// Checks types and sizes (depth, mask, rgb agree with the camera) without touching pixels.
   bool IsValid(std::string* why) const;

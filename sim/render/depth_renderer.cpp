@@ -157,17 +157,17 @@ float cb_noise(vec3 p, uint salt) {
 // albedo factor in [1 - CB_CONTRAST, 1]
 float cb_albedo(vec3 w, bool cloth) {
   float n;
+  vec3 p = w / CB_SCALE;
   if (cloth) {
-    vec3 p = w / CB_SCALE;
-    n = 0.45 * cb_noise(p * 0.25, 1u) + 0.35 * cb_noise(p * 0.5, 2u) + 0.2 * cb_noise(p, 3u);
+    n = 0.3 * cb_noise(p * 0.25, 1u) + 0.35 * cb_noise(p * 0.5, 2u) + 0.35 * cb_noise(p, 3u);
     // warp and weft: two raised-cosine stripe sets, crossing, over the noise
     float k = 6.283185307 / CB_WEAVE;
     float weave = 0.5 + 0.25 * (cos(k * w.x) + cos(k * w.y));
-    n = 0.7 * n + 0.3 * weave;
+    n = 0.75 * n + 0.25 * weave;
   } else {
-    vec3 p = w / (2.0 * CB_SCALE);
-    p.x *= 0.25;  // grain along world x
-    n = 0.5 * cb_noise(p * 0.25, 11u) + 0.3 * cb_noise(p * 0.5, 12u) + 0.2 * cb_noise(p, 13u);
+    // the table: isotropic noise (a grain along the baseline would leave the matcher
+    // ambiguous), its own lattice, a coarser finest octave
+    n = 0.3 * cb_noise(p * 0.2, 11u) + 0.35 * cb_noise(p * 0.4, 12u) + 0.35 * cb_noise(p * 0.8, 13u);
   }
   // stretch the noise's concentrated middle towards [0, 1] before the contrast
   n = clamp((n - 0.5) * 2.2 + 0.5, 0.0, 1.0);

@@ -27,7 +27,7 @@ enum class DepthSource : uint8_t {
 /// cloth and the table (thesis 2.1.5; docs/stereo.md "Rendered stereo pairs"). A solid texture
 /// in world coordinates, so that every camera sees the same pattern on the same surface point.
 /// Cloth meshes get a woven pattern (warp and weft at `weave_period`) over multi-octave value
-/// noise; the table gets noise stretched along world x (a grain) at twice the scale.
+/// noise; the table gets isotropic noise on its own lattice, its finest octave 1.25 x coarser.
 struct SurfaceTexture {
   bool enabled = false;       ///< off: plain Lambert colour (the default, unchanged images)
   std::uint32_t seed = 0;     ///< seed of the value-noise lattice (same seed: same pattern)

@@ -77,8 +77,8 @@ TEST(StereoRenderer, TexturedPlaneAtKnownDistanceShiftsByTheExpectedDisparity) {
   std::printf("mean |L - R shifted|: d=30 %.2f, 39 %.2f, 40 %.2f, 41 %.2f\n", far, before, at,
               after);
   EXPECT_LT(at, 2.5);
-  EXPECT_GT(before, 2 * at);
-  EXPECT_GT(after, 2 * at);
+  EXPECT_GT(before, 10 * at);
+  EXPECT_GT(after, 10 * at);
   EXPECT_GT(far, 10 * at);
   // the texture has contrast to match on: grey sigma of the table well above the matcher's 1
   cv::Mat grey;
