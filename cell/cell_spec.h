@@ -29,12 +29,27 @@ struct SimStateSpec {
 enum class SensorKind {
   kIdeal,       ///< the exact renderer (sim/render/): the default, unchanged
   kXtion,       ///< Xtion / Kinect-class structured light (sim/sensors/xtion.h)
-  kStereoHead,  ///< the thesis's stereo head (2.2); named here, not built yet: MakeCell refuses it
+  kStereoHead,  ///< the thesis's stereo head (2.1.2-2.1.5), simulated (sim/sensors/stereo_head.h)
 };
 /// "ideal" / "xtion" / "stereo-head".
 const char* SensorKindName(SensorKind kind);
 /// Parses a sensor name; throws cb::Error naming the accepted names otherwise.
 SensorKind SensorKindFromName(std::string_view name);
+
+/// The stereo head's options from the cell YAML (`stereo_head:`, docs/sensors.md); an empty
+/// field keeps the preset's value. Data only: sim/sensors/stereo_head.h has the meaning.
+struct StereoHeadSpec {
+  /// false: the CloPeMa head scaled to 640 px wide (640 x 424, the default, fast);
+  /// true: its full 4928 x 3264 (YAML `preset: clopema`; `preset: scaled` is the default).
+  bool full_resolution = false;
+  std::optional<std::array<int, 2>> resolution;  ///< [px] width, height (focal scales with width)
+  std::optional<double> focal;                   ///< [px] at the chosen resolution
+  std::optional<double> baseline;                ///< [m]
+  std::optional<double> vergence;                ///< [rad] (YAML: vergence_deg in degrees)
+  std::array<double, 2> distortion{0, 0};        ///< radial k1, k2 of both lenses
+  std::uint32_t texture_seed = 0;                ///< seed of the procedural surface texture
+  std::optional<std::array<double, 2>> depth_range;  ///< [m] searched z range, min and max
+};
 
 struct CellSpec {
   std::string backend = "sim";  ///< "sim" (the hardware backend is not part of this build)
@@ -46,6 +61,8 @@ struct CellSpec {
   SensorKind sensor = SensorKind::kIdeal;  ///< the depth sensor (docs/sensors.md)
   /// Seed of a noisy sensor's random streams (capture k uses a stream from seed and k).
   std::uint64_t sensor_seed = 0;
+  /// The stereo head's options (used when sensor is kStereoHead).
+  StereoHeadSpec stereo_head;
   /// sim: [m/s] a resting cloth is not stepped while arms move through free space and no node
   /// is faster than this (SimRobotOptions::freeze_speed); empty = the backend's default.
   std::optional<double> freeze_speed;

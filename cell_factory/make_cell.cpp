@@ -14,6 +14,30 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
+// The stereo head of the cell YAML's `stereo_head:` (docs/sensors.md): the preset, then each
+// field given.
+sim::StereoHeadOptions StereoOptions(const StereoHeadSpec& h) {
+  sim::StereoHeadOptions o;
+  const sim::StereoHeadGeometry full = sim::StereoHeadGeometry::ClopemaHead();
+  sim::StereoHeadGeometry g = h.full_resolution ? full : o.geometry;
+  if (h.resolution) {
+    g = full.Scaled((*h.resolution)[0]);
+    g.height = (*h.resolution)[1];
+  }
+  if (h.focal) g.focal = *h.focal;
+  if (h.baseline) g.baseline = *h.baseline;
+  if (h.vergence) g.vergence = *h.vergence;
+  g.k1 = h.distortion[0];
+  g.k2 = h.distortion[1];
+  o.geometry = g;
+  o.render.texture.seed = h.texture_seed;
+  if (h.depth_range) {
+    o.min_depth = (*h.depth_range)[0];
+    o.max_depth = (*h.depth_range)[1];
+  }
+  return o;
+}
+
 sim::SimCellOptions SimOptions(const CellSpec& spec) {
   sim::SimCellOptions o;
   o.urdf = spec.urdf;
@@ -25,6 +49,7 @@ sim::SimCellOptions SimOptions(const CellSpec& spec) {
   o.render.render_rgb = spec.render_rgb;
   o.sensor = spec.sensor;
   o.sensor_seed = spec.sensor_seed;
+  if (spec.sensor == SensorKind::kStereoHead) o.stereo = StereoOptions(spec.stereo_head);
   if (spec.freeze_speed) o.robot.freeze_speed = *spec.freeze_speed;
   if (spec.solver_iterations) o.world.solver_iterations = *spec.solver_iterations;
   if (spec.table_size) {
@@ -81,10 +106,6 @@ MadeCell MakeSimCell(const CellSpec& spec) {
 MadeCell MakeCell(const CellSpec& spec) {
   std::string why;
   if (!spec.IsValid(&why)) throw Error("cell spec: " + why);
-  // docs/sensors.md: a sensor that is named but not built is refused, never replaced.
-  if (spec.sensor == SensorKind::kStereoHead)
-    throw Error("cell spec: sensor 'stereo-head' is not implemented in this build (choose ideal "
-                "or xtion)");
   return MakeSimCell(spec);
 }
 

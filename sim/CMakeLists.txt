@@ -24,7 +24,7 @@ cb_add_subdirs(robot)
 # SimCell: cb::Cell over the cloth world and the OSMesa depth camera (cb_render).
 if(TARGET cb_render)
   add_library(cb_sim_cell sim_cell.cpp)
-  target_link_libraries(cb_sim_cell PUBLIC cb_sim cb_render cb_sensors)
+  target_link_libraries(cb_sim_cell PUBLIC cb_sim cb_render cb_sensors cb_stereo_head)
   if(TARGET cb_sim_robot)
     target_link_libraries(cb_sim_cell PUBLIC cb_sim_robot)
   endif()

@@ -12,15 +12,16 @@ bool SimCellOptions::IsValid(std::string* why) const {
 #ifdef CB_WITH_SIM_ROBOT
   if (!urdf.empty() && !robot.IsValid(why)) return false;
 #endif
-  if (sensor == SensorKind::kStereoHead) {
-    if (why) *why = "sensor 'stereo-head' is not implemented in the simulated cell yet";
-    return false;
-  }
-  if (sensor != SensorKind::kIdeal && sensor != SensorKind::kXtion) {
+  if (sensor != SensorKind::kIdeal && sensor != SensorKind::kXtion &&
+      sensor != SensorKind::kStereoHead) {
     if (why) *why = "sensor: not a sensor kind the simulated cell knows";
     return false;
   }
   if (sensor == SensorKind::kXtion && !xtion.IsValid(why)) return false;
+  if (sensor == SensorKind::kStereoHead && !stereo.IsValid(why)) {
+    if (why) *why = "stereo head: " + *why;
+    return false;
+  }
   return true;
 }
 
@@ -50,6 +51,29 @@ class SimCell::Sensor_ : public DepthSensor {
     }
 #endif
     return renderer_->Render(meshes, world_->Time());
+  }
+
+ public:
+  // What the stereo head sees now: table, cloth (and the arms, without the shapes within
+  // `housing` of the head's centre: its own housing), and the head's pose over the cloth when
+  // the framing follows it.
+  StereoScene StereoSceneNow(double housing) const {
+    StereoScene s;
+    s.time = world_->Time();
+    TriangleMesh cloth = world_->ClothMesh();
+    Eigen::Isometry3d pose = options_->camera.world_T_camera;
+    if (options_->framing == CameraFraming::kFollowCloth) {
+      pose = OverCloth(cloth);
+      s.world_T_head = pose;
+    }
+    s.meshes.push_back(world_->TableMesh());
+    s.meshes.push_back(std::move(cloth));
+#ifdef CB_WITH_SIM_ROBOT
+    if (arms_ && options_->robot.render) s.meshes.push_back(arms_->Mesh(pose.translation(), housing));
+#else
+    (void)housing;
+#endif
+    return s;
   }
 
  private:
@@ -139,10 +163,19 @@ SimCell::~SimCell() = default;
 void SimCell::MakeSensor() {
   if (options_.sensor == SensorKind::kXtion)
     xtion_ = std::make_unique<XtionSensor>(sensor_.get(), options_.xtion, options_.sensor_seed);
+  if (options_.sensor == SensorKind::kStereoHead) {
+    const Sensor_* scene = sensor_.get();
+    const double housing = options_.stereo.render.near_clip + 0.5 * options_.stereo.geometry.baseline;
+    stereo_ = std::make_unique<StereoHeadSensor>(options_.stereo, options_.camera.world_T_camera,
+                                                 [scene, housing] {
+                                                   return scene->StereoSceneNow(housing);
+                                                 });
+  }
 }
 
 DepthSensor& SimCell::Sensor() {
   if (xtion_) return *xtion_;
+  if (stereo_) return *stereo_;
   return *sensor_;
 }
 

@@ -12,6 +12,7 @@
 #include "sim/cloth_world.h"
 #include "sim/render/depth_renderer.h"
 #include "sim/robot/sim_arms.h"
+#include "sim/sensors/stereo_head.h"
 #include "sim/sensors/xtion.h"
 #include "sim/snapshot.h"
 
@@ -28,10 +29,12 @@ struct SimCellOptions {
   DepthRendererOptions render;
   /// The depth sensor (docs/sensors.md): kIdeal = the renderer's exact depth (bit for bit as
   /// before sensors could be chosen); kXtion = the renderer wrapped by XtionSensor with `xtion`
-  /// and `sensor_seed`. kStereoHead is not built yet and is refused.
+  /// and `sensor_seed`; kStereoHead = StereoHeadSensor with `stereo`, the head's centre at
+  /// `camera`'s pose (its intrinsics are the head's own; frames carry the left camera).
   SensorKind sensor = SensorKind::kIdeal;
   std::uint64_t sensor_seed = 0;
   XtionOptions xtion;
+  StereoHeadOptions stereo;
   /// URDF of the cell's arms (e.g. urdf/clopema.urdf, docs/robot.md). Empty: no arms, the
   /// pull-only cell of the flattening benchmark (bit for bit as before the arms existed).
   std::string urdf;
@@ -88,6 +91,7 @@ class SimCell : public Cell {
   std::unique_ptr<Sensor_> sensor_;
   std::unique_ptr<GroundTruth_> truth_;
   std::unique_ptr<XtionSensor> xtion_;  ///< wraps sensor_ when options.sensor is kXtion
+  std::unique_ptr<StereoHeadSensor> stereo_;  ///< when options.sensor is kStereoHead
 };
 
 }  // namespace cb::sim

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -42,6 +43,76 @@ std::string Resolve(const std::string& path, const std::string& file) {
   return p.is_absolute() ? file : (fs::path(path).parent_path() / p).lexically_normal().string();
 }
 
+// `stereo_head:` (docs/sensors.md); each value is checked at its own line.
+void ReadStereoHead(const std::string& path, const YAML::Node& h, CellSpec* s) {
+  if (s->sensor != SensorKind::kStereoHead)
+    throw Error(Where(path, h) + ": field 'stereo_head': only for sensor: stereo-head");
+  if (!h.IsMap()) throw Error(Where(path, h) + ": field 'stereo_head': expected a map");
+  OnlyKnown(path, h, {"preset", "resolution", "focal", "baseline", "vergence_deg", "distortion",
+                      "texture_seed", "depth_range"});
+  StereoHeadSpec& o = s->stereo_head;
+  auto positive = [&](const char* key, const char* field, const char* what) {
+    const double v = As<double>(path, h[key], field, what);
+    if (!(std::isfinite(v) && v > 0)) throw Error(Where(path, h[key]) + ": field '" + field +
+                                                  "': expected " + what);
+    return v;
+  };
+  if (h["preset"]) {
+    const std::string p = As<std::string>(path, h["preset"], "stereo_head.preset",
+                                          "scaled or clopema");
+    if (p != "scaled" && p != "clopema")
+      throw Error(Where(path, h["preset"]) + ": field 'stereo_head.preset': unknown preset '" +
+                  p + "' (expected scaled or clopema)");
+    o.full_resolution = p == "clopema";
+  }
+  if (const YAML::Node r = h["resolution"]) {
+    const char* what = "[width, height] in pixels, each in [16, 8192]";
+    if (!r.IsSequence() || r.size() != 2)
+      throw Error(Where(path, r) + ": field 'stereo_head.resolution': expected " + what);
+    std::array<int, 2> wh{};
+    for (int k = 0; k < 2; ++k) {
+      wh[k] = As<int>(path, r[k], "stereo_head.resolution", what);
+      if (wh[k] < 16 || wh[k] > 8192)
+        throw Error(Where(path, r) + ": field 'stereo_head.resolution': expected " + what);
+    }
+    o.resolution = wh;
+  }
+  if (h["focal"]) o.focal = positive("focal", "stereo_head.focal", "a focal length > 0 [px]");
+  if (h["baseline"])
+    o.baseline = positive("baseline", "stereo_head.baseline", "a length > 0 [m]");
+  if (h["vergence_deg"]) {
+    const char* what = "an angle in (-60, 60) degrees";
+    const double v = As<double>(path, h["vergence_deg"], "stereo_head.vergence_deg", what);
+    if (!(std::abs(v) < 60))
+      throw Error(Where(path, h["vergence_deg"]) + ": field 'stereo_head.vergence_deg': expected " +
+                  what);
+    o.vergence = v * 3.14159265358979323846 / 180.0;
+  }
+  if (const YAML::Node d = h["distortion"]) {
+    const char* what = "[k1, k2], each in (-1, 1)";
+    if (!d.IsSequence() || d.size() != 2)
+      throw Error(Where(path, d) + ": field 'stereo_head.distortion': expected " + what);
+    for (int k = 0; k < 2; ++k) {
+      o.distortion[k] = As<double>(path, d[k], "stereo_head.distortion", what);
+      if (!(std::abs(o.distortion[k]) < 1))
+        throw Error(Where(path, d) + ": field 'stereo_head.distortion': expected " + what);
+    }
+  }
+  if (h["texture_seed"])
+    o.texture_seed = As<std::uint32_t>(path, h["texture_seed"], "stereo_head.texture_seed",
+                                       "a whole number in [0, 4294967295]");
+  if (const YAML::Node z = h["depth_range"]) {
+    const char* what = "[min, max] in metres, 0 < min < max";
+    if (!z.IsSequence() || z.size() != 2)
+      throw Error(Where(path, z) + ": field 'stereo_head.depth_range': expected " + what);
+    const double a = As<double>(path, z[0], "stereo_head.depth_range", what);
+    const double b = As<double>(path, z[1], "stereo_head.depth_range", what);
+    if (!(std::isfinite(a) && std::isfinite(b) && a > 0 && b > a))
+      throw Error(Where(path, z) + ": field 'stereo_head.depth_range': expected " + what);
+    o.depth_range = std::array<double, 2>{a, b};
+  }
+}
+
 }  // namespace
 
 void ReadCellYaml(const std::string& path, CellSpec* spec) {
@@ -54,7 +125,7 @@ void ReadCellYaml(const std::string& path, CellSpec* spec) {
   }
   if (!root.IsMap()) throw Error(path + ": expected a map of cell fields");
   OnlyKnown(path, root, {"backend", "urdf", "camera", "camera_framing", "render_rgb", "sensor",
-                         "sensor_seed", "sim"});
+                         "sensor_seed", "sim", "stereo_head"});
   CellSpec s = *spec;
   if (root["backend"]) s.backend = As<std::string>(path, root["backend"], "backend", "a string");
   if (root["urdf"])
@@ -83,6 +154,7 @@ void ReadCellYaml(const std::string& path, CellSpec* spec) {
   if (root["sensor_seed"])
     s.sensor_seed = As<std::uint64_t>(path, root["sensor_seed"], "sensor_seed",
                                       "a non-negative whole number");
+  if (const YAML::Node h = root["stereo_head"]) ReadStereoHead(path, h, &s);
   if (root["render_rgb"]) s.render_rgb = As<bool>(path, root["render_rgb"], "render_rgb", "true or false");
   if (const YAML::Node sim = root["sim"]) {
     if (!sim.IsMap()) throw Error(Where(path, sim) + ": field 'sim': expected a map");

@@ -72,7 +72,7 @@ TEST(CellYaml, MistakesNameTheFileLineAndField) {
   const fs::path d = Dir();
   std::string f = Write(d / "a.yaml", "backend: sim\ncolour: red\n");
   EXPECT_EQ(ErrorOf(f), f + ":2: unknown field 'colour' (expected one of: backend, camera, "
-                            "camera_framing, render_rgb, sensor, sensor_seed, sim, urdf)");
+                            "camera_framing, render_rgb, sensor, sensor_seed, sim, stereo_head, urdf)");
   f = Write(d / "b.yaml", "sim:\n  freeze_speed: fast\n");
   EXPECT_EQ(ErrorOf(f), f + ":2: field 'sim.freeze_speed': expected a speed [m/s]");
   f = Write(d / "c.yaml", "backend: hardware\n");
@@ -115,8 +115,9 @@ TEST(CellYaml, SensorIsReadAndDefaultsToIdeal) {
   ReadCellYaml(Write(d / "x.yaml", "sensor: xtion\nsensor_seed: 42\n"), &s);
   EXPECT_EQ(s.sensor, SensorKind::kXtion);
   EXPECT_EQ(s.sensor_seed, 42u);
-  ReadCellYaml(Write(d / "s.yaml", "sensor: stereo-head\n"), &s);  // named; MakeCell refuses it
+  ReadCellYaml(Write(d / "s.yaml", "sensor: stereo-head\n"), &s);
   EXPECT_EQ(s.sensor, SensorKind::kStereoHead);
+  EXPECT_FALSE(s.stereo_head.full_resolution);
   ReadCellYaml(Write(d / "i.yaml", "sensor: ideal\n"), &s);
   EXPECT_EQ(s.sensor, SensorKind::kIdeal);
 }
@@ -130,6 +131,64 @@ TEST(CellYaml, BadSensorNamesTheFileAndTheField) {
   EXPECT_EQ(ErrorOf(f), f + ":1: field 'sensor': expected ideal, xtion or stereo-head");
   f = Write(d / "c.yaml", "sensor_seed: lots\n");
   EXPECT_EQ(ErrorOf(f), f + ":1: field 'sensor_seed': expected a non-negative whole number");
+}
+
+TEST(CellYaml, StereoHeadOptionsAreRead) {
+  const fs::path d = Dir();
+  CellSpec s;
+  ReadCellYaml(Write(d / "h.yaml",
+                     "sensor: stereo-head\n"
+                     "stereo_head:\n"
+                     "  preset: clopema\n"
+                     "  resolution: [1232, 816]\n"
+                     "  focal: 1500\n"
+                     "  baseline: 0.25\n"
+                     "  vergence_deg: 10\n"
+                     "  distortion: [-0.05, 0.01]\n"
+                     "  texture_seed: 7\n"
+                     "  depth_range: [0.5, 1.5]\n"),
+               &s);
+  const StereoHeadSpec& h = s.stereo_head;
+  EXPECT_TRUE(h.full_resolution);
+  EXPECT_EQ((*h.resolution)[0], 1232);
+  EXPECT_EQ((*h.resolution)[1], 816);
+  EXPECT_EQ(*h.focal, 1500);
+  EXPECT_EQ(*h.baseline, 0.25);
+  EXPECT_NEAR(*h.vergence, 10 * 3.14159265358979323846 / 180, 1e-15);
+  EXPECT_EQ(h.distortion[0], -0.05);
+  EXPECT_EQ(h.distortion[1], 0.01);
+  EXPECT_EQ(h.texture_seed, 7u);
+  EXPECT_EQ((*h.depth_range)[1], 1.5);
+}
+
+TEST(CellYaml, BadStereoHeadOptionsNameTheFileLineAndField) {
+  const fs::path d = Dir();
+  const std::string head = "sensor: stereo-head\nstereo_head:\n";
+  std::string f = Write(d / "a.yaml", head + "  baseline: -0.2\n");
+  EXPECT_EQ(ErrorOf(f), f + ":3: field 'stereo_head.baseline': expected a length > 0 [m]");
+  f = Write(d / "b.yaml", head + "  resolution: [640]\n");
+  EXPECT_EQ(ErrorOf(f), f + ":3: field 'stereo_head.resolution': expected [width, height] in "
+                            "pixels, each in [16, 8192]");
+  f = Write(d / "c.yaml", head + "  resolution: [99999, 480]\n");
+  EXPECT_EQ(ErrorOf(f), f + ":3: field 'stereo_head.resolution': expected [width, height] in "
+                            "pixels, each in [16, 8192]");
+  f = Write(d / "d.yaml", head + "  preset: kinect\n");
+  EXPECT_EQ(ErrorOf(f), f + ":3: field 'stereo_head.preset': unknown preset 'kinect' (expected "
+                            "scaled or clopema)");
+  f = Write(d / "e.yaml", head + "  vergence_deg: 90\n");
+  EXPECT_EQ(ErrorOf(f), f + ":3: field 'stereo_head.vergence_deg': expected an angle in (-60, "
+                            "60) degrees");
+  f = Write(d / "f.yaml", head + "  focal: 500\n  distortion: [0.1, x]\n");
+  EXPECT_EQ(ErrorOf(f), f + ":4: field 'stereo_head.distortion': expected [k1, k2], each in "
+                            "(-1, 1)");
+  f = Write(d / "g.yaml", head + "  depth_range: [1.4, 0.6]\n");
+  EXPECT_EQ(ErrorOf(f), f + ":3: field 'stereo_head.depth_range': expected [min, max] in "
+                            "metres, 0 < min < max");
+  f = Write(d / "h.yaml", head + "  lens: nikkor\n");
+  EXPECT_EQ(ErrorOf(f), f + ":3: unknown field 'lens' (expected one of: baseline, depth_range, "
+                            "distortion, focal, preset, resolution, texture_seed, vergence_deg)");
+  f = Write(d / "i.yaml", "sensor: xtion\nstereo_head:\n  baseline: 0.2\n");
+  EXPECT_EQ(ErrorOf(f), f + ":3: field 'stereo_head': only for sensor: stereo-head");
 }
 
 TEST(SensorKind, NamesRoundTrip) {

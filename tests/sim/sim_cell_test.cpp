@@ -112,18 +112,43 @@ TEST(SimCellTest, MakeCellBuildsTheChosenSensor) {
   EXPECT_NEAR(centre, 1.0, 0.012);
 }
 
-TEST(SimCellTest, AnUnbuiltSensorIsRefusedNotReplaced) {
-  try {
-    MakeCell(FlatCottonSpec(SensorKind::kStereoHead, 0));
-    FAIL() << "stereo-head was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("sensor 'stereo-head' is not implemented"),
-              std::string::npos)
-        << e.what();
-  }
+TEST(SimCellTest, StereoHeadSensorSeesTheFlatClothInTheLeftCamera) {
+  // the default head (640 x 424) 1 m over the table centre: frames carry the left camera, the
+  // triangulated depth of the cloth about 1 m less its thickness, the simulator's mask
+  CellSpec spec = FlatCottonSpec(SensorKind::kStereoHead, 0);
+  MadeCell made = MakeCell(spec);
+  const Frame f = made.cell->Sensor().Capture();
+  std::string why;
+  ASSERT_TRUE(f.IsValid(&why)) << why;
+  EXPECT_TRUE(f.fault.empty()) << f.fault;
+  EXPECT_EQ(f.camera.width, 640);
+  EXPECT_EQ(f.camera.height, 424);
+  EXPECT_NEAR(f.camera.world_T_camera.translation().x(), -0.1, 1e-9);  // half the baseline
+  ASSERT_FALSE(f.rgb.empty());
+  ASSERT_GT(cv::countNonZero(f.mask), 10000);
+  // on the cloth, the depth agrees with the left camera's ground truth to a few mm
+  const auto* head = dynamic_cast<const StereoHeadSensor*>(&made.cell->Sensor());
+  ASSERT_NE(head, nullptr);
+  const cv::Mat& truth = head->last_pair().left.depth;
+  int n = 0, close = 0;
+  for (int v = 0; v < f.depth.rows; ++v)
+    for (int u = 0; u < f.depth.cols; ++u) {
+      if (!f.mask.at<uint8_t>(v, u) || std::isnan(f.depth.at<float>(v, u))) continue;
+      ++n;
+      if (std::abs(f.depth.at<float>(v, u) - truth.at<float>(v, u)) < 3e-3) ++close;
+    }
+  EXPECT_GT(n, 0.7 * cv::countNonZero(f.mask));
+  EXPECT_GT(close, 0.95 * n);
+  // a head that is not valid is refused with the reason
   SimCellOptions o;
   o.sensor = SensorKind::kStereoHead;
-  EXPECT_THROW(SimCell(ClothMaterial{}, o), Error);
+  o.stereo.geometry.baseline = 0;
+  try {
+    SimCell cell(ClothMaterial{}, o);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "sim cell: stereo head: baseline must be positive and finite");
+  }
 }
 
 }  // namespace
