@@ -41,7 +41,9 @@ void RunParse(const ParseArgs& a) {
     throw Error(std::string("--sensor: ") + e.what());
   }
   if (sensor == SensorKind::kStereoHead)
-    throw Error("--sensor stereo-head: not implemented in this build (choose ideal or xtion)");
+    throw Error("--sensor stereo-head: not available to parse (the head renders its own pair in "
+                "a cell: sensor: stereo-head in a cell YAML, docs/sensors.md); choose ideal or "
+                "xtion");
   if (ext == ".snap") {
     // A cloth snapshot: the simulated cell's virtual camera renders it (default overhead), or
     // the xtion model on top of it (docs/sensors.md).
