@@ -122,6 +122,9 @@ int main(int argc, char** argv) {
     app.add_option("--widths", widths_arg, "image widths of the scaled CloPeMa head, comma-separated");
     app.add_option("--out", out_dir, "where rendered.{md,json} and the pictures go");
     app.add_option("--pictures", pictures, "state whose pair, disparity and depths are saved");
+    bool render_full = false;
+    app.add_flag("--render-full", render_full,
+                 "also time the full 4928 x 3264 head's rendering of the flat cloth (no matching)");
     CLI11_PARSE(app, argc, argv);
     std::vector<int> widths;
     {
@@ -254,6 +257,32 @@ int main(int argc, char** argv) {
         }
       }
     if (js.contains("xtion_note")) md += js["xtion_note"].get<std::string>();
+    if (render_full) {
+      // the full head renders (both cameras, texture, no distortion); matching it is not timed
+      cb::sim::SimCellOptions o;  // only for the world's meshes
+      cb::sim::SimCell cell(cotton, o);
+      const cb::sim::TriangleMesh table = cell.world().TableMesh(), cloth = cell.world().ClothMesh();
+      cb::sim::StereoHeadGeometry g = cb::sim::StereoHeadGeometry::ClopemaHead();
+      g.world_T_head = o.camera.world_T_camera;
+      cb::sim::StereoRendererOptions ro;
+      ro.texture.scale = 3.0 / g.focal;
+      ro.texture.weave_period = 2 * ro.texture.scale;
+      cb::sim::StereoRenderer r(g, ro);
+      r.Render({&table, &cloth});  // the first call also builds the GL objects
+      const auto t0 = std::chrono::steady_clock::now();
+      const cb::sim::StereoPair pair = r.Render({&table, &cloth});
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const Errors e = Compare(pair.left.depth, pair.left.depth, pair.left.mask);
+      char line[256];
+      std::snprintf(line, sizeof(line),
+                    "\nThe full head (4928 x 3264) renders the flat cloth pair in %.0f ms (second "
+                    "call; %d cloth pixels in the left image); matching it is not timed here.\n",
+                    ms, e.known);
+      md += line;
+      std::fputs(line, stdout);
+      js["full_head_render_ms"] = ms;
+    }
     md += "\nPictures (" + pictures + ", " + std::to_string(widths.front()) +
           " px): rendered_pair.png (left | right), rendered_disparity.png, "
           "rendered_stereo_depth.png (stereo | truth, 0.9-1.1 m, near = bright, red = no data), "
