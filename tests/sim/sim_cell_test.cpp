@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "cell/error.h"
+#include "cell/io/cell_yaml.h"
 #include "cell_factory/make_cell.h"
 
 namespace cb::sim {
@@ -139,6 +140,19 @@ TEST(SimCellTest, StereoHeadSensorSeesTheFlatClothInTheLeftCamera) {
     }
   EXPECT_GT(n, 0.7 * cv::countNonZero(f.mask));
   EXPECT_GT(close, 0.95 * n);
+  // the committed example cell YAML: its options reach the head
+  CellSpec y;
+  io::ReadCellYaml(std::string(CB_SOURCE_DIR) + "/scenes/cells/stereo_head.yaml", &y);
+  y.state.material = spec.state.material;
+  MadeCell ym = MakeCell(y);
+  const Frame yf = ym.cell->Sensor().Capture();
+  EXPECT_TRUE(yf.fault.empty()) << yf.fault;
+  EXPECT_EQ(yf.camera.width, 480);
+  EXPECT_EQ(yf.camera.height, 318);
+  EXPECT_NEAR(yf.camera.fx, 6000.0 * 480 / 4928, 1e-9);
+  EXPECT_EQ(yf.camera.dist[0], -0.05);
+  EXPECT_EQ(yf.camera.dist[1], 0.01);
+  EXPECT_GT(cv::countNonZero(yf.depth == yf.depth), 0.6 * yf.depth.total());
   // a head that is not valid is refused with the reason
   SimCellOptions o;
   o.sensor = SensorKind::kStereoHead;
