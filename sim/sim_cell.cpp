@@ -69,7 +69,8 @@ class SimCell::Sensor_ : public DepthSensor {
     s.meshes.push_back(world_->TableMesh());
     s.meshes.push_back(std::move(cloth));
 #ifdef CB_WITH_SIM_ROBOT
-    if (arms_ && options_->robot.render) s.meshes.push_back(arms_->Mesh(pose.translation(), housing));
+    if (arms_ && options_->robot.render)
+      s.meshes.push_back(arms_->Mesh(pose.translation(), housing));
 #else
     (void)housing;
 #endif
@@ -165,7 +166,8 @@ void SimCell::MakeSensor() {
     xtion_ = std::make_unique<XtionSensor>(sensor_.get(), options_.xtion, options_.sensor_seed);
   if (options_.sensor == SensorKind::kStereoHead) {
     const Sensor_* scene = sensor_.get();
-    const double housing = options_.stereo.render.near_clip + 0.5 * options_.stereo.geometry.baseline;
+    const double housing =
+        options_.stereo.render.near_clip + 0.5 * options_.stereo.geometry.baseline;
     stereo_ = std::make_unique<StereoHeadSensor>(options_.stereo, options_.camera.world_T_camera,
                                                  [scene, housing] {
                                                    return scene->StereoSceneNow(housing);

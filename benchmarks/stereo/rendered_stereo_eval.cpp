@@ -6,16 +6,15 @@
 //   build/benchmarks/stereo/rendered_stereo_eval [--widths 640,1232] [--out results/stereo]
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -69,8 +68,10 @@ Errors Compare(const cv::Mat& depth, const cv::Mat& truth, const cv::Mat& where)
 }
 
 nlohmann::json ToJson(const Errors& e) {
-  return {{"pixels_with_truth", e.known}, {"answered", e.answered},
-          {"valid_fraction", e.valid_fraction()}, {"median_mm", e.median_mm},
+  return {{"pixels_with_truth", e.known},
+          {"answered", e.answered},
+          {"valid_fraction", e.valid_fraction()},
+          {"median_mm", e.median_mm},
           {"p95_mm", e.p95_mm}};
 }
 
@@ -98,7 +99,8 @@ cv::Mat DisparityPicture(const cv::Mat& dx) {
   cv::Mat scaled;
   cv::Mat d = dx.clone();
   cv::patchNaNs(d, lo);
-  d.convertTo(scaled, CV_8U, 255.0 / std::max(1e-6, hi - lo), -255.0 * lo / std::max(1e-6, hi - lo));
+  d.convertTo(scaled, CV_8U, 255.0 / std::max(1e-6, hi - lo),
+              -255.0 * lo / std::max(1e-6, hi - lo));
   cv::Mat colour;
   cv::applyColorMap(scaled, colour, cv::COLORMAP_JET);
   colour.setTo(cv::Scalar(0, 0, 0), ~finite);
@@ -119,7 +121,8 @@ int main(int argc, char** argv) {
     std::string widths_arg = "640,1232";
     std::string out_dir = std::string(CB_SOURCE_DIR) + "/results/stereo";
     std::string pictures = "state1";
-    app.add_option("--widths", widths_arg, "image widths of the scaled CloPeMa head, comma-separated");
+    app.add_option("--widths", widths_arg,
+                   "image widths of the scaled CloPeMa head, comma-separated");
     app.add_option("--out", out_dir, "where rendered.{md,json} and the pictures go");
     app.add_option("--pictures", pictures, "state whose pair, disparity and depths are saved");
     bool render_full = false;
@@ -136,11 +139,13 @@ int main(int argc, char** argv) {
     const std::string scenes = std::string(CB_SOURCE_DIR) + "/scenes";
 
     std::vector<State> states;
-    states.push_back({"flat", "flat cotton 0.5 x 0.4 m at rest (scenes/materials/cotton.yaml)", {}});
+    states.push_back(
+        {"flat", "flat cotton 0.5 x 0.4 m at rest (scenes/materials/cotton.yaml)", {}});
     for (const char* s : {"state1", "state2", "state3"})
       states.push_back({s, std::string("crumpled, scenes/flatten8/") + s + ".snap",
                         cb::sim::LoadSnapshot(scenes + "/flatten8/" + s + ".snap")});
-    const cb::sim::ClothMaterial cotton = cb::sim::LoadMaterialYaml(scenes + "/materials/cotton.yaml");
+    const cb::sim::ClothMaterial cotton =
+        cb::sim::LoadMaterialYaml(scenes + "/materials/cotton.yaml");
 
     struct Variant {
       std::string name;
@@ -154,7 +159,9 @@ int main(int argc, char** argv) {
     js["command"] = command;
     std::string md =
         "# Simulated stereo head: depth against the renderer's ground truth\n\n"
-        "Made by `build/benchmarks/stereo/" + command + "` (docs/stereo.md, \"Rendered stereo "
+        "Made by `build/benchmarks/stereo/" +
+        command +
+        "` (docs/stereo.md, \"Rendered stereo "
         "pairs\"). The CloPeMa head (StereoHeadGeometry::ClopemaHead: f 6000 px at 4928 px, "
         "baseline 0.2 m, axes crossing at 1 m; focal, baseline and vergence are assumptions) "
         "scaled to each width, its centre 1 m above the table, moved over the cloth's bounding-box "
@@ -164,7 +171,8 @@ int main(int argc, char** argv) {
         "simulator's cloth mask of the left camera. \"distorted\": k1 = -0.08, k2 = 0.02 on both "
         "lenses. Capture = render both + match + triangulate, wall time on a shared 2-core "
         "machine (indicative only).\n\n"
-        "| state | width x height | lenses | valid (all) | median / p95 (all) [mm] | valid (cloth) | "
+        "| state | width x height | lenses | valid (all) | median / p95 (all) [mm] | valid (cloth) "
+        "| "
         "median / p95 (cloth) [mm] | capture [ms] |\n"
         "|---|---|---|---|---|---|---|---|\n";
     js["rows"] = nlohmann::json::array();
@@ -195,11 +203,12 @@ int main(int argc, char** argv) {
           const Errors all = Compare(f.depth, truth, {});
           const Errors cloth = Compare(f.depth, truth, f.mask);
           char row[512];
-          std::snprintf(row, sizeof(row),
-                        "| %s | %d x %d | %s | %.1f %% | %.2f / %.2f | %.1f %% | %.2f / %.2f | %.0f |\n",
-                        st.name.c_str(), f.depth.cols, f.depth.rows, var.name.c_str(),
-                        100 * all.valid_fraction(), all.median_mm, all.p95_mm,
-                        100 * cloth.valid_fraction(), cloth.median_mm, cloth.p95_mm, ms);
+          std::snprintf(
+              row, sizeof(row),
+              "| %s | %d x %d | %s | %.1f %% | %.2f / %.2f | %.1f %% | %.2f / %.2f | %.0f |\n",
+              st.name.c_str(), f.depth.cols, f.depth.rows, var.name.c_str(),
+              100 * all.valid_fraction(), all.median_mm, all.p95_mm, 100 * cloth.valid_fraction(),
+              cloth.median_mm, cloth.p95_mm, ms);
           md += row;
           std::fputs(row, stdout);
           nlohmann::json jr;
@@ -234,12 +243,15 @@ int main(int argc, char** argv) {
             xo.camera = cb::sim::XtionCamera(xo.camera.world_T_camera);
             const Frame xf = make(xo)->Sensor().Capture();
             cv::imwrite(out_dir + "/rendered_xtion_depth.png", DepthPicture(xf.depth, lo, hi));
-            const Errors xe = Compare(xf.depth, [&] {
-              cb::sim::SimCellOptions io;
-              io.camera = xo.camera;
-              io.framing = xo.framing;
-              return make(io)->Sensor().Capture().depth.clone();
-            }(), xf.mask);
+            const Errors xe = Compare(
+                xf.depth,
+                [&] {
+                  cb::sim::SimCellOptions io;
+                  io.camera = xo.camera;
+                  io.framing = xo.framing;
+                  return make(io)->Sensor().Capture().depth.clone();
+                }(),
+                xf.mask);
             char xrow[256];
             std::snprintf(xrow, sizeof(xrow),
                           "\nFor comparison, the Xtion model (docs/sensors.md, 640 x 480, fx 570.3 "
@@ -261,7 +273,8 @@ int main(int argc, char** argv) {
       // the full head renders (both cameras, texture, no distortion); matching it is not timed
       cb::sim::SimCellOptions o;  // only for the world's meshes
       cb::sim::SimCell cell(cotton, o);
-      const cb::sim::TriangleMesh table = cell.world().TableMesh(), cloth = cell.world().ClothMesh();
+      const cb::sim::TriangleMesh table = cell.world().TableMesh(),
+                                  cloth = cell.world().ClothMesh();
       cb::sim::StereoHeadGeometry g = cb::sim::StereoHeadGeometry::ClopemaHead();
       g.world_T_head = o.camera.world_T_camera;
       cb::sim::StereoRendererOptions ro;

@@ -84,8 +84,8 @@ void ReadStereoHead(const std::string& path, const YAML::Node& h, CellSpec* s) {
     const char* what = "an angle in (-60, 60) degrees";
     const double v = As<double>(path, h["vergence_deg"], "stereo_head.vergence_deg", what);
     if (!(std::abs(v) < 60))
-      throw Error(Where(path, h["vergence_deg"]) + ": field 'stereo_head.vergence_deg': expected " +
-                  what);
+      throw Error(Where(path, h["vergence_deg"]) +
+                  ": field 'stereo_head.vergence_deg': expected " + what);
     o.vergence = v * 3.14159265358979323846 / 180.0;
   }
   if (const YAML::Node d = h["distortion"]) {

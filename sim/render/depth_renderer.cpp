@@ -167,7 +167,8 @@ float cb_albedo(vec3 w, bool cloth) {
   } else {
     // the table: isotropic noise (a grain along the baseline would leave the matcher
     // ambiguous), its own lattice, a coarser finest octave
-    n = 0.3 * cb_noise(p * 0.2, 11u) + 0.35 * cb_noise(p * 0.4, 12u) + 0.35 * cb_noise(p * 0.8, 13u);
+    n = 0.3 * cb_noise(p * 0.2, 11u) + 0.35 * cb_noise(p * 0.4, 12u) +
+        0.35 * cb_noise(p * 0.8, 13u);
   }
   // stretch the noise's concentrated middle towards [0, 1] before the contrast
   n = clamp((n - 0.5) * 2.2 + 0.5, 0.0, 1.0);
@@ -259,7 +260,8 @@ bool SurfaceTexture::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (!(std::isfinite(scale) && scale > 0)) return fail("texture scale must be positive and finite");
+  if (!(std::isfinite(scale) && scale > 0))
+    return fail("texture scale must be positive and finite");
   if (!(std::isfinite(weave_period) && weave_period > 0))
     return fail("texture weave_period must be positive and finite");
   if (!(contrast >= 0 && contrast <= 1)) return fail("texture contrast must be in [0, 1]");

@@ -1,11 +1,10 @@
 // The simulated stereo head (thesis 2.1.2, 2.1.4; docs/stereo.md "Rendered stereo pairs").
 #include "sim/render/stereo_renderer.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 
 #include "cell/error.h"
 
@@ -81,8 +80,9 @@ bool StereoHeadGeometry::IsValid(std::string* why) const {
   for (int i = 0; i <= 200; ++i) {
     const double r2 = std::pow(rc * i / 200.0, 2);
     if (1.0 + 3.0 * k1 * r2 + 5.0 * k2 * r2 * r2 <= 0.05)
-      return fail("distortion (k1, k2) folds the image over (the radial map is not monotonic "
-                  "up to the image corner)");
+      return fail(
+          "distortion (k1, k2) folds the image over (the radial map is not monotonic "
+          "up to the image corner)");
   }
   const Eigen::Matrix3d R = world_T_head.linear();
   if (!world_T_head.matrix().allFinite() ||
@@ -152,10 +152,10 @@ bool StereoRendererOptions::IsValid(std::string* why) const {
 // One camera: a pinhole DepthRenderer over a canvas that covers every ray of the distorted
 // image, and the per-pixel map from the distorted image into that canvas.
 struct StereoRenderer::Camera {
-  CameraModel model;      // the camera as frames report it (distortion included)
+  CameraModel model;  // the camera as frames report it (distortion included)
   Eigen::Isometry3d head_T_camera;
   std::unique_ptr<DepthRenderer> renderer;
-  cv::Mat map_x, map_y;   // CV_32F: distorted pixel -> canvas pixel (empty: no distortion)
+  cv::Mat map_x, map_y;  // CV_32F: distorted pixel -> canvas pixel (empty: no distortion)
 
   Camera(const CameraModel& m, const Eigen::Isometry3d& head_T_cam,
          const DepthRendererOptions& options)

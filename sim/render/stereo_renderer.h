@@ -5,12 +5,11 @@
 // distortion is applied afterwards by resampling a pinhole image (docs/stereo.md
 // "Rendered stereo pairs").
 
+#include <Eigen/Geometry>
 #include <array>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "cell/frame.h"
 #include "sim/render/depth_renderer.h"

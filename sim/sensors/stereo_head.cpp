@@ -112,7 +112,8 @@ StereoDepth DepthFromStereoPair(const cv::Mat& left, const cv::Mat& right,
         if (r[x] < count.size()) ++count[r[x]];
     }
     char buf[160];
-    std::snprintf(buf, sizeof(buf), "stereo head: only %.2f %% of the pixels matched (below %.2f %%)",
+    std::snprintf(buf, sizeof(buf),
+                  "stereo head: only %.2f %% of the pixels matched (below %.2f %%)",
                   100.0 * out.valid_fraction, 100.0 * min_valid_fraction);
     std::string why = buf;
     std::string reasons;
@@ -159,10 +160,9 @@ Frame StereoHeadSensor::DoCapture() {
   std::vector<const TriangleMesh*> meshes;
   for (const TriangleMesh& m : scene.meshes) meshes.push_back(&m);
   last_pair_ = renderer_->Render(meshes, scene.time);
-  last_depth_ = DepthFromStereoPair(last_pair_.left.rgb, last_pair_.right.rgb,
-                                    HeadCalibration(renderer_->geometry()), matcher_,
-                                    options_.min_depth, options_.max_depth,
-                                    options_.min_valid_fraction);
+  last_depth_ = DepthFromStereoPair(
+      last_pair_.left.rgb, last_pair_.right.rgb, HeadCalibration(renderer_->geometry()), matcher_,
+      options_.min_depth, options_.max_depth, options_.min_valid_fraction);
   Frame f;
   f.depth = last_depth_.depth;
   f.mask = last_pair_.left.mask;

@@ -5,11 +5,10 @@
 // into z-depth in the LEFT camera. docs/sensors.md and docs/stereo.md "Rendered stereo pairs".
 
 #include <functional>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "cell/cell.h"
 #include "perception/stereo/calibration.h"
@@ -56,10 +55,10 @@ void SetSearchRange(const StereoHeadGeometry& geometry, double min_depth, double
 
 /// Depth from one matched pair.
 struct StereoDepth {
-  cv::Mat depth;                        ///< CV_32F z in the left camera [m], NaN = no data
+  cv::Mat depth;                           ///< CV_32F z in the left camera [m], NaN = no data
   perception::stereo::StereoResult match;  ///< the matcher's output (disparities, reasons)
-  double valid_fraction = 0.0;          ///< pixels with depth / all pixels
-  std::string fault;                    ///< empty, or why the depth is empty (all NaN)
+  double valid_fraction = 0.0;             ///< pixels with depth / all pixels
+  std::string fault;                       ///< empty, or why the depth is empty (all NaN)
 };
 
 /// Matches `left` against `right` (8-bit BGR or grey), triangulates with `calibration`, and
@@ -69,8 +68,8 @@ struct StereoDepth {
 /// in size or type, or do not have the calibration's size.
 StereoDepth DepthFromStereoPair(const cv::Mat& left, const cv::Mat& right,
                                 const perception::stereo::StereoCalibration& calibration,
-                                const perception::stereo::StereoOptions& matcher,
-                                double min_depth, double max_depth, double min_valid_fraction);
+                                const perception::stereo::StereoOptions& matcher, double min_depth,
+                                double max_depth, double min_valid_fraction);
 
 /// What the head sees at a capture: the meshes, the simulated time and, when set, where the
 /// head is (otherwise it stays where it was).

@@ -3,9 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "cell/error.h"
 #include "render_test_util.h"
@@ -14,8 +13,7 @@ namespace cb::sim {
 namespace {
 
 // A head 1 m above the table centre looking straight down (the overhead camera's pose).
-StereoHeadGeometry DownHead(int width, int height, double focal, double baseline,
-                            double vergence) {
+StereoHeadGeometry DownHead(int width, int height, double focal, double baseline, double vergence) {
   StereoHeadGeometry g;
   g.width = width;
   g.height = height;
@@ -104,7 +102,8 @@ void ExpectDepthMapsAgree(const StereoHeadGeometry& g, const StereoPair& pair, d
       const Eigen::Vector3d xr = right_T_left * xl;
       const Eigen::Vector2d qu = R.Project(xr);
       const Eigen::Vector2d q = DistortPixel(R, qu.x(), qu.y());
-      const int qx = static_cast<int>(std::lround(q.x())), qy = static_cast<int>(std::lround(q.y()));
+      const int qx = static_cast<int>(std::lround(q.x())),
+                qy = static_cast<int>(std::lround(q.y()));
       if (qx < 1 || qy < 1 || qx >= g.width - 1 || qy >= g.height - 1) continue;
       ++checked;
       // the nearest right pixel's depth differs from the point's by the surface's slope over
@@ -142,8 +141,8 @@ TEST(StereoRenderer, DistortedHeadDepthMapsAgreeThroughTheDistortionModel) {
   // UndistortPixel(p); through p itself (the pinhole ray) it is not
   const CameraModel L = g.Left();
   auto ramp_depth = [&](double u, double v) {
-    const Eigen::Vector3d d = L.world_T_camera.linear() *
-                              Eigen::Vector3d((u - L.cx) / L.fx, (v - L.cy) / L.fy, 1.0);
+    const Eigen::Vector3d d =
+        L.world_T_camera.linear() * Eigen::Vector3d((u - L.cx) / L.fx, (v - L.cy) / L.fy, 1.0);
     const Eigen::Vector3d o = L.world_T_camera.translation();
     return (0.2 - o.z() + 0.6 * o.x()) / (d.z() - 0.6 * d.x());
   };
@@ -195,14 +194,16 @@ TEST(StereoRenderer, DistortionRoundTripsAndMatchesThePinholeImage) {
       cv::Mat patch;
       cv::getRectSubPix(grey_b, cv::Size(1, 1), cv::Point2f(p.x(), p.y()), patch, CV_32F);
       err += std::abs(patch.at<float>(0, 0) - grey_a.at<uint8_t>(v, u));
-      err_flat += std::abs(static_cast<double>(grey_b.at<uint8_t>(v, u)) - grey_a.at<uint8_t>(v, u));
+      err_flat +=
+          std::abs(static_cast<double>(grey_b.at<uint8_t>(v, u)) - grey_a.at<uint8_t>(v, u));
       ++n;
     }
   ASSERT_GT(n, 1000);
   err /= n;
   err_flat /= n;
-  std::printf("distorted vs pinhole at the undistorted pixel: %.2f grey levels (same pixel: %.2f)\n",
-              err, err_flat);
+  std::printf(
+      "distorted vs pinhole at the undistorted pixel: %.2f grey levels (same pixel: %.2f)\n", err,
+      err_flat);
   EXPECT_LT(err, 4.0);
   EXPECT_GT(err_flat, 2 * err);
 }

@@ -107,8 +107,8 @@ TEST(StereoHead, TexturedPlaneAtOneMetreGivesItsDepth) {
       const float z = f.depth.at<float>(v, u);
       if (std::isnan(z)) continue;
       ++valid;
-      const Eigen::Vector3d d = L.world_T_camera.linear() *
-                                Eigen::Vector3d((u - L.cx) / L.fx, (v - L.cy) / L.fy, 1.0);
+      const Eigen::Vector3d d =
+          L.world_T_camera.linear() * Eigen::Vector3d((u - L.cx) / L.fx, (v - L.cy) / L.fy, 1.0);
       const double truth = -L.world_T_camera.translation().z() / d.z();
       err.push_back(std::abs(z - truth));
     }
@@ -186,8 +186,8 @@ TEST(StereoHead, SameSceneGivesTheSameDepthBitForBit) {
   auto scene = [] {
     StereoScene s;
     s.meshes.push_back(Plane(0.0, MeshLabel::kTable));
-    TriangleMesh box = TriangleMesh::Box({0.05f, 0.0f, 0.05f}, {0.2f, 0.15f, 0.1f},
-                                         MeshLabel::kCloth);
+    TriangleMesh box =
+        TriangleMesh::Box({0.05f, 0.0f, 0.05f}, {0.2f, 0.15f, 0.1f}, MeshLabel::kCloth);
     s.meshes.push_back(box);
     return s;
   };
