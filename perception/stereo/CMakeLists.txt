@@ -17,6 +17,7 @@ add_library(cb_perception_stereo
   hand_eye.cpp
   matcher.cpp
   npy.cpp
+  stereo_frame.cpp
 )
 target_link_libraries(cb_perception_stereo PUBLIC cb_cell opencv_core opencv_imgproc
                       PRIVATE opencv_calib3d opencv_imgcodecs ZLIB::ZLIB)

@@ -151,8 +151,12 @@ LevelOutput MatchLevel(const cv::Mat& L, const cv::Mat& R, const cv::Mat& pdx,
     cv::Mat fx, fy, lo_x, hi_x, lo_y, hi_y;
     pdx.convertTo(fx, CV_32F);
     pdy.convertTo(fy, CV_32F);
+    // the widest offset either way (a one-level search of the right-to-left pass has only
+    // negative offsets)
+    const int reach_x = std::max(std::abs(offsets.x_lo), std::abs(offsets.x_hi));
+    const int reach_y = std::max(std::abs(offsets.y_lo), std::abs(offsets.y_hi));
     const cv::Mat box = cv::getStructuringElement(
-        cv::MORPH_RECT, cv::Size(2 * radius + 3 + 2 * offsets.x_hi, 2 * radius + 3 + 2 * offsets.y_hi));
+        cv::MORPH_RECT, cv::Size(2 * radius + 3 + 2 * reach_x, 2 * radius + 3 + 2 * reach_y));
     cv::erode(fx, lo_x, box);
     cv::dilate(fx, hi_x, box);
     cv::erode(fy, lo_y, box);
