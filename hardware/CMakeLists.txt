@@ -9,6 +9,7 @@ add_library(cb_hardware
   net/tcp.cpp
   motoman/state_reader.cpp
   motoman/motion_client.cpp
+  motoman/gripper_io.cpp
   emulator/controller_emulator.cpp
 )
 target_include_directories(cb_hardware PUBLIC ${CB_INCLUDE})

@@ -24,7 +24,8 @@ sm::MotionReply MakeReply(int32_t group, int32_t sequence, int32_t command, sm::
 ControllerEmulator::ControllerEmulator(EmulatorOptions options)
     : options_(std::move(options)),
       motion_listener_(options_.motion_port, "emulator motion"),
-      state_listener_(options_.state_port, "emulator state") {
+      state_listener_(options_.state_port, "emulator state"),
+      io_listener_(options_.io_port, "emulator I/O") {
   if (options_.groups < 1 || options_.groups > sm::kMaxGroups)
     throw cb::Error("EmulatorOptions: groups must be 1 to 4");
   if (!(options_.feedback_rate > 0) || options_.queue_capacity < 1)
@@ -33,9 +34,11 @@ ControllerEmulator::ControllerEmulator(EmulatorOptions options)
   if (held_.empty()) held_.assign(options_.groups, Joints{});
   if (static_cast<int>(held_.size()) != options_.groups)
     throw cb::Error("EmulatorOptions: initial needs one entry per group");
+  cloth_between_.assign(options_.grippers.size(), false);
   started_ = Clock::now();
   motion_thread_ = std::thread([this] { MotionLoop(); });
   state_thread_ = std::thread([this] { StateLoop(); });
+  io_thread_ = std::thread([this] { IoLoop(); });
 }
 
 ControllerEmulator::~ControllerEmulator() { Stop(); }
@@ -44,8 +47,10 @@ void ControllerEmulator::Stop() {
   stop_ = true;
   if (motion_thread_.joinable()) motion_thread_.join();
   if (state_thread_.joinable()) state_thread_.join();
+  if (io_thread_.joinable()) io_thread_.join();
   motion_listener_.Close();
   state_listener_.Close();
+  io_listener_.Close();
 }
 
 void ControllerEmulator::Inject(const Fault& fault) {
@@ -135,6 +140,70 @@ sm::RobotStatus ControllerEmulator::StatusLocked() const {
   s.mode = 2;  // auto (play), what MotoROS needs to move
   s.motion_possible = (alarm_ || estop_) ? 0 : 1;
   return s;
+}
+
+void ControllerEmulator::SetClothBetweenFingers(int arm, bool cloth) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (arm < 0 || arm >= static_cast<int>(cloth_between_.size()))
+    throw cb::Error("emulator: no gripper " + std::to_string(arm));
+  cloth_between_[arm] = cloth;
+  UpdateTouchLocked();
+}
+
+int32_t ControllerEmulator::Io(int32_t address) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = io_.find(address);
+  return it == io_.end() ? 0 : it->second;
+}
+
+void ControllerEmulator::UpdateTouchLocked() {
+  for (size_t g = 0; g < options_.grippers.size(); ++g) {
+    const auto& grip = options_.grippers[g];
+    const auto out = io_.find(grip.output);
+    const bool closed = out != io_.end() && out->second == grip.close_value;
+    io_[grip.touch_input] = closed && cloth_between_[g] ? 1 : 0;
+  }
+}
+
+sm::Message ControllerEmulator::HandleIo(const sm::Message& m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++stats_.io_requests;
+  const bool fail = fault_.kind == FaultKind::kIoFailure;
+  const int32_t result = static_cast<int32_t>(fail ? sm::IoResult::kFailure : sm::IoResult::kSuccess);
+  const sm::ReplyCode code = fail ? sm::ReplyCode::kFailure : sm::ReplyCode::kSuccess;
+  if (const auto* r = std::get_if<sm::ReadSingleIo>(&m.body)) {
+    stats_.received.push_back("MOTO_READ_SINGLE_IO " + std::to_string(r->address));
+    const auto it = io_.find(r->address);
+    return sm::Reply(sm::ReadSingleIoReply{fail || it == io_.end() ? 0 : it->second, result}, code);
+  }
+  if (const auto* w = std::get_if<sm::WriteSingleIo>(&m.body)) {
+    stats_.received.push_back("MOTO_WRITE_SINGLE_IO " + std::to_string(w->address) + " = " +
+                              std::to_string(w->value));
+    if (!fail) {
+      io_[w->address] = w->value;
+      UpdateTouchLocked();
+    }
+    return sm::Reply(sm::WriteSingleIoReply{result}, code);
+  }
+  throw cb::Error("emulator I/O: " + sm::TypeName(static_cast<int32_t>(sm::TypeOf(m.body))) +
+                  " is not an I/O request");
+}
+
+void ControllerEmulator::IoLoop() {
+  while (!stop_) {
+    net::TcpStream s = io_listener_.Accept(0.05);
+    if (!s.is_open()) continue;
+    sm::Link link(std::move(s));
+    while (!stop_) {
+      try {
+        const auto m = link.Receive(0.05);
+        if (m) link.Send(HandleIo(*m), 1.0);
+      } catch (const cb::Error&) {
+        break;  // the client left or sent something else: hang up
+      }
+    }
+    link.Close();
+  }
 }
 
 void ControllerEmulator::MotionLoop() {

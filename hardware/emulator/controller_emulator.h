@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -31,6 +32,16 @@ struct EmulatorOptions {
   double start_tolerance = 1e-3; ///< [rad] sequence 0 vs the current position
   int motion_port = 0;           ///< 0: an ephemeral port (see motion_port())
   int state_port = 0;
+  int io_port = 0;               ///< the I/O server (MotoROS: 50242)
+  /// Grippers wired to the I/O, group i on entry i: writing `close_value` to `output` closes
+  /// the fingers, and `touch_input` then reads 1 when cloth is between them
+  /// (SetClothBetweenFingers), else 0.
+  struct Gripper {
+    int32_t output = 10010;
+    int32_t touch_input = 27010;
+    int32_t close_value = 1;
+  };
+  std::vector<Gripper> grippers;
 };
 
 /// Faults on demand. `after_points` counts the trajectory points accepted in the current
@@ -45,6 +56,7 @@ enum class FaultKind {
   kMalformedState,  ///< the state stream sends a frame with a bad length field
   kTruncatedState,  ///< the state stream sends half a frame and hangs up
   kMalformedReply,  ///< a point is answered by a MOTO_MOTION_REPLY of a wrong length
+  kIoFailure,       ///< every I/O request is answered with result FAILURE
 };
 
 struct Fault {
@@ -62,6 +74,7 @@ struct EmulatorStats {
   int points_accepted = 0;
   int busy_replies = 0;
   int stop_motion = 0;       ///< STOP_MOTION commands
+  int io_requests = 0;       ///< MOTO_READ/WRITE_SINGLE_IO requests
   std::vector<std::string> received;  ///< "MOTO_MOTION_CTRL CHECK_MOTION_READY", "JOINT_TRAJ_PT_FULL seq 0", ...
 };
 
@@ -75,6 +88,12 @@ class ControllerEmulator {
 
   int motion_port() const { return motion_listener_.port(); }
   int state_port() const { return state_listener_.port(); }
+  int io_port() const { return io_listener_.port(); }
+
+  /// Whether cloth lies between group `arm`'s fingers (what its touch input reads once closed).
+  void SetClothBetweenFingers(int arm, bool cloth);
+  /// The I/O element at `address` now (0 if never written).
+  int32_t Io(int32_t address) const;
 
   /// Arms a fault (replacing one not yet fired).
   void Inject(const Fault& fault);
@@ -96,6 +115,9 @@ class ControllerEmulator {
   };
   void MotionLoop();
   void StateLoop();
+  void IoLoop();
+  sm::Message HandleIo(const sm::Message& m);
+  void UpdateTouchLocked();
   void Serve(sm::Link* link);
   sm::MotionReply Handle(const sm::Message& m, bool* hang_up, bool* malformed);
   sm::MotionReply HandlePoint(int32_t type, int32_t sequence,
@@ -107,9 +129,11 @@ class ControllerEmulator {
   sm::RobotStatus StatusLocked() const;
 
   EmulatorOptions options_;
-  net::TcpListener motion_listener_, state_listener_;
+  net::TcpListener motion_listener_, state_listener_, io_listener_;
   std::atomic<bool> stop_{false};
-  std::thread motion_thread_, state_thread_;
+  std::thread motion_thread_, state_thread_, io_thread_;
+  std::map<int32_t, int32_t> io_;     ///< the I/O elements written or set so far
+  std::vector<bool> cloth_between_;   ///< per gripper
 
   mutable std::mutex mutex_;
   std::vector<Joints> held_;       ///< where the arms are when no trajectory runs

@@ -113,7 +113,50 @@ Outcome MotionResult::ToOutcome() const {
     default: break;
   }
   o.wall_time = duration;
+  o.touch = touch;
   return o;
+}
+
+std::vector<MotionSegment> SplitAtGripperCommands(const RobotMotionAction& motion) {
+  std::set<double> cuts;
+  for (const ArmTrajectory& a : motion.arms)
+    for (const JointWaypoint& w : a.points)
+      if (w.gripper != GripperCommand::kNone) cuts.insert(w.time);
+  double end = 0;
+  for (const ArmTrajectory& a : motion.arms) end = std::max(end, a.points.back().time);
+  std::vector<double> bounds(cuts.begin(), cuts.end());
+  if (bounds.empty() || bounds.back() < end - kSameTime) bounds.push_back(end);
+
+  std::vector<MotionSegment> out;
+  double from = 0;
+  for (double to : bounds) {
+    MotionSegment seg;
+    seg.motion.label = motion.label;
+    if (to > from + kSameTime) {
+      for (const ArmTrajectory& a : motion.arms) {
+        if (a.points.back().time <= from + kSameTime) continue;  // this arm is done already
+        ArmTrajectory part;
+        part.arm = a.arm;
+        ArmJoints slope;
+        part.points.push_back({0.0, JointsAt(a, from, &slope), GripperCommand::kNone});
+        for (const JointWaypoint& w : a.points)
+          if (w.time > from + kSameTime && w.time < to - kSameTime)
+            part.points.push_back({w.time - from, w.q, GripperCommand::kNone});
+        const double stop = std::min(to, a.points.back().time);
+        part.points.push_back({stop - from, JointsAt(a, stop, &slope), GripperCommand::kNone});
+        seg.motion.arms.push_back(std::move(part));
+      }
+    }
+    for (const ArmTrajectory& a : motion.arms)
+      for (const JointWaypoint& w : a.points)
+        if (w.gripper != GripperCommand::kNone && std::abs(w.time - to) <= kSameTime)
+          seg.commands.emplace_back(a.arm, w.gripper);
+    out.push_back(std::move(seg));
+    from = to;
+  }
+  out.back().motion.hold_time = motion.hold_time;
+  out.back().motion.settle_after = motion.settle_after;
+  return out;
 }
 
 std::vector<sm::Message> TrajectoryMessages(const RobotMotionAction& motion) {
@@ -144,8 +187,8 @@ std::vector<sm::Message> TrajectoryMessages(const RobotMotionAction& motion) {
 }
 
 MotionClient::MotionClient(const robot::RobotModel& model, MotionClientOptions options,
-                           const StateReader* state)
-    : model_(model), options_(std::move(options)), state_reader_(state) {
+                           const StateReader* state, GripperIo* gripper)
+    : model_(model), options_(std::move(options)), state_reader_(state), gripper_(gripper) {
   std::string why;
   if (!options_.IsValid(&why)) throw cb::Error("MotionClientOptions: " + why);
   if (!state_reader_ && !options_.dry_run)
@@ -164,10 +207,11 @@ std::string MotionClient::Validate(const RobotMotionAction& motion) const {
     std::string why;
     if (!robot::WithinVelocityLimits(model_, a, &why)) return arm + ": " + why;
     for (size_t k = 0; k < a.points.size(); ++k)
-      if (a.points[k].gripper != GripperCommand::kNone)
+      if (a.points[k].gripper != GripperCommand::kNone && !gripper_)
         return arm + ": waypoint " + std::to_string(k) +
-               ": gripper commands are not supported by the MotoROS motion client (the "
-               "gripper I/O is not implemented)";
+               ": a gripper command, but this client has no gripper I/O configured";
+      else if (a.points[k].gripper != GripperCommand::kNone && a.arm >= gripper_->arms())
+        return arm + ": waypoint " + std::to_string(k) + ": no gripper channel for this arm";
   }
   if (!std::isfinite(motion.hold_time) || motion.hold_time < 0)
     return "hold_time must be finite and not negative";
@@ -208,6 +252,97 @@ std::string MotionClient::Validate(const RobotMotionAction& motion) const {
 }
 
 MotionResult MotionClient::Execute(const RobotMotionAction& motion) {
+  bool grips = false;
+  for (const ArmTrajectory& a : motion.arms)
+    for (const JointWaypoint& w : a.points) grips = grips || w.gripper != GripperCommand::kNone;
+  const Clock::time_point t0 = Clock::now();
+  MotionResult total;
+  auto note = [&](const std::string& what) {
+    MotionEvent e;
+    e.t = std::chrono::duration<double>(Clock::now() - t0).count();
+    e.unix_time =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+            .count();
+    e.what = what;
+    spdlog::info("motion '{}' t={:.3f}s: {}", motion.label, e.t, what);
+    total.log.push_back(std::move(e));
+  };
+  auto end = [&](MotionState s, std::string reason) {
+    total.state = s;
+    total.reason = std::move(reason);
+    total.duration = std::chrono::duration<double>(Clock::now() - t0).count();
+    state_ = s;
+    return total;
+  };
+  auto read_touch = [&]() {
+    if (!gripper_ || options_.dry_run) return std::string();
+    try {
+      total.touch.clear();
+      for (int a = 0; a < gripper_->arms(); ++a) total.touch.push_back(gripper_->Touch(a));
+      return std::string();
+    } catch (const cb::Error& e) {
+      return std::string("gripper I/O: ") + e.what();
+    }
+  };
+  if (!grips) {
+    MotionResult r = ExecuteTrajectory(motion);
+    if (r.state != MotionState::kDone) return r;
+    total = std::move(r);
+    if (const std::string e = read_touch(); !e.empty()) return end(MotionState::kAborted, e);
+    return total;
+  }
+  // the whole motion is checked once before any of its segments moves
+  if (!options_.dry_run && state_reader_)
+    if (const std::string p = StateProblem(state_reader_->Snapshot(), options_.stale_after);
+        !p.empty())
+      return end(MotionState::kRefused, p);
+  if (const std::string why = Validate(motion); !why.empty())
+    return end(MotionState::kRefused, why);
+  const std::vector<MotionSegment> segments = SplitAtGripperCommands(motion);
+  for (size_t k = 0; k < segments.size(); ++k) {
+    const MotionSegment& seg = segments[k];
+    const std::string where =
+        "segment " + std::to_string(k + 1) + " of " + std::to_string(segments.size());
+    if (!seg.motion.arms.empty() && options_.dry_run) {
+      // the arms do not move in a dry run, so a later segment's start would not match the
+      // feedback: the whole motion was validated above
+      const size_t n = TrajectoryMessages(seg.motion).size();
+      total.points_total += static_cast<int>(n);
+      note(where + ": dry-run: would send " + std::to_string(n) + " trajectory points");
+    } else if (!seg.motion.arms.empty()) {
+      MotionResult r = ExecuteTrajectory(seg.motion);
+      total.points_total += r.points_total;
+      total.points_accepted += r.points_accepted;
+      total.busy_replies += r.busy_replies;
+      for (MotionEvent& e : r.log) {
+        e.what = where + ": " + e.what;
+        total.log.push_back(std::move(e));
+      }
+      if (r.state != MotionState::kDone && r.state != MotionState::kDryRun)
+        return end(r.state == MotionState::kRefused && k == 0 ? MotionState::kRefused
+                                                              : MotionState::kAborted,
+                   where + ": " + r.reason);
+    }
+    for (const auto& [arm, command] : seg.commands) {
+      const std::string what = std::string(command == GripperCommand::kClose ? "close" : "open") +
+                               " gripper of arm " + std::to_string(arm);
+      if (options_.dry_run) {
+        note("dry-run: would " + what);
+        continue;
+      }
+      note(what);
+      try {
+        gripper_->Command(arm, command);
+      } catch (const cb::Error& e) {
+        return end(MotionState::kAborted, where + ": " + what + ": " + e.what());
+      }
+    }
+  }
+  if (const std::string e = read_touch(); !e.empty()) return end(MotionState::kAborted, e);
+  return end(options_.dry_run ? MotionState::kDryRun : MotionState::kDone, "");
+}
+
+MotionResult MotionClient::ExecuteTrajectory(const RobotMotionAction& motion) {
   const Clock::time_point t0 = Clock::now();
   MotionResult r;
   auto log = [&](const std::string& what) {

@@ -17,6 +17,7 @@
 
 #include "cell/action.h"
 #include "cell/outcome.h"
+#include "hardware/motoman/gripper_io.h"
 #include "hardware/motoman/state_reader.h"
 #include "robot/collision.h"
 #include "robot/robot_model.h"
@@ -68,6 +69,9 @@ struct MotionResult {
   int points_accepted = 0;  ///< answered SUCCESS by the controller
   int busy_replies = 0;     ///< BUSY answers (each followed by a resend)
   double duration = 0;      ///< [s] wall time of Execute
+  /// Per arm after the motion, the grippers' tactile signal (empty without gripper I/O, or in
+  /// a dry run).
+  std::vector<bool> touch;
   std::vector<MotionEvent> log;
   /// ok (done or dry run), refused, or failed (aborted), with the reason.
   Outcome ToOutcome() const;
@@ -79,25 +83,40 @@ struct MotionResult {
 /// the adjacent segments' slopes (zero at both ends), accelerations zero. No checks here.
 std::vector<sm::Message> TrajectoryMessages(const RobotMotionAction& motion);
 
+/// A motion cut where a gripper acts: the trajectory up to a gripper command (re-timed from 0,
+/// arms without a waypoint there interpolated), then the commands to apply on arrival. MotoROS
+/// streams whole trajectories, so the grippers act between trajectories (docs/hardware.md).
+struct MotionSegment {
+  RobotMotionAction motion;  ///< no gripper commands left; no arms when nothing moves first
+  std::vector<std::pair<int, GripperCommand>> commands;  ///< (arm, command) at its end
+};
+std::vector<MotionSegment> SplitAtGripperCommands(const RobotMotionAction& motion);
+
 class MotionClient {
  public:
   /// `model` gives the joint and velocity limits; `state` (not owned, may be null only in
-  /// dry-run mode) the arms' positions and the controller's status. Throws cb::Error for
-  /// invalid options.
+  /// dry-run mode) the arms' positions and the controller's status; `gripper` (not owned, may
+  /// be null: motions with gripper commands are then refused) the grippers' I/O. Throws
+  /// cb::Error for invalid options.
   MotionClient(const robot::RobotModel& model, MotionClientOptions options,
-               const StateReader* state);
+               const StateReader* state, GripperIo* gripper = nullptr);
 
-  /// Validates, then (unless dry-run) streams the motion and waits for it to finish. Never
-  /// throws for a bad motion or a controller fault: the result says what happened.
+  /// Validates, then (unless dry-run) streams the motion and waits for it to finish; where a
+  /// waypoint commands a gripper, the motion is streamed in segments and the gripper acts in
+  /// between (SplitAtGripperCommands); the touch signals are read at the end. Never throws for
+  /// a bad motion, a controller or an I/O fault: the result says what happened.
   MotionResult Execute(const RobotMotionAction& motion);
   MotionState state() const { return state_; }
   const MotionClientOptions& options() const { return options_; }
 
   /// Why the motion must not be sent (empty when it may): arms, times, joint and velocity
-  /// limits, gripper commands, collisions along the motion, the start vs the feedback.
+  /// limits, gripper commands without gripper I/O, collisions along the motion, the start vs
+  /// the feedback.
   std::string Validate(const RobotMotionAction& motion) const;
 
  private:
+  MotionResult ExecuteTrajectory(const RobotMotionAction& motion);
+  GripperIo* gripper_;
   const robot::RobotModel& model_;
   MotionClientOptions options_;
   const StateReader* state_reader_;

@@ -40,6 +40,8 @@ bool KnownType(int32_t t) {
     case MsgType::kJointPosition: case MsgType::kRobotStatus: case MsgType::kJointTrajPtFull:
     case MsgType::kJointFeedback: case MsgType::kMotoMotionCtrl: case MsgType::kMotoMotionReply:
     case MsgType::kJointTrajPtFullEx: case MsgType::kJointFeedbackEx:
+    case MsgType::kMotoReadSingleIo: case MsgType::kMotoReadSingleIoReply:
+    case MsgType::kMotoWriteSingleIo: case MsgType::kMotoWriteSingleIoReply:
       return true;
   }
   return false;
@@ -56,6 +58,10 @@ int32_t FixedBodyBytes(MsgType t) {
     case MsgType::kMotoMotionReply: return 20 + 4 * kMaxJoints;
     case MsgType::kJointTrajPtFullEx: return -1;
     case MsgType::kJointFeedbackEx: return 4 + kMaxGroups * kGroupPointBytes;
+    case MsgType::kMotoReadSingleIo: return 4;
+    case MsgType::kMotoReadSingleIoReply: return 8;
+    case MsgType::kMotoWriteSingleIo: return 8;
+    case MsgType::kMotoWriteSingleIoReply: return 4;
   }
   return -1;
 }
@@ -252,6 +258,26 @@ Message DecodeFrame(const uint8_t* data, size_t size, const std::string& source)
       m.body = b;  // the unused slots are not read
       break;
     }
+    case MsgType::kMotoReadSingleIo:
+      m.body = ReadSingleIo{r.I32()};
+      break;
+    case MsgType::kMotoReadSingleIoReply: {
+      ReadSingleIoReply b;
+      b.value = r.I32();
+      b.result = r.I32();
+      m.body = b;
+      break;
+    }
+    case MsgType::kMotoWriteSingleIo: {
+      WriteSingleIo b;
+      b.address = r.I32();
+      b.value = r.I32();
+      m.body = b;
+      break;
+    }
+    case MsgType::kMotoWriteSingleIoReply:
+      m.body = WriteSingleIoReply{r.I32()};
+      break;
   }
   return m;
 }

@@ -1,5 +1,7 @@
 #include "hardware/simple_message/simple_message.h"
 
+#include <iterator>
+
 #include "cell/error.h"
 #include "hardware/simple_message/wire_format.h"
 
@@ -16,7 +18,10 @@ MsgType TypeOf(const Body& body) {
   static constexpr MsgType kTypes[] = {
       MsgType::kJointPosition,  MsgType::kRobotStatus,     MsgType::kJointTrajPtFull,
       MsgType::kJointFeedback,  MsgType::kMotoMotionCtrl,  MsgType::kMotoMotionReply,
-      MsgType::kJointTrajPtFullEx, MsgType::kJointFeedbackEx};
+      MsgType::kJointTrajPtFullEx, MsgType::kJointFeedbackEx, MsgType::kMotoReadSingleIo,
+      MsgType::kMotoReadSingleIoReply, MsgType::kMotoWriteSingleIo,
+      MsgType::kMotoWriteSingleIoReply};
+  static_assert(std::size(kTypes) == std::variant_size_v<Body>);
   return kTypes[body.index()];
 }
 
@@ -30,6 +35,10 @@ std::string TypeName(int32_t t) {
     case MsgType::kMotoMotionReply: return "MOTO_MOTION_REPLY";
     case MsgType::kJointTrajPtFullEx: return "JOINT_TRAJ_PT_FULL_EX";
     case MsgType::kJointFeedbackEx: return "JOINT_FEEDBACK_EX";
+    case MsgType::kMotoReadSingleIo: return "MOTO_READ_SINGLE_IO";
+    case MsgType::kMotoReadSingleIoReply: return "MOTO_READ_SINGLE_IO_REPLY";
+    case MsgType::kMotoWriteSingleIo: return "MOTO_WRITE_SINGLE_IO";
+    case MsgType::kMotoWriteSingleIoReply: return "MOTO_WRITE_SINGLE_IO_REPLY";
   }
   return "type " + std::to_string(t);
 }
@@ -157,6 +166,16 @@ struct BodyWriter {
     // MotoROS always sends all four slots, the unused ones zero
     out->resize(out->size() + (kMaxGroups - m.groups.size()) * kGroupPointBytes, 0);
   }
+  void operator()(const ReadSingleIo& m) const { PutI32(out, m.address); }
+  void operator()(const ReadSingleIoReply& m) const {
+    PutI32(out, m.value);
+    PutI32(out, m.result);
+  }
+  void operator()(const WriteSingleIo& m) const {
+    PutI32(out, m.address);
+    PutI32(out, m.value);
+  }
+  void operator()(const WriteSingleIoReply& m) const { PutI32(out, m.result); }
 };
 
 }  // namespace

@@ -24,6 +24,10 @@ enum class MsgType : int32_t {
   kJointFeedback = 15,
   kMotoMotionCtrl = 2001,
   kMotoMotionReply = 2002,
+  kMotoReadSingleIo = 2003,
+  kMotoReadSingleIoReply = 2004,
+  kMotoWriteSingleIo = 2005,
+  kMotoWriteSingleIoReply = 2006,
   kJointTrajPtFullEx = 2016,
   kJointFeedbackEx = 2017,
 };
@@ -132,6 +136,36 @@ struct MotionReply {
   bool operator==(const MotionReply&) const = default;
 };
 
+/// I/O replies' result_code: 0 failure, 1 success (motoman_driver's io_ctrl_reply).
+enum class IoResult : int32_t { kFailure = 0, kSuccess = 1 };
+
+/// MOTO_READ_SINGLE_IO (2003): read the I/O element at `address` (the controller's plain
+/// base-10 address, as the pendant shows it). Served on MotoROS's I/O port (50242).
+struct ReadSingleIo {
+  int32_t address = 0;
+  bool operator==(const ReadSingleIo&) const = default;
+};
+
+/// MOTO_READ_SINGLE_IO_REPLY (2004).
+struct ReadSingleIoReply {
+  int32_t value = 0;
+  int32_t result = 0;  ///< an IoResult
+  bool operator==(const ReadSingleIoReply&) const = default;
+};
+
+/// MOTO_WRITE_SINGLE_IO (2005): set the I/O element at `address` to `value`.
+struct WriteSingleIo {
+  int32_t address = 0;
+  int32_t value = 0;
+  bool operator==(const WriteSingleIo&) const = default;
+};
+
+/// MOTO_WRITE_SINGLE_IO_REPLY (2006).
+struct WriteSingleIoReply {
+  int32_t result = 0;  ///< an IoResult
+  bool operator==(const WriteSingleIoReply&) const = default;
+};
+
 /// One group's part of a multi-group point or feedback (JOINT_TRAJ_PT_FULL_EX / _FEEDBACK_EX).
 struct GroupPoint {
   int32_t group = 0;
@@ -157,7 +191,8 @@ struct JointFeedbackEx {
 };
 
 using Body = std::variant<JointPosition, RobotStatus, JointTrajPtFull, JointFeedback, MotionCtrl,
-                          MotionReply, JointTrajPtFullEx, JointFeedbackEx>;
+                          MotionReply, JointTrajPtFullEx, JointFeedbackEx, ReadSingleIo,
+                          ReadSingleIoReply, WriteSingleIo, WriteSingleIoReply>;
 
 /// A message: header fields and a typed body (the body's type gives msg_type).
 struct Message {

@@ -1,4 +1,4 @@
-cb_add_test(hardware_test simple_message_test.cpp motoman_test.cpp)
+cb_add_test(hardware_test simple_message_test.cpp motoman_test.cpp gripper_test.cpp)
 target_link_libraries(hardware_test PRIVATE cb_hardware)
 cb_add_test(hardware_camera_test camera_test.cpp)
 target_link_libraries(hardware_camera_test PRIVATE cb_hardware_camera opencv_imgcodecs

@@ -41,6 +41,10 @@ std::vector<Message> OneOfEach() {
             ReplyCode::kFailure),
       Request(JointTrajPtFullEx{4, {Point(0, 2.0f), Point(1, 2.0f)}}),
       Topic(JointFeedbackEx{{Point(0, 0.04f), Point(1, 0.04f), Point(3, 0.04f)}}),
+      Request(ReadSingleIo{27010}),
+      Reply(ReadSingleIoReply{1, static_cast<int32_t>(IoResult::kSuccess)}),
+      Request(WriteSingleIo{10010, 1}),
+      Reply(WriteSingleIoReply{static_cast<int32_t>(IoResult::kFailure)}, ReplyCode::kFailure),
   };
 }
 
@@ -56,9 +60,18 @@ TEST(SimpleMessage, FrameLengthsFollowTheLayouts) {
   // length field = 12 (header) + body; bodies from the MotoROS layouts (docs/hardware.md)
   const std::vector<size_t> expected = {4 + 12 + 44,  4 + 12 + 28,  4 + 12 + 136,
                                         4 + 12 + 132, 4 + 12 + 52,  4 + 12 + 60,
-                                        4 + 12 + 8 + 2 * 132, 4 + 12 + 4 + 4 * 132};
+                                        4 + 12 + 8 + 2 * 132, 4 + 12 + 4 + 4 * 132,
+                                        4 + 12 + 4,   4 + 12 + 8,   4 + 12 + 8,
+                                        4 + 12 + 4};
   const std::vector<Message> all = OneOfEach();
   for (size_t i = 0; i < all.size(); ++i) EXPECT_EQ(Encode(all[i]).size(), expected[i]) << i;
+}
+
+TEST(SimpleMessage, WriteSingleIoMatchesHandComputedBytes) {
+  // length 20, type 2005, request, reply code 0, address 10010 (0x271a), value 1
+  const std::vector<uint8_t> expected = {20, 0, 0, 0, 0xd5, 0x07, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0,
+                                         0x1a, 0x27, 0, 0, 1, 0, 0, 0};
+  EXPECT_EQ(Encode(Request(WriteSingleIo{10010, 1})), expected);
 }
 
 TEST(SimpleMessage, CheckMotionReadyMatchesHandComputedBytes) {
