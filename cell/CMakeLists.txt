@@ -3,10 +3,12 @@ add_library(cb_cell
   camera_model.cpp
   cell.cpp
   cell_spec.cpp
+  hardware_spec.cpp
   data_dir.cpp
   frame.cpp
   io/camera_yaml.cpp
   io/cell_yaml.cpp
+  io/hardware_yaml.cpp
   io/depth_png.cpp
   io/frame_io.cpp
   io/ply.cpp

@@ -26,7 +26,13 @@ bool CellSpec::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (backend != "sim") return fail("backend must be 'sim', got '" + backend + "'");
+  if (backend != "sim" && backend != "hardware" && backend != "emulated")
+    return fail("backend must be 'sim', 'hardware' or 'emulated', got '" + backend + "'");
+  if (backend == "hardware" && !hardware)
+    return fail("backend 'hardware' needs a 'hardware' section (controller, grippers, cameras)");
+  if (hardware && !hardware->IsValid(why)) return false;
+  // a real cell's cloth is what lies on the table: only a simulator needs a state
+  if (backend == "hardware") return !camera || camera->IsValid(why);
   if (state.snapshot.empty() == state.material.empty())
     return fail("state: give exactly one of snapshot and material");
   if (state.drops < 0 || state.drops > 100) return fail("state.drops must be in [0, 100]");

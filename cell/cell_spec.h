@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "cell/camera_model.h"
+#include "cell/hardware_spec.h"
 
 namespace cb {
 
@@ -37,7 +38,10 @@ const char* SensorKindName(SensorKind kind);
 SensorKind SensorKindFromName(std::string_view name);
 
 struct CellSpec {
-  std::string backend = "sim";  ///< "sim" (the hardware backend is not part of this build)
+  /// "sim"; "hardware" (the physical cell: MotoROS arms, libgphoto2 stereo head); "emulated"
+  /// (the hardware path end to end against an emulated controller and cameras driven by the
+  /// simulation, docs/hardware.md "The emulated cell").
+  std::string backend = "sim";
   std::string urdf;             ///< the arms' URDF; "" = no arms (the pull-only cell)
   std::optional<CameraModel> camera;  ///< the depth camera; empty = the backend's default
   /// Fixed where `camera` says, or moved over the cloth before each capture (sim only).
@@ -53,6 +57,8 @@ struct CellSpec {
   /// sim: [m] the table top's size (x, y), centred at the origin; empty = the default 1.6 x 1.2
   std::optional<std::array<double, 2>> table_size;
   SimStateSpec state;
+  /// The controller, grippers and cameras of "hardware" and "emulated" (cell/hardware_spec.h).
+  std::optional<HardwareSpec> hardware;
   bool IsValid(std::string* why) const;
 };
 

@@ -7,40 +7,17 @@
 
 #include "cell/error.h"
 #include "cell/io/camera_yaml.h"
+#include "cell/io/hardware_yaml.h"
+#include "cell/io/yaml_fields.h"
 
 namespace cb::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Where(const std::string& path, const YAML::Node& n) {
-  return path + ":" + std::to_string(n.Mark().line + 1);
-}
-
-void OnlyKnown(const std::string& path, const YAML::Node& map, const std::set<std::string>& known) {
-  for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>();
-    if (known.count(key)) continue;
-    std::string list;
-    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-    throw Error(Where(path, kv.first) + ": unknown field '" + key + "' (expected one of: " + list +
-                ")");
-  }
-}
-
-template <class T>
-T As(const std::string& path, const YAML::Node& n, const char* field, const char* expected) {
-  try {
-    return n.as<T>();
-  } catch (const YAML::Exception&) {
-    throw Error(Where(path, n) + ": field '" + field + "': expected " + expected);
-  }
-}
-
-std::string Resolve(const std::string& path, const std::string& file) {
-  const fs::path p(file);
-  return p.is_absolute() ? file : (fs::path(path).parent_path() / p).lexically_normal().string();
-}
+using yaml_fields::As;
+using yaml_fields::OnlyKnown;
+using yaml_fields::Resolve;
+using yaml_fields::Where;
 
 }  // namespace
 
@@ -54,7 +31,7 @@ void ReadCellYaml(const std::string& path, CellSpec* spec) {
   }
   if (!root.IsMap()) throw Error(path + ": expected a map of cell fields");
   OnlyKnown(path, root, {"backend", "urdf", "camera", "camera_framing", "render_rgb", "sensor",
-                         "sensor_seed", "sim"});
+                         "sensor_seed", "sim", "hardware"});
   CellSpec s = *spec;
   if (root["backend"]) s.backend = As<std::string>(path, root["backend"], "backend", "a string");
   if (root["urdf"])
@@ -99,6 +76,11 @@ void ReadCellYaml(const std::string& path, CellSpec* spec) {
     if (sim["solver_iterations"])
       s.solver_iterations =
           As<int>(path, sim["solver_iterations"], "sim.solver_iterations", "a whole number");
+  }
+  if (const YAML::Node hw = root["hardware"]) {
+    HardwareSpec h = s.hardware.value_or(HardwareSpec{});
+    ReadHardwareYaml(path, hw, &h);
+    s.hardware = h;
   }
   // the state is the suite's; check the rest with a placeholder state
   CellSpec check = s;

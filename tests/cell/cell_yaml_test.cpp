@@ -72,11 +72,14 @@ TEST(CellYaml, MistakesNameTheFileLineAndField) {
   const fs::path d = Dir();
   std::string f = Write(d / "a.yaml", "backend: sim\ncolour: red\n");
   EXPECT_EQ(ErrorOf(f), f + ":2: unknown field 'colour' (expected one of: backend, camera, "
-                            "camera_framing, render_rgb, sensor, sensor_seed, sim, urdf)");
+                            "camera_framing, hardware, render_rgb, sensor, sensor_seed, sim, urdf)");
   f = Write(d / "b.yaml", "sim:\n  freeze_speed: fast\n");
   EXPECT_EQ(ErrorOf(f), f + ":2: field 'sim.freeze_speed': expected a speed [m/s]");
   f = Write(d / "c.yaml", "backend: hardware\n");
-  EXPECT_EQ(ErrorOf(f), f + ": backend must be 'sim', got 'hardware'");
+  EXPECT_EQ(ErrorOf(f), f + ": backend 'hardware' needs a 'hardware' section (controller, "
+                            "grippers, cameras)");
+  f = Write(d / "c2.yaml", "backend: robot\n");
+  EXPECT_EQ(ErrorOf(f), f + ": backend must be 'sim', 'hardware' or 'emulated', got 'robot'");
   f = Write(d / "d.yaml", "sim:\n  solver_iterations: 0\n");
   EXPECT_EQ(ErrorOf(f), f + ": solver_iterations must be in [1, 1000]");
   f = Write(d / "e.yaml", "backend: [sim\n");
@@ -130,6 +133,55 @@ TEST(CellYaml, BadSensorNamesTheFileAndTheField) {
   EXPECT_EQ(ErrorOf(f), f + ":1: field 'sensor': expected ideal, xtion or stereo-head");
   f = Write(d / "c.yaml", "sensor_seed: lots\n");
   EXPECT_EQ(ErrorOf(f), f + ":1: field 'sensor_seed': expected a non-negative whole number");
+}
+
+TEST(CellYaml, HardwareSectionIsRead) {
+  const fs::path d = Dir();
+  CellSpec s;
+  ReadCellYaml(Write(d / "hw.yaml",
+                     "backend: hardware\n"
+                     "hardware:\n"
+                     "  host: 10.0.0.2\n"
+                     "  reply_timeout: 2.5\n"
+                     "  dry_run: true\n"
+                     "  grippers:\n"
+                     "    - {output: 10010, touch_input: 27010}\n"
+                     "    - {output: 10011, touch_input: 27011, actuation_time: 0.2}\n"
+                     "  left_camera: {port: 'usb:001,005'}\n"
+                     "  right_camera: {serial: '6032451'}\n"
+                     "  stereo_calibration: head.yaml\n"
+                     "  depth_range: [0.6, 1.4]\n"),
+               &s);
+  EXPECT_EQ(s.backend, "hardware");
+  ASSERT_TRUE(s.hardware.has_value());
+  const HardwareSpec& h = *s.hardware;
+  EXPECT_EQ(h.host, "10.0.0.2");
+  EXPECT_EQ(h.motion_port, 50240);  // MotoROS's defaults where not given
+  EXPECT_EQ(h.io_port, 50242);
+  EXPECT_DOUBLE_EQ(h.reply_timeout, 2.5);
+  EXPECT_TRUE(h.dry_run);
+  ASSERT_EQ(h.grippers.size(), 2u);
+  EXPECT_EQ(h.grippers[1].touch_input, 27011);
+  EXPECT_DOUBLE_EQ(h.grippers[1].actuation_time, 0.2);
+  EXPECT_EQ(h.left_camera->port, "usb:001,005");
+  EXPECT_EQ(h.right_camera->serial, "6032451");
+  EXPECT_EQ(h.stereo_calibration, (d / "head.yaml").string());  // relative to the YAML
+  EXPECT_DOUBLE_EQ(h.z_max, 1.4);
+}
+
+TEST(CellYaml, HardwareMistakesNameTheFileLineAndField) {
+  const fs::path d = Dir();
+  std::string f = Write(d / "a.yaml", "hardware:\n  motion_port: fifty\n");
+  EXPECT_EQ(ErrorOf(f), f + ":2: field 'hardware.motion_port': expected a port number");
+  f = Write(d / "b.yaml", "hardware:\n  grippers:\n    - {touch_input: 3}\n");
+  EXPECT_EQ(ErrorOf(f), f + ":3: field 'hardware.grippers[0]': needs 'output'");
+  f = Write(d / "c.yaml", "hardware:\n  left_camera: {port: 'disk:/a', serial: '1'}\n");
+  EXPECT_EQ(ErrorOf(f), f + ":2: field 'hardware.left_camera': give exactly one of port and "
+                            "serial");
+  f = Write(d / "d.yaml", "hardware:\n  left_camera: {port: 'disk:/a'}\n");
+  EXPECT_EQ(ErrorOf(f), f + ":2: hardware: give both cameras of the stereo head, or neither");
+  f = Write(d / "e.yaml", "hardware:\n  gripper: []\n");
+  EXPECT_NE(ErrorOf(f).find(f + ":2: unknown field 'gripper'"), std::string::npos) << ErrorOf(f);
 }
 
 TEST(SensorKind, NamesRoundTrip) {
