@@ -165,8 +165,13 @@ void ControllerEmulator::UpdateTouchLocked() {
   }
 }
 
-sm::Message ControllerEmulator::HandleIo(const sm::Message& m) {
+std::string ControllerEmulator::plant_fault() const {
   std::lock_guard<std::mutex> lock(mutex_);
+  return plant_fault_;
+}
+
+sm::Message ControllerEmulator::HandleIo(const sm::Message& m) {
+  std::unique_lock<std::mutex> lock(mutex_);
   ++stats_.io_requests;
   const bool fail = fault_.kind == FaultKind::kIoFailure;
   const int32_t result = static_cast<int32_t>(fail ? sm::IoResult::kFailure : sm::IoResult::kSuccess);
@@ -181,6 +186,14 @@ sm::Message ControllerEmulator::HandleIo(const sm::Message& m) {
                               std::to_string(w->value));
     if (!fail) {
       io_[w->address] = w->value;
+      for (size_t g = 0; g < options_.grippers.size() && options_.on_gripper; ++g) {
+        if (options_.grippers[g].output != w->address) continue;
+        const bool closed = w->value == options_.grippers[g].close_value;
+        lock.unlock();  // the plant acts with no lock held
+        const bool cloth = options_.on_gripper(static_cast<int>(g), closed);
+        lock.lock();
+        cloth_between_[g] = cloth;
+      }
       UpdateTouchLocked();
     }
     return sm::Reply(sm::WriteSingleIoReply{result}, code);
@@ -249,6 +262,34 @@ void ControllerEmulator::Serve(sm::Link* link) {
 }
 
 sm::MotionReply ControllerEmulator::Handle(const sm::Message& m, bool* hang_up, bool* malformed) {
+  const auto* stop_traj = std::get_if<sm::MotionCtrl>(&m.body);
+  if (stop_traj && stop_traj->command == static_cast<int32_t>(sm::Command::kStopTrajMode) &&
+      options_.on_trajectory) {
+    // the plant runs the trajectory with no lock held, so the state stream goes on meanwhile
+    std::vector<double> times;
+    std::vector<std::vector<Joints>> joints;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (const Point& p : trajectory_) {
+        times.push_back(p.time);
+        joints.push_back(p.q);
+      }
+    }
+    const std::string refused = times.size() >= 2 ? options_.on_trajectory(times, joints) : "";
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_.received.push_back("MOTO_MOTION_CTRL " + sm::CommandName(stop_traj->command));
+    FreezeLocked();
+    traj_mode_ = false;
+    plant_fault_ = refused;
+    if (!refused.empty()) {
+      alarm_ = true;
+      alarm_code_ = 9000;
+      return MakeReply(stop_traj->group, stop_traj->sequence, stop_traj->command,
+                       sm::Result::kAlarm);
+    }
+    return MakeReply(stop_traj->group, stop_traj->sequence, stop_traj->command,
+                     sm::Result::kSuccess);
+  }
   if (const auto* c = std::get_if<sm::MotionCtrl>(&m.body)) {
     std::lock_guard<std::mutex> lock(mutex_);
     stats_.received.push_back("MOTO_MOTION_CTRL " + sm::CommandName(c->command));

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <string>
@@ -42,6 +43,18 @@ struct EmulatorOptions {
     int32_t close_value = 1;
   };
   std::vector<Gripper> grippers;
+
+  /// A plant behind the controller (the emulated cell drives the simulation with these). Both
+  /// are called on the server's thread with no lock held; empty functions: no plant.
+  /// At STOP_TRAJ_MODE, the trajectory just played: per point its time [s] and each group's
+  /// joints. Returns "" when the plant did it, else why not: the emulator then raises an alarm
+  /// (code 9000) and answers STOP_TRAJ_MODE with ALARM, as a controller whose arm hit something.
+  std::function<std::string(const std::vector<double>& times,
+                            const std::vector<std::vector<Joints>>& joints)>
+      on_trajectory;
+  /// After a gripper's output was written: (gripper, closed). Returns whether cloth is now
+  /// between its fingers (its touch input).
+  std::function<bool(int gripper, bool closed)> on_gripper;
 };
 
 /// Faults on demand. `after_points` counts the trajectory points accepted in the current
@@ -94,6 +107,8 @@ class ControllerEmulator {
   void SetClothBetweenFingers(int arm, bool cloth);
   /// The I/O element at `address` now (0 if never written).
   int32_t Io(int32_t address) const;
+  /// Why the plant refused the last trajectory (on_trajectory's answer); empty when it did not.
+  std::string plant_fault() const;
 
   /// Arms a fault (replacing one not yet fired).
   void Inject(const Fault& fault);
@@ -134,6 +149,7 @@ class ControllerEmulator {
   std::thread motion_thread_, state_thread_, io_thread_;
   std::map<int32_t, int32_t> io_;     ///< the I/O elements written or set so far
   std::vector<bool> cloth_between_;   ///< per gripper
+  std::string plant_fault_;
 
   mutable std::mutex mutex_;
   std::vector<Joints> held_;       ///< where the arms are when no trajectory runs

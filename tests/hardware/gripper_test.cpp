@@ -245,3 +245,74 @@ TEST_F(Gripper, DryRunLogsTheGripperWithoutWriting) {
 
 }  // namespace
 }  // namespace cb::hardware
+
+namespace cb::hardware {
+namespace {
+
+// The plant hooks the emulated cell drives the simulation with: each finished trajectory and
+// each gripper command reach the plant; a plant that refuses raises the controller's alarm.
+TEST(EmulatorPlant, TrajectoriesAndGrippersReachThePlant) {
+  EmulatorOptions o = WithGrippers();
+  std::vector<double> seen_times;
+  int gripper_calls = 0;
+  o.on_trajectory = [&](const std::vector<double>& times,
+                        const std::vector<std::vector<emulator::Joints>>& joints) {
+    seen_times = times;
+    EXPECT_EQ(joints.size(), times.size());
+    return std::string();
+  };
+  o.on_gripper = [&](int arm, bool closed) {
+    ++gripper_calls;
+    return arm == 0 && closed;  // the plant says: cloth between arm 0's fingers
+  };
+  ControllerEmulator emu(o);
+  motoman::StateReaderOptions so;
+  so.port = emu.state_port();
+  motoman::StateReader reader(so);
+  reader.Start();
+  for (int i = 0; i < 100 && !motoman::StateProblem(reader.Snapshot(), 0.5).empty(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  IoClient io(IoOptions(emu));
+  GripperIo grippers(&io, Channels());
+  MotionClientOptions mo;
+  mo.port = emu.motion_port();
+  mo.reply_timeout = 0.3;
+  mo.finish_margin = 0.5;
+  MotionClient client(Model(), mo, &reader, &grippers);
+  const MotionResult r = client.Execute(GraspAndLift());
+  ASSERT_EQ(r.state, MotionState::kDone) << r.reason;
+  EXPECT_EQ(gripper_calls, 1);
+  EXPECT_TRUE(r.touch[0]);
+  ASSERT_EQ(seen_times.size(), 3u);  // the second piece: 0, 0.1, 0.2 s
+  EXPECT_NEAR(seen_times.back(), 0.2, 1e-6);
+}
+
+TEST(EmulatorPlant, APlantThatRefusesRaisesTheAlarm) {
+  EmulatorOptions o = WithGrippers();
+  o.on_trajectory = [](const std::vector<double>&,
+                       const std::vector<std::vector<emulator::Joints>>&) {
+    return std::string("the arm hit the table");
+  };
+  ControllerEmulator emu(o);
+  motoman::StateReaderOptions so;
+  so.port = emu.state_port();
+  motoman::StateReader reader(so);
+  reader.Start();
+  for (int i = 0; i < 100 && !motoman::StateProblem(reader.Snapshot(), 0.5).empty(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  MotionClientOptions mo;
+  mo.port = emu.motion_port();
+  mo.reply_timeout = 0.3;
+  mo.finish_margin = 0.5;
+  MotionClient client(Model(), mo, &reader);
+  RobotMotionAction m = GraspAndLift();
+  for (auto& w : m.arms[0].points) w.gripper = GripperCommand::kNone;
+  const MotionResult r = client.Execute(m);
+  EXPECT_EQ(r.state, MotionState::kAborted);
+  EXPECT_NE(r.reason.find("STOP_TRAJ_MODE refused by the controller: ALARM"), std::string::npos)
+      << r.reason;
+  EXPECT_EQ(emu.plant_fault(), "the arm hit the table");
+}
+
+}  // namespace
+}  // namespace cb::hardware
