@@ -2,4 +2,6 @@
 # CMakeLists):
 #   classify/  cb_perception_recognition_classify  GP (Laplace), SVM (LIBSVM), RF (OpenCV ml),
 #              the Classifier interface, model files, cross-validation by group
-cb_add_subdirs(classify)
+#   features/  cb_perception_recognition_features  SI, LBP, TSD, BSP + LLC, L-S-T-B fusion,
+#              feature files, the clothes-dataset loader (docs/recognition.md, "Features")
+cb_add_subdirs(classify features)

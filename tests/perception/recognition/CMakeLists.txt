@@ -8,3 +8,12 @@ target_include_directories(perception_recognition_svm_rf_test PRIVATE ${CB_SOURC
 cb_add_test(perception_recognition_common_test common_test.cpp)
 target_link_libraries(perception_recognition_common_test PRIVATE cb_perception_recognition_classify)
 target_include_directories(perception_recognition_common_test PRIVATE ${CB_SOURCE_ROOT})
+# The recognition features (perception/recognition/features, docs/recognition.md "Features");
+# the LBP test compares with VLFeat (Debian libvlfeat-dev).
+find_library(CB_VLFEAT_LIBRARY vl)
+find_path(CB_VLFEAT_INCLUDE_DIR vl/lbp.h)
+cb_add_test(perception_recognition_features_test features_test.cpp)
+target_link_libraries(perception_recognition_features_test PRIVATE cb_perception_recognition_features
+                      ${CB_VLFEAT_LIBRARY})
+target_include_directories(perception_recognition_features_test PRIVATE ${CB_SOURCE_ROOT}
+                           ${CB_VLFEAT_INCLUDE_DIR})
