@@ -11,6 +11,7 @@ add_executable(clothbench
   clothbench/run_folder.cpp
   clothbench/cluster_commands.cpp
   clothbench/calibration_commands.cpp
+  clothbench/recognition_commands.cpp
 )
 target_link_libraries(clothbench PRIVATE cb_cell CLI11::CLI11 spdlog::spdlog)
 target_link_libraries(clothbench PRIVATE cb_perception cb_perception_stereo nlohmann_json::nlohmann_json)
@@ -26,3 +27,5 @@ endif()
 # dual-arm flattening suites (clothbench run dual-arm / garments, scenes dual-arm)
 target_link_libraries(clothbench PRIVATE cb_dual_arm)
 
+# clothing-recognition features (clothbench recognition features)
+target_link_libraries(clothbench PRIVATE cb_perception_recognition_features)

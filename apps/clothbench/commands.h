@@ -26,6 +26,9 @@ void RegisterReportCommands(CLI::App& app);
 /// options `options` are), as clothbench report writes it; the files written go to stdout.
 void WriteRunReport(const std::string& run_dir, const cb::report::FlattenReportOptions& options);
 
+/// clothbench recognition features (recognition_commands.cpp; docs/recognition.md).
+void RegisterRecognitionCommands(CLI::App& app);
+
 /// clothbench merge, clothbench slurm (cluster_commands.cpp; docs/cluster.md).
 void RegisterClusterCommands(CLI::App& app);
 

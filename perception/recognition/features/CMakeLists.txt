@@ -6,6 +6,7 @@ add_library(cb_perception_recognition_features
   bsp.cpp
   codebook.cpp
   dataset.cpp
+  extract.cpp
   feature_file.cpp
   fusion.cpp
   lbp.cpp

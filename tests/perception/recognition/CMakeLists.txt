@@ -17,3 +17,6 @@ target_link_libraries(perception_recognition_features_test PRIVATE cb_perception
                       ${CB_VLFEAT_LIBRARY})
 target_include_directories(perception_recognition_features_test PRIVATE ${CB_SOURCE_ROOT}
                            ${CB_VLFEAT_INCLUDE_DIR})
+cb_add_test(perception_recognition_features_io_test features_io_test.cpp)
+target_link_libraries(perception_recognition_features_io_test PRIVATE cb_perception_recognition_features)
+target_include_directories(perception_recognition_features_io_test PRIVATE ${CB_SOURCE_ROOT})
