@@ -354,6 +354,21 @@ TEST(LlcTest, WeightsFollowEq58) {
   EXPECT_NEAR(w[2], 1 / (1 + std::exp(-0.5)), 1e-15);
 }
 
+// Eq. 5.7's locality term weights the distances by omega (Eq. 5.8): of two codewords at the same
+// distance, the one of the smaller cluster is retrieved first.
+TEST(LlcTest, SmallClustersArePreferred) {
+  Codebook c;
+  c.words = Eigen::MatrixXf::Zero(3, 2);
+  c.words << 1, 0, -1, 0, 0, 5;
+  c.sizes = Eigen::Vector3d(900, 100, 500);
+  LlcOptions o;
+  o.k = 1;
+  const Eigen::VectorXd code = LlcCode(Eigen::Vector2f(0, 0), c, c.Weights(o.sigma), o);
+  EXPECT_EQ(code[1], 1.0);
+  c.sizes = Eigen::Vector3d(100, 900, 500);
+  EXPECT_EQ(LlcCode(Eigen::Vector2f(0, 0), c, c.Weights(o.sigma), o)[0], 1.0);
+}
+
 Codebook RandomCodebook(int k, int d, uint64_t seed) {
   Codebook c;
   std::mt19937_64 rng(seed);
