@@ -3,9 +3,11 @@
 // B-spline reproduction of linear functions, codebook round trips.
 #include <gtest/gtest.h>
 
+#ifdef CB_HAVE_VLFEAT
 extern "C" {
 #include <vl/lbp.h>
 }
+#endif
 
 #include <cmath>
 #include <cstdio>
@@ -91,6 +93,7 @@ TEST(ShapeIndexHistogramTest, PlaneGivesZeroVector) {
 // ---------------------------------------------------------------------------------------------
 // LBP (VLFeat's vl_lbp, uniform mapping).
 
+#ifdef CB_HAVE_VLFEAT
 TEST(LbpTest, MappingIsVlfeats) {
   VlLbp* lbp = vl_lbp_new(VlLbpUniform, VL_FALSE);
   ASSERT_NE(lbp, nullptr);
@@ -138,6 +141,8 @@ TEST(LbpTest, CodesEqualVlfeatOnImages) {
     EXPECT_EQ(ours.at<uint8_t>(0, 5), 255);  // border: no code
   }
 }
+
+#endif  // CB_HAVE_VLFEAT
 
 TEST(LbpTest, KnownPatchesGiveKnownCodes) {
   // Neighbour offsets (dx, dy) in bit order E, SE, S, SW, W, NW, N, NE.
