@@ -5,6 +5,7 @@
 //   clothbench recognition features --dataset DIR --train-codebook CB.txt --out F.csv
 //   clothbench recognition features --dataset DIR --codebook CB.txt --out F.npy
 //   clothbench recognition features --depth D.png --mask M.png --codebook CB.txt --out F.csv
+//   clothbench recognition features --dataset DIR --features finddd --train-codebook CB.txt ...
 
 #include <spdlog/spdlog.h>
 
@@ -21,7 +22,8 @@ namespace cb::app {
 namespace {
 
 struct FeatureArgs {
-  std::string dataset, depth, mask, codebook, train_codebook, out;
+  std::string dataset, depth, mask, codebook, train_codebook, out, features = "lstb";
+  int finddd_region = 43;
   int item = 0, category = 0, configuration = 0;
   int codebook_samples = 100000;
   std::uint64_t seed = 1;
@@ -49,18 +51,27 @@ void RunFeatures(const FeatureArgs& a) {
     in.configuration = a.configuration;
     inputs.push_back(in);
   }
+  if (a.features != "lstb" && a.features != "finddd")
+    throw Error("recognition features: --features must be lstb or finddd, not '" + a.features + "'");
+  const rc::FeatureSet set = a.features == "lstb" ? rc::FeatureSet::kLstb : rc::FeatureSet::kFinddd;
+  rc::FindddOptions finddd;
+  finddd.region = a.finddd_region;
   rc::FeatureOptions options;
   if (a.kinect) options.surface = perception::SurfaceOptions::KinectVga();
   rc::Codebook codebook;
   if (!a.codebook.empty()) {
     codebook = rc::Codebook::Load(a.codebook);
   } else {
-    const Eigen::MatrixXf d = rc::CollectBspDescriptors(inputs, options, a.codebook_samples, a.seed);
-    spdlog::info("codebook: k-means on {} BSP descriptors of {} depth maps", d.rows(), inputs.size());
+    const Eigen::MatrixXf d =
+        rc::CollectDescriptors(inputs, options, a.codebook_samples, a.seed, set, finddd);
+    spdlog::info("codebook: k-means on {} {} descriptors of {} depth maps", d.rows(),
+                 set == rc::FeatureSet::kLstb ? "BSP" : "FINDDD", inputs.size());
     rc::KMeansOptions ko;
+    ko.K = set == rc::FeatureSet::kLstb ? 256 : 512;  // thesis 5.4.2
     ko.seed = a.seed;
     ko.max_train = std::max<int>(ko.K, a.codebook_samples);
     codebook = rc::TrainCodebook(d, ko);
+    codebook.kind = set == rc::FeatureSet::kLstb ? "bsp" : "finddd";
     codebook.Save(a.train_codebook);
     spdlog::info("codebook written to {}", a.train_codebook);
   }
@@ -69,7 +80,8 @@ void RunFeatures(const FeatureArgs& a) {
       [](int i, int n, const rc::FeatureInput& in, const rc::FeatureVector& v) {
         spdlog::info("[{}/{}] {}: {} ridge px, {} BSP descriptors, {}", i + 1, n, in.name,
                      v.ridge_points, v.bsp_descriptors, v.timings.Summary());
-      });
+      },
+      set, finddd);
   rc::WriteFeatureTable(a.out, table);
   spdlog::info("{} rows of {} features ({}) written to {}", table.Rows(),
                table.layout.Dimension(), table.layout.ToString(), a.out);
@@ -95,6 +107,10 @@ void RegisterRecognitionCommands(CLI::App& app) {
   f->add_option("--codebook-samples", args->codebook_samples,
                 "descriptors for k-means (thesis 5.4.2: 100000)");
   f->add_option("--seed", args->seed, "seed of the descriptor sampling and k-means");
+  f->add_option("--features", args->features,
+                "lstb (LBP+SI+TSD+BSP/LLC, 539) or finddd (FINDDD + BoF baseline, 512)");
+  f->add_option("--finddd-region", args->finddd_region,
+                "FINDDD region side [px] (thesis 5.4.2: 43 at VGA, 85 at 16 MP)");
   f->add_flag("--kinect", args->kinect, "surface options for Kinect-like VGA depth (46 px patches)");
   f->add_option("--out", args->out, "feature file (.csv or .npy)")->required();
   f->callback([args] { RunFeatures(*args); });

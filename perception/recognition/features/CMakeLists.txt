@@ -8,6 +8,7 @@ add_library(cb_perception_recognition_features
   dataset.cpp
   extract.cpp
   feature_file.cpp
+  finddd.cpp
   fusion.cpp
   lbp.cpp
   shape_index_histogram.cpp

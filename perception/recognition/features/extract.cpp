@@ -9,22 +9,25 @@
 
 namespace cb::perception::recognition {
 
-Eigen::MatrixXf CollectBspDescriptors(const std::vector<FeatureInput>& inputs,
-                                      const FeatureOptions& options, int max_total, uint64_t seed) {
+Eigen::MatrixXf CollectDescriptors(const std::vector<FeatureInput>& inputs,
+                                   const FeatureOptions& options, int max_total, uint64_t seed,
+                                   FeatureSet set, const FindddOptions& finddd) {
   std::string why;
   if (!options.IsValid(&why)) throw Error(why);
   std::vector<Eigen::MatrixXf> parts;
   Eigen::Index total = 0;
   for (const FeatureInput& in : inputs) {
     SurfaceOptions so = options.surface;
-    so.stop_after = SurfaceStage::kRidges;
+    so.stop_after = set == FeatureSet::kLstb ? SurfaceStage::kRidges : SurfaceStage::kMetric;
     SurfaceMaps maps;
     try {
       maps = ComputeSurfaceMaps(in.load(), so);
     } catch (const Error& e) {
       throw Error(in.name + ": " + e.what());
     }
-    parts.push_back(BspDescriptors(maps, options.bsp));
+    parts.push_back(set == FeatureSet::kLstb ? BspDescriptors(maps, options.bsp)
+                                             : FindddDescriptors(maps, finddd));
+    if (parts.back().rows() == 0) parts.pop_back();
     total += parts.back().rows();
   }
   std::vector<Eigen::Index> idx(static_cast<size_t>(total));
@@ -38,27 +41,35 @@ Eigen::MatrixXf CollectBspDescriptors(const std::vector<FeatureInput>& inputs,
     idx.resize(static_cast<size_t>(max_total));
     std::sort(idx.begin(), idx.end());
   }
-  Eigen::MatrixXf all(total, 25);
+  const Eigen::Index dim = parts.empty() ? 0 : parts[0].cols();
+  Eigen::MatrixXf all(total, dim);
   Eigen::Index at = 0;
   for (const Eigen::MatrixXf& p : parts) {
     all.middleRows(at, p.rows()) = p;
     at += p.rows();
   }
-  Eigen::MatrixXf out(static_cast<Eigen::Index>(idx.size()), 25);
+  Eigen::MatrixXf out(static_cast<Eigen::Index>(idx.size()), dim);
   for (size_t i = 0; i < idx.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = all.row(idx[i]);
   return out;
 }
 
 FeatureTable ExtractFeatureTable(const std::vector<FeatureInput>& inputs, const Codebook& codebook,
-                                 const FeatureOptions& options, const FeatureProgress& progress) {
+                                 const FeatureOptions& options, const FeatureProgress& progress,
+                                 FeatureSet set, const FindddOptions& finddd) {
   FeatureTable t;
-  t.layout = FeatureLayout::Lstb();
+  t.layout = set == FeatureSet::kLstb ? FeatureLayout::Lstb() : FindddLayout();
   t.values.resize(static_cast<Eigen::Index>(inputs.size()), t.layout.Dimension());
   for (size_t i = 0; i < inputs.size(); ++i) {
     const FeatureInput& in = inputs[i];
     FeatureVector v;
     try {
-      v = ComputeFeatures(in.load(), codebook, options);
+      if (set == FeatureSet::kLstb) {
+        v = ComputeFeatures(in.load(), codebook, options);
+      } else {
+        SurfaceOptions so = options.surface;
+        so.stop_after = SurfaceStage::kMetric;
+        v = ComputeFindddFeatures(ComputeSurfaceMaps(in.load(), so), codebook, finddd);
+      }
     } catch (const Error& e) {
       throw Error(in.name + ": " + e.what());
     }

@@ -10,6 +10,7 @@
 #include "perception/recognition/features/dataset.h"
 #include "perception/recognition/features/feature_file.h"
 #include "perception/recognition/features/features.h"
+#include "perception/recognition/features/finddd.h"
 
 namespace cb::perception::recognition {
 
@@ -25,14 +26,26 @@ struct FeatureInput {
 using FeatureProgress =
     std::function<void(int, int, const FeatureInput&, const FeatureVector&)>;
 
-/// BSP descriptors of the inputs (options.surface chain on each), at most `max_total` of them
-/// sampled without replacement (seeded): the training set of the codebook (thesis 5.4.2: 10^5).
-Eigen::MatrixXf CollectBspDescriptors(const std::vector<FeatureInput>& inputs,
-                                      const FeatureOptions& options, int max_total, uint64_t seed);
+/// Which feature vector to extract.
+enum class FeatureSet {
+  kLstb,    ///< LBP + SI + TSD + BSP/LLC, 539 dims (thesis 5.3)
+  kFinddd,  ///< FINDDD + bag of features, 512 dims (thesis 5.4.2 baseline)
+};
 
-/// The L-S-T-B table of the inputs. Throws cb::Error naming the input whose frame is malformed.
+/// The local descriptors of the inputs (BSP for kLstb, FINDDD for kFinddd; options.surface chain
+/// on each), at most `max_total` of them sampled without replacement (seeded): the training set
+/// of the codebook (thesis 5.4.2: 10^5).
+Eigen::MatrixXf CollectDescriptors(const std::vector<FeatureInput>& inputs,
+                                   const FeatureOptions& options, int max_total, uint64_t seed,
+                                   FeatureSet set = FeatureSet::kLstb,
+                                   const FindddOptions& finddd = {});
+
+/// The feature table of the inputs (layout Lstb or FindddLayout). Throws cb::Error naming the
+/// input whose frame is malformed.
 FeatureTable ExtractFeatureTable(const std::vector<FeatureInput>& inputs, const Codebook& codebook,
-                                 const FeatureOptions& options, const FeatureProgress& progress = {});
+                                 const FeatureOptions& options, const FeatureProgress& progress = {},
+                                 FeatureSet set = FeatureSet::kLstb,
+                                 const FindddOptions& finddd = {});
 
 /// The inputs of a dataset directory (ListDataset; each loads with LoadDatasetFrame).
 std::vector<FeatureInput> LoadDatasetInputs(const std::string& dir);

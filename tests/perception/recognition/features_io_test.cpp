@@ -208,9 +208,9 @@ TEST(ExtractTest, TinyDatasetToFeatureFile) {
   const std::vector<FeatureInput> inputs = LoadDatasetInputs(dir.string());
   ASSERT_EQ(inputs.size(), 4u);
   const FeatureOptions o;
-  const Eigen::MatrixXf d = CollectBspDescriptors(inputs, o, 100000, 1);
+  const Eigen::MatrixXf d = CollectDescriptors(inputs, o, 100000, 1);
   ASSERT_GE(d.rows(), 256);
-  EXPECT_EQ(CollectBspDescriptors(inputs, o, 300, 1).rows(), 300);
+  EXPECT_EQ(CollectDescriptors(inputs, o, 300, 1).rows(), 300);
   const Codebook cb = TrainCodebook(d, {});
   const FeatureTable t = ExtractFeatureTable(inputs, cb, o);
   ASSERT_EQ(t.Rows(), 4);
@@ -224,6 +224,26 @@ TEST(ExtractTest, TinyDatasetToFeatureFile) {
   EXPECT_EQ(r.values, t.values);
   // Deterministic: the same inputs give the same features.
   EXPECT_EQ(ExtractFeatureTable(inputs, cb, o).values, t.values);
+
+  // The FINDDD + BoF baseline on the same inputs (dense step 3 px for enough descriptors).
+  FindddOptions fo;
+  fo.stride = 3;
+  const Eigen::MatrixXf fd = CollectDescriptors(inputs, o, 100000, 1, FeatureSet::kFinddd, fo);
+  ASSERT_GE(fd.rows(), 512);
+  ASSERT_EQ(fd.cols(), 208);
+  KMeansOptions ko;
+  ko.K = 512;
+  const Codebook fcb = TrainCodebook(fd, ko);
+  const FeatureTable ft = ExtractFeatureTable(inputs, fcb, o, {}, FeatureSet::kFinddd, fo);
+  EXPECT_TRUE(ft.layout == FindddLayout());
+  ASSERT_EQ(ft.values.cols(), 512);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(ft.values.row(i).norm(), 1.0, 1e-9);
+  const std::string fout = (dir / "finddd.npy").string();
+  WriteFeatureTable(fout, ft);
+  EXPECT_EQ(ReadFeatureTable(fout, FindddLayout()).values, ft.values);
+  EXPECT_NE(ErrorOf([&] { ReadFeatureTable(fout, FeatureLayout::Lstb()); }).find("finddd:512"),
+            std::string::npos);
+  EXPECT_THROW(ExtractFeatureTable(inputs, cb, o, {}, FeatureSet::kFinddd, fo), Error);
 }
 
 // The three real Kinect-like maps (CTU spread garments, millimetre PNGs, nominal VGA intrinsics
@@ -241,7 +261,7 @@ TEST(ExtractTest, RealCtuDepthMaps) {
   }
   FeatureOptions o;
   o.surface = SurfaceOptions::KinectVga();
-  const Eigen::MatrixXf d = CollectBspDescriptors(inputs, o, 100000, 1);
+  const Eigen::MatrixXf d = CollectDescriptors(inputs, o, 100000, 1);
   ASSERT_GE(d.rows(), 256);
   const Codebook cb = TrainCodebook(d, {});
   for (const FeatureInput& in : inputs) {

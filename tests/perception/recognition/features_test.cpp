@@ -18,6 +18,7 @@ extern "C" {
 
 #include "cell/error.h"
 #include "perception/recognition/features/features.h"
+#include "perception/recognition/features/finddd.h"
 #include "tests/support/synthetic_depth.h"
 
 namespace cb::perception::recognition {
@@ -474,6 +475,69 @@ TEST(FusionTest, RidgedClothGivesFiniteNormalisedBlocks) {
   small.words = cb.words.topRows(10);
   small.sizes = cb.sizes.head(10);
   EXPECT_THROW(ComputeFeatures(f, small), Error);
+}
+
+// ---------------------------------------------------------------------------------------------
+// FINDDD + bag of features (thesis 5.4.2 baseline).
+
+// Surface maps of a plane with constant slopes (h_x, h_y) on a w x h grid, `hole` px invalid.
+SurfaceMaps PlaneMaps(int w, int h, float hx, float hy) {
+  SurfaceMaps m;
+  m.valid = cv::Mat(h, w, CV_8U, cv::Scalar(255));
+  m.fx = cv::Mat(h, w, CV_32F, cv::Scalar(hx));
+  m.fy = cv::Mat(h, w, CV_32F, cv::Scalar(hy));
+  return m;
+}
+
+TEST(FindddTest, BinsAndVotes) {
+  const auto& d = FindddBinDirections();
+  for (int b = 0; b < 13; ++b) EXPECT_NEAR(d.row(b).norm(), 1.0, 1e-15);
+  EXPECT_EQ(d(0, 2), 1.0);
+  const Eigen::Matrix<double, 13, 1> v = FindddVotes(Eigen::Vector3d(0, 0, 1));
+  EXPECT_NEAR(v.sum(), 1.0, 1e-15);
+  // The pole: weight 1 on itself, 1 - 30/45 on each of the four 30-degree bins, 0 at 60 degrees.
+  EXPECT_NEAR(v[0], 1 / (1 + 4.0 / 3), 1e-12);
+  for (int b = 1; b <= 4; ++b) EXPECT_NEAR(v[b], (1.0 / 3) / (1 + 4.0 / 3), 1e-12);
+  for (int b = 5; b < 13; ++b) EXPECT_EQ(v[b], 0.0);
+  // A normal far from every bin (horizontal) goes to its nearest bin alone.
+  const Eigen::Matrix<double, 13, 1> h = FindddVotes(Eigen::Vector3d(1, 0, 0));
+  EXPECT_EQ(h.sum(), 1.0);
+  EXPECT_EQ(h[5], 1.0);  // the 60-degree bin at azimuth 0
+}
+
+TEST(FindddTest, PlaneGivesTheVotesOfItsNormalInEveryCell) {
+  const float hx = 0.3f, hy = -0.2f;
+  const SurfaceMaps m = PlaneMaps(100, 100, hx, hy);
+  const Eigen::MatrixXf d = FindddDescriptors(m, {});
+  ASSERT_EQ(d.rows(), 9);  // grid 0, 21, 42 in both directions (43 px regions, step 21)
+  ASSERT_EQ(d.cols(), 16 * 13);
+  const Eigen::Matrix<double, 13, 1> v = FindddVotes(Eigen::Vector3d(-hx, -hy, 1).normalized());
+  for (int i = 0; i < d.rows(); ++i) {
+    EXPECT_NEAR(d.row(i).norm(), 1.0, 1e-6);
+    for (int c = 0; c < 16; ++c) {
+      // Cells of 10 or 11 px sides differ in pixel count: compare the shape of each cell.
+      const Eigen::VectorXd cell = d.row(i).segment(13 * c, 13).transpose().cast<double>();
+      EXPECT_LT((cell / cell.sum() - v).cwiseAbs().maxCoeff(), 1e-6) << i << " " << c;
+    }
+  }
+  // An invalid pixel removes every region containing it.
+  SurfaceMaps holed = m;
+  holed.valid.at<uint8_t>(50, 50) = 0;  // inside regions at 21 and 42 in both axes
+  EXPECT_EQ(FindddDescriptors(holed, {}).rows(), 9 - 4);
+}
+
+TEST(FindddTest, BagOfFeaturesCountsNearestWords) {
+  Codebook c;
+  c.words = Eigen::MatrixXf::Zero(3, 2);
+  c.words << 0, 0, 1, 0, 0, 1;
+  c.sizes = Eigen::Vector3d(1, 1, 1);
+  Eigen::MatrixXf x(4, 2);
+  x << 0.1f, 0, 0, -0.2f, 0.1f, 0.9f, 0.6f, 0.1f;
+  const Eigen::VectorXd h = BagOfFeatures(x, c);
+  EXPECT_NEAR(h[0], 2 / std::sqrt(6.0), 1e-12);
+  EXPECT_NEAR(h[1], 1 / std::sqrt(6.0), 1e-12);
+  EXPECT_NEAR(h[2], 1 / std::sqrt(6.0), 1e-12);
+  EXPECT_THROW(BagOfFeatures(Eigen::MatrixXf::Zero(1, 3), c), Error);
 }
 
 }  // namespace
