@@ -23,7 +23,7 @@ namespace {
 
 struct FeatureArgs {
   std::string dataset, depth, mask, codebook, train_codebook, out, features = "lstb";
-  int finddd_region = 43;
+  int finddd_region = 43, finddd_stride = 0;
   int item = 0, category = 0, configuration = 0;
   int codebook_samples = 100000;
   std::uint64_t seed = 1;
@@ -51,11 +51,17 @@ void RunFeatures(const FeatureArgs& a) {
     in.configuration = a.configuration;
     inputs.push_back(in);
   }
+  const auto ends = [&](const char* e) {
+    return a.out.size() >= 4 && a.out.compare(a.out.size() - 4, 4, e) == 0;
+  };
+  if (!ends(".csv") && !ends(".npy"))
+    throw Error("recognition features: --out " + a.out + ": use a .csv or .npy file");
   if (a.features != "lstb" && a.features != "finddd")
     throw Error("recognition features: --features must be lstb or finddd, not '" + a.features + "'");
   const rc::FeatureSet set = a.features == "lstb" ? rc::FeatureSet::kLstb : rc::FeatureSet::kFinddd;
   rc::FindddOptions finddd;
   finddd.region = a.finddd_region;
+  finddd.stride = a.finddd_stride;
   rc::FeatureOptions options;
   if (a.kinect) options.surface = perception::SurfaceOptions::KinectVga();
   rc::Codebook codebook;
@@ -111,6 +117,8 @@ void RegisterRecognitionCommands(CLI::App& app) {
                 "lstb (LBP+SI+TSD+BSP/LLC, 539) or finddd (FINDDD + BoF baseline, 512)");
   f->add_option("--finddd-region", args->finddd_region,
                 "FINDDD region side [px] (thesis 5.4.2: 43 at VGA, 85 at 16 MP)");
+  f->add_option("--finddd-stride", args->finddd_stride,
+                "FINDDD grid step [px] (0 = region / 2)");
   f->add_flag("--kinect", args->kinect, "surface options for Kinect-like VGA depth (46 px patches)");
   f->add_option("--out", args->out, "feature file (.csv or .npy)")->required();
   f->callback([args] { RunFeatures(*args); });
