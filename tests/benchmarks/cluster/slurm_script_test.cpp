@@ -6,6 +6,7 @@
 
 #include "benchmarks/cluster/slurm.h"
 #include "cell/error.h"
+#include "tests/support/error_of.h"
 
 namespace cb::cluster {
 namespace {
@@ -28,15 +29,7 @@ bool Has(const std::string& text, const std::string& line) {
   return text.find(line) != std::string::npos;
 }
 
-template <class F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using cb::testing::ErrorOf;
 
 TEST(SlurmScript, ArrayTaskKRunsShardKOfN) {
   const std::string t = ShardArrayScript(Study());

@@ -16,6 +16,7 @@
 #include "perception/recognition/features/extract.h"
 #include "perception/recognition/features/feature_file.h"
 #include "tests/support/crumpled_depth.h"
+#include "tests/support/error_of.h"
 
 namespace cb::perception::recognition {
 namespace {
@@ -29,16 +30,7 @@ fs::path TempDir(const std::string& name) {
   return d;
 }
 
-// The what() of the cb::Error that f throws ("" if none).
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using cb::testing::ErrorOf;
 
 FeatureTable SmallTable() {
   FeatureTable t;
