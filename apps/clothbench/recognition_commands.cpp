@@ -38,19 +38,6 @@ void RunFeatures(const FeatureArgs& a) {
     throw Error("recognition features: --depth needs --mask PNG (the garment's mask)");
   if (a.codebook.empty() == a.train_codebook.empty())
     throw Error("recognition features: give exactly one of --codebook FILE or --train-codebook FILE");
-  std::vector<rc::FeatureInput> inputs;
-  if (!a.dataset.empty()) {
-    inputs = rc::LoadDatasetInputs(a.dataset);
-  } else {
-    rc::FeatureInput in;
-    const std::string depth = a.depth, mask = a.mask;
-    in.load = [depth, mask] { return rc::LoadDatasetFrame(depth, mask); };
-    in.name = a.depth;
-    in.item = a.item;
-    in.category = a.category;
-    in.configuration = a.configuration;
-    inputs.push_back(in);
-  }
   const auto ends = [&](const char* e) {
     return a.out.size() >= 4 && a.out.compare(a.out.size() - 4, 4, e) == 0;
   };
@@ -65,9 +52,21 @@ void RunFeatures(const FeatureArgs& a) {
   rc::FeatureOptions options;
   if (a.kinect) options.surface = perception::SurfaceOptions::KinectVga();
   rc::Codebook codebook;
-  if (!a.codebook.empty()) {
-    codebook = rc::Codebook::Load(a.codebook);
+  if (!a.codebook.empty()) codebook = rc::Codebook::Load(a.codebook);  // fail early
+  std::vector<rc::FeatureInput> inputs;
+  if (!a.dataset.empty()) {
+    inputs = rc::LoadDatasetInputs(a.dataset);
   } else {
+    rc::FeatureInput in;
+    const std::string depth = a.depth, mask = a.mask;
+    in.load = [depth, mask] { return rc::LoadDatasetFrame(depth, mask); };
+    in.name = a.depth;
+    in.item = a.item;
+    in.category = a.category;
+    in.configuration = a.configuration;
+    inputs.push_back(in);
+  }
+  if (a.codebook.empty()) {
     const Eigen::MatrixXf d =
         rc::CollectDescriptors(inputs, options, a.codebook_samples, a.seed, set, finddd);
     spdlog::info("codebook: k-means on {} {} descriptors of {} depth maps", d.rows(),

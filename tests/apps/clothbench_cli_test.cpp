@@ -9,6 +9,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -393,6 +394,76 @@ TEST_F(ClothbenchCli, SceneCheckOfAMissingFile) {
   const Result r = Run({"scene", "check", missing});
   ExpectError(r, 1, "clothbench: error: " + missing + ": 1 problem(s)\n");
   EXPECT_EQ(r.out, missing + ": cannot open file\n");
+}
+}  // namespace
+}  // namespace cb::app
+
+// Included here, not at the top: it declares cb::testing, which would shadow ::testing in the
+// unqualified `testing::Test` above.
+#include "tests/support/crumpled_depth.h"
+
+namespace cb::app {
+namespace {
+
+// --- recognition features (docs/recognition.md) ------------------------------------------------
+
+// A tiny clothes dataset (thesis 5.4.1 layout): DIR/0C/clothes_N_capture_M_{depth,mask}.png,
+// depth 16-bit in 0.1 mm, of synthetic crumpled cloth at 320 x 240.
+void WriteTinyDataset(const fs::path& dir) {
+  CameraModel cam;
+  cam.width = 320;
+  cam.height = 240;
+  cam.fx = cam.fy = 570.3 / 2;
+  cam.cx = 159.5;
+  cam.cy = 119.5;
+  for (int c = 1; c <= 2; ++c)
+    for (int m = 1; m <= 2; ++m) {
+      const Frame f = cb::testing::CrumpledClothFrame(cam, 10 * c + m);
+      cv::Mat d16;
+      f.depth.convertTo(d16, CV_16U, 1e4);
+      const fs::path sub = dir / (c == 1 ? "01" : "02");
+      fs::create_directories(sub);
+      const std::string stem = (sub / ("clothes_" + std::to_string(c) + "_capture_" +
+                                       std::to_string(m) + "_")).string();
+      cv::imwrite(stem + "depth.png", d16);
+      cv::imwrite(stem + "mask.png", f.mask);
+    }
+}
+
+TEST_F(ClothbenchCli, RecognitionFeaturesOfADatasetAndOfOneMap) {
+  WriteTinyDataset(Path("data"));
+  Result r = Run({"recognition", "features", "--dataset", Path("data"), "--train-codebook",
+                  Path("cb.txt"), "--out", Path("f.csv")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = ReadText(Path("f.csv"));
+  EXPECT_EQ(csv.rfind("# clothbench-features 1 layout=lbp:174,si:9,tsd:100,bsp:256\n", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 + 4);
+  EXPECT_EQ(ReadText(Path("cb.txt")).rfind("clothbench-codebook 1\nkind bsp\nK 256\nD 25\n", 0), 0u);
+  const std::string depth = Path("data") + "/01/clothes_1_capture_2_depth.png";
+  const std::string mask = Path("data") + "/01/clothes_1_capture_2_mask.png";
+  r = Run({"recognition", "features", "--depth", depth, "--mask", mask, "--item", "1",
+           "--category", "1", "--configuration", "2", "--codebook", Path("cb.txt"), "--out",
+           Path("g.npy")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(Path("g.npy")));
+  EXPECT_EQ(ReadText(Path("g.npy.header")).rfind("# clothbench-features 1 layout=", 0), 0u);
+}
+
+TEST_F(ClothbenchCli, RecognitionFeaturesErrors) {
+  WriteTinyDataset(Path("data"));
+  const std::string mask = Path("data") + "/02/clothes_2_capture_1_mask.png";
+  fs::remove(mask);
+  ExpectError(Run({"recognition", "features", "--dataset", Path("data"), "--train-codebook",
+                   Path("cb.txt"), "--out", Path("f.csv")}),
+              1, "missing mask " + mask);
+  ExpectError(Run({"recognition", "features", "--dataset", Path("data"), "--codebook",
+                   Path("cb.txt"), "--out", Path("f.txt")}),
+              1, "use a .csv or .npy file");
+  ExpectError(Run({"recognition", "features", "--dataset", Path("data"), "--out", Path("f.csv")}),
+              1, "exactly one of --codebook FILE or --train-codebook FILE");
+  ExpectError(Run({"recognition", "features", "--dataset", Path("data"), "--codebook",
+                   Path("none.txt"), "--out", Path("f.csv")}),
+              1, "codebook file " + Path("none.txt"));
 }
 
 }  // namespace
