@@ -187,10 +187,10 @@ std::vector<CameraFile> GphotoCamera::ListFiles(const std::string& folder) {
 }
 
 void GphotoCamera::Trigger() {
+  if (!impl_->can_trigger) return;  // the next file not seen before is this capture's
   impl_->known.clear();
   for (const CameraFile& f : ListFiles()) impl_->known.insert(f.Path());
-  if (impl_->can_trigger)
-    impl_->Check(gp_camera_trigger_capture(impl_->camera, impl_->context), "trigger");
+  impl_->Check(gp_camera_trigger_capture(impl_->camera, impl_->context), "trigger");
 }
 
 std::optional<CameraFile> GphotoCamera::WaitForNewFile(std::chrono::milliseconds timeout,

@@ -47,14 +47,15 @@ class GphotoCamera {
   GphotoCamera(const GphotoCamera&) = delete;
   GphotoCamera& operator=(const GphotoCamera&) = delete;
 
-  /// Whether the driver can trigger a capture (a DSLR); the Directory Browse driver cannot,
-  /// and Trigger() then only remembers which files exist so that the next new one is found.
+  /// Whether the driver can trigger a capture (a DSLR); the Directory Browse driver cannot.
   bool CanTrigger() const;
-  /// Starts a capture (gp_camera_trigger_capture) without waiting for its file.
+  /// Starts a capture (gp_camera_trigger_capture) without waiting for its file. A camera that
+  /// cannot trigger is left alone: its next capture is the next file it writes.
   void Trigger();
-  /// Waits up to `timeout` for a file that did not exist at the last Trigger(): the
-  /// driver's FILE_ADDED event for a triggering camera, else a poll of the folder listing
-  /// every `poll` (the listing is re-read from the device each time). Empty on timeout.
+  /// Waits up to `timeout` for the capture's file: for a triggering camera the driver's
+  /// FILE_ADDED event of a file that did not exist at Trigger(); otherwise a poll, every `poll`,
+  /// of the folder listing (re-read from the device each time) for a file not seen before
+  /// (since the camera was opened). Empty on timeout.
   std::optional<CameraFile> WaitForNewFile(std::chrono::milliseconds timeout,
                                            std::chrono::milliseconds poll =
                                                std::chrono::milliseconds(20));

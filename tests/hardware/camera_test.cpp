@@ -14,6 +14,8 @@
 #include <fstream>
 #include <random>
 
+#include <unistd.h>
+
 #include "cell/error.h"
 #include "hardware/camera/camera_double.h"
 #include "hardware/camera/gphoto_camera.h"
@@ -28,7 +30,8 @@ namespace fs = std::filesystem;
 namespace st = perception::stereo;
 
 fs::path TempDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("cb_camera_test_" + name);
+  fs::path p = fs::temp_directory_path() /
+               ("cb_camera_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
