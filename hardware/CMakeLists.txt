@@ -9,6 +9,7 @@ add_library(cb_hardware
   net/tcp.cpp
   motoman/state_reader.cpp
   motoman/motion_client.cpp
+  motoman/gripper_io.cpp
   emulator/controller_emulator.cpp
 )
 target_include_directories(cb_hardware PUBLIC ${CB_INCLUDE})
@@ -19,3 +20,5 @@ cb_warnings(cb_hardware)
 add_executable(cb_motoros_emulator emulator/emulator_main.cpp)
 target_link_libraries(cb_motoros_emulator PRIVATE cb_hardware CLI11::CLI11)
 cb_warnings(cb_motoros_emulator)
+add_subdirectory(camera)
+add_subdirectory(cell)
