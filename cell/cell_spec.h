@@ -50,6 +50,8 @@ struct StereoHeadSpec {
   std::array<double, 2> distortion{0, 0};        ///< radial k1, k2 of both lenses
   std::uint32_t texture_seed = 0;                ///< seed of the procedural surface texture
   std::optional<std::array<double, 2>> depth_range;  ///< [m] searched z range, min and max
+  /// [grey levels] Gaussian noise on both images (seeded by sensor_seed); 0 = noise-free
+  double image_noise = 0.0;
 };
 
 struct CellSpec {

@@ -31,6 +31,7 @@ sim::StereoHeadOptions StereoOptions(const StereoHeadSpec& h) {
   g.k2 = h.distortion[1];
   o.geometry = g;
   o.render.texture.seed = h.texture_seed;
+  o.image_noise = h.image_noise;
   if (h.depth_range) {
     o.min_depth = (*h.depth_range)[0];
     o.max_depth = (*h.depth_range)[1];
@@ -49,7 +50,10 @@ sim::SimCellOptions SimOptions(const CellSpec& spec) {
   o.render.render_rgb = spec.render_rgb;
   o.sensor = spec.sensor;
   o.sensor_seed = spec.sensor_seed;
-  if (spec.sensor == SensorKind::kStereoHead) o.stereo = StereoOptions(spec.stereo_head);
+  if (spec.sensor == SensorKind::kStereoHead) {
+    o.stereo = StereoOptions(spec.stereo_head);
+    o.stereo.seed = spec.sensor_seed;
+  }
   if (spec.freeze_speed) o.robot.freeze_speed = *spec.freeze_speed;
   if (spec.solver_iterations) o.world.solver_iterations = *spec.solver_iterations;
   if (spec.table_size) {

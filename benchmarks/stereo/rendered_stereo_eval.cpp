@@ -149,9 +149,10 @@ int main(int argc, char** argv) {
 
     struct Variant {
       std::string name;
-      double k1, k2;
+      double k1, k2, noise;
     };
-    const std::vector<Variant> variants = {{"pinhole", 0, 0}, {"distorted", -0.08, 0.02}};
+    const std::vector<Variant> variants = {
+        {"pinhole", 0, 0, 0}, {"distorted", -0.08, 0.02, 0}, {"noise 2", 0, 0, 2.0}};
 
     nlohmann::json js;
     std::string command = "rendered_stereo_eval";
@@ -169,7 +170,9 @@ int main(int argc, char** argv) {
         "searched 0.6-1.4 m; matcher defaults (docs/stereo.md). Error = |z - z_true| in the left "
         "camera over pixels with ground truth; valid = answered / with truth. \"cloth\" = the "
         "simulator's cloth mask of the left camera. \"distorted\": k1 = -0.08, k2 = 0.02 on both "
-        "lenses. Capture = render both + match + triangulate, wall time on a shared 2-core "
+        "lenses; \"noise 2\": Gaussian noise of 2 grey levels on every channel of both images "
+        "(seed 1); the other rows are noise-free renderings. Capture = render both + match + "
+        "triangulate, wall time on a shared 2-core "
         "machine (indicative only).\n\n"
         "| state | width x height | lenses | valid (all) | median / p95 (all) [mm] | valid (cloth) "
         "| "
@@ -178,7 +181,7 @@ int main(int argc, char** argv) {
     js["rows"] = nlohmann::json::array();
     for (int width : widths)
       for (const Variant& var : variants) {
-        if (var.name == "distorted" && width != widths.front()) continue;
+        if (var.name != "pinhole" && width != widths.front()) continue;
         for (const State& st : states) {
           cb::sim::SimCellOptions o;
           o.sensor = cb::SensorKind::kStereoHead;
@@ -186,6 +189,8 @@ int main(int argc, char** argv) {
           o.stereo.geometry = cb::sim::StereoHeadGeometry::ClopemaHead().Scaled(width);
           o.stereo.geometry.k1 = var.k1;
           o.stereo.geometry.k2 = var.k2;
+          o.stereo.image_noise = var.noise;
+          o.stereo.seed = 1;
           auto make = [&](const cb::sim::SimCellOptions& opt) {
             return st.snapshot ? std::make_unique<cb::sim::SimCell>(*st.snapshot, opt)
                                : std::make_unique<cb::sim::SimCell>(cotton, opt);
@@ -217,6 +222,7 @@ int main(int argc, char** argv) {
           jr["size"] = {f.depth.cols, f.depth.rows};
           jr["lenses"] = var.name;
           jr["k1_k2"] = {var.k1, var.k2};
+          jr["image_noise_grey_levels"] = var.noise;
           jr["focal_px"] = o.stereo.geometry.focal;
           jr["baseline_m"] = o.stereo.geometry.baseline;
           jr["vergence_rad"] = o.stereo.geometry.vergence;

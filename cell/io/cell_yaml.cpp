@@ -26,7 +26,7 @@ void ReadStereoHead(const std::string& path, const YAML::Node& h, CellSpec* s) {
     throw Error(Where(path, h) + ": field 'stereo_head': only for sensor: stereo-head");
   if (!h.IsMap()) throw Error(Where(path, h) + ": field 'stereo_head': expected a map");
   OnlyKnown(path, h, {"preset", "resolution", "focal", "baseline", "vergence_deg", "distortion",
-                      "texture_seed", "depth_range"});
+                      "texture_seed", "depth_range", "image_noise"});
   StereoHeadSpec& o = s->stereo_head;
   auto positive = [&](const char* key, const char* field, const char* what) {
     const double v = As<double>(path, h[key], field, what);
@@ -78,6 +78,14 @@ void ReadStereoHead(const std::string& path, const YAML::Node& h, CellSpec* s) {
   if (h["texture_seed"])
     o.texture_seed = As<std::uint32_t>(path, h["texture_seed"], "stereo_head.texture_seed",
                                        "a whole number in [0, 4294967295]");
+  if (h["image_noise"]) {
+    const char* what = "a standard deviation in [0, 64] grey levels";
+    const double v = As<double>(path, h["image_noise"], "stereo_head.image_noise", what);
+    if (!(v >= 0 && v <= 64))
+      throw Error(Where(path, h["image_noise"]) + ": field 'stereo_head.image_noise': expected " +
+                  what);
+    o.image_noise = v;
+  }
   if (const YAML::Node z = h["depth_range"]) {
     const char* what = "[min, max] in metres, 0 < min < max";
     if (!z.IsSequence() || z.size() != 2)

@@ -15,6 +15,15 @@ namespace {
 namespace st = perception::stereo;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
+// SplitMix64's finaliser (Steele, Lea and Flood 2014) as a counter-based generator.
+std::uint64_t Mix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+double Unit(std::uint64_t bits) { return (static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53; }
+
 std::string Size(const cv::Mat& m) {
   return std::to_string(m.cols) + " x " + std::to_string(m.rows);
 }
@@ -32,6 +41,8 @@ bool StereoHeadOptions::IsValid(std::string* why) const {
     return fail("depth range must satisfy 0 < min_depth < max_depth (finite)");
   if (!(min_valid_fraction >= 0 && min_valid_fraction <= 1))
     return fail("min_valid_fraction must be in [0, 1]");
+  if (!(image_noise >= 0 && image_noise <= 64))
+    return fail("image_noise must be in [0, 64] grey levels");
   return true;
 }
 
@@ -73,6 +84,27 @@ void SetSearchRange(const StereoHeadGeometry& g, double min_depth, double max_de
   o->min_dx = static_cast<int>(std::floor(dx_lo)) - 2;
   o->max_dx = static_cast<int>(std::ceil(dx_hi)) + 2;
   o->max_dy = dy_abs < 0.25 ? 0 : static_cast<int>(std::ceil(dy_abs)) + 1;
+}
+
+void AddImageNoise(cv::Mat* bgr, double sigma, std::uint64_t seed, std::uint64_t capture,
+                   int camera) {
+  if (bgr->depth() != CV_8U) throw Error("stereo head: image noise needs an 8-bit image");
+  if (sigma <= 0) return;
+  constexpr double kTwoPi = 6.283185307179586;
+  const std::uint64_t stream =
+      Mix64(Mix64(Mix64(seed) ^ capture) ^ static_cast<std::uint64_t>(camera));
+  const int ch = bgr->channels();
+  for (int y = 0; y < bgr->rows; ++y) {
+    uint8_t* row = bgr->ptr<uint8_t>(y);
+    for (int x = 0; x < bgr->cols * ch; ++x) {
+      const std::uint64_t c = static_cast<std::uint64_t>(y) * bgr->cols * ch + x;
+      // one Box-Muller normal per counter (the cosine branch)
+      const double r = std::sqrt(-2.0 * std::log(Unit(Mix64(stream ^ Mix64(2 * c)))));
+      const double t = kTwoPi * Unit(Mix64(stream ^ Mix64(2 * c + 1)));
+      const double v = row[x] + sigma * r * std::cos(t);
+      row[x] = static_cast<uint8_t>(std::clamp(std::lround(v), 0l, 255l));
+    }
+  }
 }
 
 StereoDepth DepthFromStereoPair(const cv::Mat& left, const cv::Mat& right,
@@ -160,6 +192,14 @@ Frame StereoHeadSensor::DoCapture() {
   std::vector<const TriangleMesh*> meshes;
   for (const TriangleMesh& m : scene.meshes) meshes.push_back(&m);
   last_pair_ = renderer_->Render(meshes, scene.time);
+  if (options_.image_noise > 0) {
+    // the renderer's buffers are its own: noise goes on copies
+    last_pair_.left.rgb = last_pair_.left.rgb.clone();
+    last_pair_.right.rgb = last_pair_.right.rgb.clone();
+    AddImageNoise(&last_pair_.left.rgb, options_.image_noise, options_.seed, capture_, 0);
+    AddImageNoise(&last_pair_.right.rgb, options_.image_noise, options_.seed, capture_, 1);
+  }
+  ++capture_;
   last_depth_ = DepthFromStereoPair(
       last_pair_.left.rgb, last_pair_.right.rgb, HeadCalibration(renderer_->geometry()), matcher_,
       options_.min_depth, options_.max_depth, options_.min_valid_fraction);

@@ -4,6 +4,7 @@
 // (perception/stereo/matcher.h, Eq. 2.1) and triangulated (perception/stereo/calibration.h)
 // into z-depth in the LEFT camera. docs/sensors.md and docs/stereo.md "Rendered stereo pairs".
 
+#include <cstdint>
 #include <functional>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -38,9 +39,14 @@ struct StereoHeadOptions {
   /// A pair whose matched fraction falls below this gives an empty, flagged frame
   /// (Frame::fault) rather than a handful of depths.
   double min_valid_fraction = 0.01;
+  /// [grey levels] standard deviation of zero-mean Gaussian noise added to every channel of both
+  /// images before matching (a camera's read and photon noise, independent per pixel); 0 = the
+  /// noise-free rendering (the default). The k-th capture draws from stream (seed, k).
+  double image_noise = 0.0;
+  std::uint64_t seed = 0;
 
   /// True when the geometry, render and matcher options are valid and 0 < min_depth <
-  /// max_depth (finite) and min_valid_fraction is in [0, 1].
+  /// max_depth (finite), min_valid_fraction is in [0, 1] and image_noise in [0, 64].
   bool IsValid(std::string* why) const;
 };
 
@@ -71,6 +77,13 @@ StereoDepth DepthFromStereoPair(const cv::Mat& left, const cv::Mat& right,
                                 const perception::stereo::StereoOptions& matcher, double min_depth,
                                 double max_depth, double min_valid_fraction);
 
+/// Adds N(0, sigma) grey levels to every channel of the 8-bit image `bgr` (rounded, saturated).
+/// Deterministic: the value of channel c of pixel i comes from a counter-based stream of
+/// (seed, capture, camera, i, c) (SplitMix64 of Steele, Lea and Flood 2014; Box-Muller), so
+/// the result does not depend on threads or order. Throws cb::Error for a non-8-bit image.
+void AddImageNoise(cv::Mat* bgr, double sigma, std::uint64_t seed, std::uint64_t capture,
+                   int camera);
+
 /// What the head sees at a capture: the meshes, the simulated time and, when set, where the
 /// head is (otherwise it stays where it was).
 struct StereoScene {
@@ -90,7 +103,7 @@ class StereoHeadSensor : public DepthSensor {
   StereoHeadSensor(const StereoHeadOptions& options, const Eigen::Isometry3d& world_T_head,
                    SceneFn scene);
   CameraModel Camera() const override;
-  /// The pair and the match of the last capture (empty before the first).
+  /// The pair (noise included) and the match of the last capture (empty before the first).
   const StereoPair& last_pair() const { return last_pair_; }
   const StereoDepth& last_depth() const { return last_depth_; }
   const StereoHeadOptions& options() const { return options_; }
@@ -103,6 +116,7 @@ class StereoHeadSensor : public DepthSensor {
   SceneFn scene_;
   perception::stereo::StereoOptions matcher_;  // with the ranges set
   std::unique_ptr<StereoRenderer> renderer_;
+  std::uint64_t capture_ = 0;
   StereoPair last_pair_;
   StereoDepth last_depth_;
 };

@@ -150,7 +150,8 @@ TEST(CellYaml, StereoHeadOptionsAreRead) {
                      "  vergence_deg: 10\n"
                      "  distortion: [-0.05, 0.01]\n"
                      "  texture_seed: 7\n"
-                     "  depth_range: [0.5, 1.5]\n"),
+                     "  depth_range: [0.5, 1.5]\n"
+                     "  image_noise: 1.5\n"),
                &s);
   const StereoHeadSpec& h = s.stereo_head;
   EXPECT_TRUE(h.full_resolution);
@@ -163,6 +164,7 @@ TEST(CellYaml, StereoHeadOptionsAreRead) {
   EXPECT_EQ(h.distortion[1], 0.01);
   EXPECT_EQ(h.texture_seed, 7u);
   EXPECT_EQ((*h.depth_range)[1], 1.5);
+  EXPECT_EQ(h.image_noise, 1.5);
 }
 
 TEST(CellYaml, BadStereoHeadOptionsNameTheFileLineAndField) {
@@ -190,7 +192,11 @@ TEST(CellYaml, BadStereoHeadOptionsNameTheFileLineAndField) {
                             "metres, 0 < min < max");
   f = Write(d / "h.yaml", head + "  lens: nikkor\n");
   EXPECT_EQ(ErrorOf(f), f + ":3: unknown field 'lens' (expected one of: baseline, depth_range, "
-                            "distortion, focal, preset, resolution, texture_seed, vergence_deg)");
+                            "distortion, focal, image_noise, preset, resolution, texture_seed, "
+                            "vergence_deg)");
+  f = Write(d / "j.yaml", head + "  image_noise: -1\n");
+  EXPECT_EQ(ErrorOf(f), f + ":3: field 'stereo_head.image_noise': expected a standard deviation "
+                            "in [0, 64] grey levels");
   f = Write(d / "i.yaml", "sensor: xtion\nstereo_head:\n  baseline: 0.2\n");
   EXPECT_EQ(ErrorOf(f), f + ":3: field 'stereo_head': only for sensor: stereo-head");
 }

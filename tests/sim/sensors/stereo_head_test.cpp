@@ -200,5 +200,60 @@ TEST(StereoHead, SameSceneGivesTheSameDepthBitForBit) {
   EXPECT_GT(cv::countNonZero(fa.mask), 1000);
 }
 
+TEST(StereoHead, ImageNoiseHasItsSigmaAndIsSeeded) {
+  const cv::Mat flat(200, 200, CV_8UC3, cv::Scalar(128, 128, 128));
+  cv::Mat a = flat.clone(), b = flat.clone(), c = flat.clone(), d = flat.clone();
+  AddImageNoise(&a, 2.0, 5, 0, 0);
+  AddImageNoise(&b, 2.0, 5, 0, 0);
+  AddImageNoise(&c, 2.0, 5, 1, 0);  // the next capture
+  AddImageNoise(&d, 2.0, 5, 0, 1);  // the other camera
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0);
+  EXPECT_GT(cv::norm(a, c, cv::NORM_L1), 0);
+  EXPECT_GT(cv::norm(a, d, cv::NORM_L1), 0);
+  cv::Mat f;
+  a.reshape(1).convertTo(f, CV_64F);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(f, mean, sd);
+  // rounding adds 1/12 grey level^2: sqrt(4 + 1/12) = 2.02; n = 120 000, sd within 5 / sqrt(2n)
+  EXPECT_NEAR(mean[0], 128.0, 0.05);
+  EXPECT_NEAR(sd[0], std::sqrt(4.0 + 1.0 / 12), 2.02 * 5 / std::sqrt(2 * 120000.0));
+  cv::Mat grey(10, 10, CV_32F);
+  EXPECT_THROW(AddImageNoise(&grey, 1.0, 0, 0, 0), Error);
+}
+
+TEST(StereoHead, NoisyImagesStillGiveThePlanesDepth) {
+  StereoHeadOptions o = SmallHead();
+  o.image_noise = 2.0;
+  o.seed = 11;
+  StereoHeadSensor sensor(o, Overhead(), [] {
+    StereoScene s;
+    s.meshes.push_back(Plane(0.0, MeshLabel::kTable));
+    return s;
+  });
+  const Frame f = sensor.Capture();
+  EXPECT_TRUE(f.fault.empty()) << f.fault;
+  const CameraModel L = f.camera;
+  std::vector<double> err;
+  for (int v = 0; v < f.depth.rows; ++v)
+    for (int u = 0; u < f.depth.cols; ++u) {
+      const float z = f.depth.at<float>(v, u);
+      if (std::isnan(z)) continue;
+      const Eigen::Vector3d d =
+          L.world_T_camera.linear() * Eigen::Vector3d((u - L.cx) / L.fx, (v - L.cy) / L.fy, 1.0);
+      err.push_back(std::abs(z + L.world_T_camera.translation().z() / d.z()));
+    }
+  const double fraction = err.size() / static_cast<double>(f.depth.total());
+  std::printf("plane at 1 m, 2 grey levels of noise: valid %.1f %%, median |dz| %.2f mm\n",
+              100 * fraction, 1e3 * Median(err));
+  EXPECT_GT(fraction, 0.6);
+  EXPECT_LT(Median(err), 3e-3);
+  // the noise differs between captures: the second frame's depth is not the first's
+  const Frame g = sensor.Capture();
+  cv::Mat da = f.depth.clone(), db = g.depth.clone();
+  cv::patchNaNs(da, -1);
+  cv::patchNaNs(db, -1);
+  EXPECT_GT(cv::norm(da, db, cv::NORM_INF), 0);
+}
+
 }  // namespace
 }  // namespace cb::sim
