@@ -2,7 +2,16 @@
 
 #include <chrono>
 
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+
 #include "cell/error.h"
+#include "hardware/camera/stereo_head.h"
+#include "hardware/cell/hardware_cell.h"
+#include "hardware/emulated/emulated_cell.h"
+#include "perception/stereo/chessboard_calibration.h"
 #include "sim/cloth_material.h"
 #include "sim/crumple.h"
 #include "sim/perturb.h"
@@ -63,10 +72,11 @@ sim::SimCellOptions SimOptions(const CellSpec& spec) {
   return o;
 }
 
-MadeCell MakeSimCell(const CellSpec& spec) {
+// The simulated cell in its initial state; what was done to prepare it goes to `made`.
+std::unique_ptr<sim::SimCell> PrepareSimCell(const CellSpec& spec, MadeCell* out) {
   const sim::SimCellOptions options = SimOptions(spec);
   const SimStateSpec& st = spec.state;
-  MadeCell made;
+  MadeCell& made = *out;
   std::unique_ptr<sim::SimCell> cell;
   if (!st.snapshot.empty()) {
     sim::Snapshot snap = sim::LoadSnapshot(st.snapshot);
@@ -101,7 +111,58 @@ MadeCell MakeSimCell(const CellSpec& spec) {
          {{"wall_ms", std::chrono::duration<double, std::milli>(
                           std::chrono::steady_clock::now() - t0).count()}}}};
   }
-  made.cell = std::move(cell);
+  return cell;
+}
+
+MadeCell MakeSimCell(const CellSpec& spec) {
+  MadeCell made;
+  made.cell = PrepareSimCell(spec, &made);
+  return made;
+}
+
+// The physical cell: the MotoROS clients and the stereo head (docs/hardware.md).
+MadeCell MakeHardwareCell(const CellSpec& spec) {
+  const HardwareSpec& h = *spec.hardware;
+  if (spec.sensor != SensorKind::kStereoHead)
+    throw Error("cell spec: the hardware cell's sensor is the stereo head (sensor: stereo-head); "
+                "'" + std::string(SensorKindName(spec.sensor)) + "' has no hardware backend");
+  if (!h.left_camera)
+    throw Error("cell spec: the hardware cell needs its cameras (hardware.left_camera, "
+                "hardware.right_camera, hardware.stereo_calibration)");
+  if (!spec.camera)
+    throw Error("cell spec: the hardware cell needs the left camera's pose in the world (camera: "
+                "a camera YAML from the hand-eye calibration, docs/operator.md)");
+  hardware::camera::StereoHeadOptions ho;
+  ho.left = {h.left_camera->port, h.left_camera->serial, h.left_camera->model};
+  ho.right = {h.right_camera->port, h.right_camera->serial, h.right_camera->model};
+  ho.timeout = std::chrono::milliseconds(static_cast<int>(1000 * h.capture_timeout));
+  ho.calibration = perception::stereo::LoadStereoCalibration(h.stereo_calibration);
+  ho.world_T_left = spec.camera->world_T_camera;
+  ho.stereo.z_min = h.z_min;
+  ho.stereo.z_max = h.z_max;
+  MadeCell made;
+  made.cell = std::make_unique<hardware::HardwareCell>(
+      h, spec.urdf, std::make_unique<hardware::camera::StereoHeadSensor>(ho));
+  return made;
+}
+
+// The hardware path against the emulated controller and cameras, the simulation as the plant.
+MadeCell MakeEmulatedCell(const CellSpec& spec) {
+  if (spec.urdf.empty()) throw Error("cell spec: the emulated cell needs arms (urdf)");
+  if (spec.sensor != SensorKind::kStereoHead)
+    throw Error("cell spec: the emulated cell's cameras serve the simulated stereo head's pairs "
+                "(sensor: stereo-head)");
+  if (spec.camera_framing != CameraFraming::kFixed)
+    throw Error("cell spec: the emulated cell's head is fixed (camera_framing: fixed), as the "
+                "real head's calibration is");
+  MadeCell made;
+  std::unique_ptr<sim::SimCell> sim = PrepareSimCell(spec, &made);
+  static std::atomic<int> counter{0};
+  const std::filesystem::path work =
+      std::filesystem::temp_directory_path() /
+      ("clothbench_emulated_" + std::to_string(::getpid()) + "_" + std::to_string(++counter));
+  made.cell = std::make_unique<hardware::EmulatedCell>(
+      std::move(sim), spec.hardware.value_or(HardwareSpec{}), spec.urdf, work);
   return made;
 }
 
@@ -110,6 +171,8 @@ MadeCell MakeSimCell(const CellSpec& spec) {
 MadeCell MakeCell(const CellSpec& spec) {
   std::string why;
   if (!spec.IsValid(&why)) throw Error("cell spec: " + why);
+  if (spec.backend == "hardware") return MakeHardwareCell(spec);
+  if (spec.backend == "emulated") return MakeEmulatedCell(spec);
   return MakeSimCell(spec);
 }
 

@@ -73,6 +73,10 @@ class SimCell : public Cell {
   /// arms, for an arm out of range or joints outside the limits.
   void PlaceArm(int arm, const ArmJoints& q);
 
+  /// The simulated stereo head when the sensor is kStereoHead (else null): the emulated cell
+  /// serves its rendered pairs through the camera double (docs/hardware.md).
+  StereoHeadSensor* StereoHead() { return stereo_.get(); }
+
   ClothWorld& world() { return *world_; }
   const ClothWorld& world() const { return *world_; }
   /// Writes the current cloth state (see SaveSnapshot in sim/snapshot.h).

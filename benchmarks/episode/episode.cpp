@@ -148,6 +148,16 @@ EpisodeResult RunEpisode(Cell& cell, const Perceiver& perceive, policies::Policy
       auto t = Clock::now();
       frame = cell.Sensor().Capture();
       it.timings.capture_ms = MsSince(t);
+      if (!frame.fault.empty()) {
+        // a sensor that gave no depth (a stereo pair without texture, ...): planning on the
+        // empty map would be a silent wrong answer, so the trial fails with the sensor's reason
+        rec.status = "failed";
+        rec.failure = "sensor: " + frame.fault;
+        rec.halt = HaltReason::kError;
+        rec.halt_why = rec.failure;
+        rec.iterations.push_back(std::move(it));
+        break;
+      }
       t = Clock::now();
       parse = perceive(frame);
       it.timings.parse_ms = MsSince(t);

@@ -204,7 +204,9 @@ int main(int argc, char** argv) {
           const double ms =
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                   .count();
-          const cv::Mat& truth = head.last_pair().left.depth;
+          // the truth on the frame's (undistorted) pixel grid
+          const cv::Mat truth =
+              cb::sim::ToUndistortedGrid(head.last_pair().left.camera, head.last_pair().left.depth);
           const Errors all = Compare(f.depth, truth, {});
           const Errors cloth = Compare(f.depth, truth, f.mask);
           char row[512];

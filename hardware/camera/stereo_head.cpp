@@ -113,7 +113,9 @@ Frame StereoHeadSensor::DoCapture() {
   } catch (const Error& e) {
     throw Error("stereo head: " + files + ": " + e.what());
   }
-  if (!sf.problem.empty()) throw Error("stereo head: " + files + ": " + sf.problem);
+  // a pair without depth is a flagged, empty frame naming both files (the episode fails the
+  // trial with it rather than planning on nothing)
+  if (!sf.frame.fault.empty()) sf.frame.fault = "stereo head: " + files + ": " + sf.frame.fault;
   return std::move(sf.frame);
 }
 

@@ -54,8 +54,8 @@ class StereoCapture {
 };
 
 /// The head as the cell's depth sensor. A pair without usable depth (no texture, cameras not
-/// overlapping) is a cb::Error naming both files and the reason, so a trial fails with it
-/// instead of planning on an empty map.
+/// overlapping) gives an all-NaN frame whose Frame::fault names both files and the reason; the
+/// episode loop fails the trial with it instead of planning on an empty map.
 class StereoHeadSensor : public DepthSensor {
  public:
   explicit StereoHeadSensor(const StereoHeadOptions& options);

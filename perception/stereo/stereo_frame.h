@@ -14,9 +14,10 @@
 
 namespace cb::perception::stereo {
 
-/// The search ranges a pair needs for scene depths in [z_min, z_max] [m]: every left pixel of a
-/// 9 x 9 grid is back-projected at both depths and projected into the right camera (distortion
-/// removed: the ranges are for undistorted images). dx rounded outwards, |dy| up.
+/// The search ranges a pair needs for scene depths in [z_min, z_max] [m]: the left pixels of a
+/// 17 x 17 grid are back-projected at both depths and projected into the right camera (pinhole:
+/// the ranges are for undistorted images), then widened by 2 px either way in dx; dy is 0 when
+/// every vertical offset is below 0.25 px (a rectified pair), else rounded up plus 1 px.
 struct DisparityRange {
   int min_dx = 0, max_dx = 0, max_dy = 0;
 };
@@ -25,27 +26,29 @@ DisparityRange DisparityRangeFor(const StereoCalibration& calibration, double z_
 struct StereoFrameOptions {
   StereoOptions matcher;  ///< its ranges are replaced by DisparityRangeFor(z_min, z_max)
   double z_min = 0.5;     ///< [m] nearest scene depth searched
-  double z_max = 2.0;     ///< [m] farthest
+  double z_max = 2.0;     ///< [m] farthest; depths outside [z_min / 2, 2 z_max] are dropped
   /// [px] assumed standard deviation of a sub-pixel disparity: with f B it gives the frame's
-  /// DepthNoise (sigma_Z = Z^2 sigma_d / (f B), Khoshelham and Elberink 2012, Eq. 7). A model
-  /// value, to be checked against rendered pairs (docs/stereo.md).
+  /// DepthNoise (sigma_Z = Z^2 sigma_d / (f B), Khoshelham and Elberink 2012). A model value
+  /// for real images: noise-free rendered pairs match better (docs/stereo.md).
   double disparity_sigma = 0.25;
-  /// Fewer valid pixels than this fraction: the frame is flagged (StereoFrame::problem).
-  double min_coverage = 0.01;
+  /// A pair with depth at fewer than this fraction of its pixels gives an all-NaN frame with
+  /// Frame::fault saying why (no texture, no overlap), never a handful of depths.
+  double min_valid_fraction = 0.01;
   bool IsValid(std::string* why) const;
 };
 
 struct StereoFrame {
-  Frame frame;          ///< depth [m] in the left camera (NaN = no match), rgb = left image
-  StereoResult match;   ///< on the undistorted pair
-  std::string problem;  ///< empty, or why the frame has (almost) no depth
+  Frame frame;               ///< depth [m] in the left camera (NaN = none), rgb = left image
+  StereoResult match;        ///< on the undistorted pair
+  double valid_fraction = 0; ///< pixels with depth / all pixels (before a fault empties them)
 };
 
-/// Undistorts, matches and triangulates. `world_T_left` is the left camera's pose; the frame's
-/// camera is the left one without distortion. The mask is left empty (a real cell has none:
-/// perception/segment finds the cloth from depth). Throws cb::Error when the images are empty,
-/// of different sizes, or not of the calibration's size, or the options are invalid; a pair
-/// without texture gives an empty frame with `problem` set, not an error.
+/// Undistorts both images (when the calibration has distortion), matches them, triangulates,
+/// and keeps depths within [z_min / 2, 2 z_max]. `world_T_left` is the left camera's pose; the
+/// frame's camera is the left one without distortion, its mask is empty (a real cell has none:
+/// perception/segment finds the cloth from depth). Throws cb::Error "stereo pair: ..." when an
+/// image is empty, the two differ in size or type, or they are not of the calibration's size,
+/// or the options are invalid.
 StereoFrame DepthFrameFromPair(const cv::Mat& left, const cv::Mat& right,
                                const StereoCalibration& calibration,
                                const Eigen::Isometry3d& world_T_left,

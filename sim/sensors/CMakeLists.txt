@@ -13,6 +13,6 @@ if(TARGET cb_render)
   add_library(cb_stereo_head stereo_head.cpp)
   target_include_directories(cb_stereo_head PUBLIC ${CB_INCLUDE})
   target_link_libraries(cb_stereo_head PUBLIC cb_cell cb_render cb_perception_stereo Eigen3::Eigen
-                        opencv_core)
+                        opencv_core PRIVATE opencv_imgproc opencv_calib3d)
   cb_warnings(cb_stereo_head)
 endif()

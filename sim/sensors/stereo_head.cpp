@@ -1,6 +1,9 @@
 // The simulated stereo head as a depth sensor (thesis 2.1.4-2.1.5; docs/sensors.md).
 #include "sim/sensors/stereo_head.h"
 
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -61,31 +64,6 @@ st::StereoCalibration HeadCalibration(const StereoHeadGeometry& g) {
   return c;
 }
 
-void SetSearchRange(const StereoHeadGeometry& g, double min_depth, double max_depth,
-                    st::StereoOptions* o) {
-  const CameraModel L = g.Left(), R = g.Right();
-  const Eigen::Isometry3d rl = g.RightTLeft();
-  double dx_lo = 1e300, dx_hi = -1e300, dy_abs = 0;
-  constexpr int kN = 16;
-  for (int i = 0; i <= kN; ++i)
-    for (int j = 0; j <= kN; ++j) {
-      const double u = (g.width - 1) * i / double(kN), v = (g.height - 1) * j / double(kN);
-      const Eigen::Vector2d pu = UndistortPixel(L, u, v);
-      for (double z : {min_depth, max_depth}) {
-        const Eigen::Vector3d xr = rl * L.Backproject(pu.x(), pu.y(), z);
-        if (xr.z() <= 0) continue;
-        const Eigen::Vector2d qu = R.Project(xr);
-        const Eigen::Vector2d q = DistortPixel(R, qu.x(), qu.y());
-        dx_lo = std::min(dx_lo, u - q.x());
-        dx_hi = std::max(dx_hi, u - q.x());
-        dy_abs = std::max(dy_abs, std::abs(v - q.y()));
-      }
-    }
-  o->min_dx = static_cast<int>(std::floor(dx_lo)) - 2;
-  o->max_dx = static_cast<int>(std::ceil(dx_hi)) + 2;
-  o->max_dy = dy_abs < 0.25 ? 0 : static_cast<int>(std::ceil(dy_abs)) + 1;
-}
-
 void AddImageNoise(cv::Mat* bgr, double sigma, std::uint64_t seed, std::uint64_t capture,
                    int camera) {
   if (bgr->depth() != CV_8U) throw Error("stereo head: image noise needs an 8-bit image");
@@ -107,63 +85,6 @@ void AddImageNoise(cv::Mat* bgr, double sigma, std::uint64_t seed, std::uint64_t
   }
 }
 
-StereoDepth DepthFromStereoPair(const cv::Mat& left, const cv::Mat& right,
-                                const st::StereoCalibration& calibration,
-                                const st::StereoOptions& matcher, double min_depth,
-                                double max_depth, double min_valid_fraction) {
-  if (left.empty() || right.empty()) throw Error("stereo head: an image of the pair is empty");
-  if (left.size() != right.size())
-    throw Error("stereo head: the left image is " + Size(left) + " px but the right one is " +
-                Size(right) + " px (a pair must have one size)");
-  if (left.type() != right.type())
-    throw Error("stereo head: the left and right images have different pixel types");
-  if (left.cols != calibration.width || left.rows != calibration.height)
-    throw Error("stereo head: the pair is " + Size(left) + " px but the calibration is for " +
-                std::to_string(calibration.width) + " x " + std::to_string(calibration.height) +
-                " px");
-  StereoDepth out;
-  out.match = st::MatchStereo(left, right, matcher);
-  out.depth = st::Triangulate(out.match, calibration);
-  const float lo = static_cast<float>(0.5 * min_depth), hi = static_cast<float>(2.0 * max_depth);
-  int valid = 0;
-  for (int y = 0; y < out.depth.rows; ++y) {
-    float* z = out.depth.ptr<float>(y);
-    for (int x = 0; x < out.depth.cols; ++x) {
-      if (!(z[x] >= lo && z[x] <= hi)) z[x] = kNaN;
-      if (!std::isnan(z[x])) ++valid;
-    }
-  }
-  const double total = static_cast<double>(out.depth.total());
-  out.valid_fraction = valid / total;
-  if (out.valid_fraction < min_valid_fraction) {
-    // say why: the share of each reason the matcher gave
-    std::array<int, 6> count{};
-    for (int y = 0; y < out.match.reason.rows; ++y) {
-      const uint8_t* r = out.match.reason.ptr<uint8_t>(y);
-      for (int x = 0; x < out.match.reason.cols; ++x)
-        if (r[x] < count.size()) ++count[r[x]];
-    }
-    char buf[160];
-    std::snprintf(buf, sizeof(buf),
-                  "stereo head: only %.2f %% of the pixels matched (below %.2f %%)",
-                  100.0 * out.valid_fraction, 100.0 * min_valid_fraction);
-    std::string why = buf;
-    std::string reasons;
-    for (int k = 1; k < 6; ++k) {
-      if (count[k] == 0) continue;
-      std::snprintf(buf, sizeof(buf), "%s%s %.1f %%", reasons.empty() ? "" : ", ",
-                    st::InvalidName(static_cast<st::Invalid>(k)), 100.0 * count[k] / total);
-      reasons += buf;
-    }
-    if (!reasons.empty()) why += "; no match: " + reasons;
-    if (count[static_cast<int>(st::Invalid::kTextureless)] > 0.5 * total)
-      why += " (the scene has no texture to match)";
-    out.fault = why;
-    out.depth.setTo(cv::Scalar(kNaN));
-  }
-  return out;
-}
-
 StereoHeadSensor::StereoHeadSensor(const StereoHeadOptions& options,
                                    const Eigen::Isometry3d& world_T_head, SceneFn scene)
     : options_(options), scene_(std::move(scene)) {
@@ -176,40 +97,71 @@ StereoHeadSensor::StereoHeadSensor(const StereoHeadOptions& options,
   std::string why;
   if (!options_.IsValid(&why)) throw Error("stereo head: " + why);
   if (!scene_) throw Error("stereo head: no scene function");
-  matcher_ = options_.matcher;
-  SetSearchRange(options_.geometry, options_.min_depth, options_.max_depth, &matcher_);
-  if (!matcher_.IsValid(&why)) throw Error("stereo head: matcher range: " + why);
+  st::StereoOptions ranged = options_.matcher;
+  const st::DisparityRange r = st::DisparityRangeFor(HeadCalibration(options_.geometry),
+                                                     options_.min_depth, options_.max_depth);
+  ranged.min_dx = r.min_dx;
+  ranged.max_dx = r.max_dx;
+  ranged.max_dy = r.max_dy;
+  if (!ranged.IsValid(&why)) throw Error("stereo head: matcher range: " + why);
 }
 
-CameraModel StereoHeadSensor::Camera() const {
-  return renderer_ ? renderer_->geometry().Left() : options_.geometry.Left();
+cv::Mat ToUndistortedGrid(const CameraModel& camera, const cv::Mat& image) {
+  if (std::all_of(camera.dist.begin(), camera.dist.end(), [](double d) { return d == 0.0; }))
+    return image;
+  const cv::Mat K =
+      (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
+  cv::Mat map_x, map_y, out;
+  cv::initUndistortRectifyMap(K, cv::Mat(1, 5, CV_64F, const_cast<double*>(camera.dist.data())),
+                              cv::Mat(), K, image.size(), CV_32FC1, map_x, map_y);
+  const cv::Scalar outside = image.depth() == CV_32F ? cv::Scalar::all(kNaN) : cv::Scalar::all(0);
+  cv::remap(image, out, map_x, map_y, cv::INTER_NEAREST, cv::BORDER_CONSTANT, outside);
+  return out;
 }
 
-Frame StereoHeadSensor::DoCapture() {
+const StereoHeadGeometry& StereoHeadSensor::geometry() const {
+  return renderer_ ? renderer_->geometry() : options_.geometry;
+}
+
+StereoPair StereoHeadSensor::RenderPair() {
   if (!renderer_) renderer_ = std::make_unique<StereoRenderer>(options_.geometry, options_.render);
   StereoScene scene = scene_();
   if (scene.world_T_head) renderer_->SetHeadPose(*scene.world_T_head);
   std::vector<const TriangleMesh*> meshes;
   for (const TriangleMesh& m : scene.meshes) meshes.push_back(&m);
-  last_pair_ = renderer_->Render(meshes, scene.time);
+  StereoPair pair = renderer_->Render(meshes, scene.time);
   if (options_.image_noise > 0) {
     // the renderer's buffers are its own: noise goes on copies
-    last_pair_.left.rgb = last_pair_.left.rgb.clone();
-    last_pair_.right.rgb = last_pair_.right.rgb.clone();
-    AddImageNoise(&last_pair_.left.rgb, options_.image_noise, options_.seed, capture_, 0);
-    AddImageNoise(&last_pair_.right.rgb, options_.image_noise, options_.seed, capture_, 1);
+    pair.left.rgb = pair.left.rgb.clone();
+    pair.right.rgb = pair.right.rgb.clone();
+    AddImageNoise(&pair.left.rgb, options_.image_noise, options_.seed, capture_, 0);
+    AddImageNoise(&pair.right.rgb, options_.image_noise, options_.seed, capture_, 1);
   }
   ++capture_;
-  last_depth_ = DepthFromStereoPair(
-      last_pair_.left.rgb, last_pair_.right.rgb, HeadCalibration(renderer_->geometry()), matcher_,
-      options_.min_depth, options_.max_depth, options_.min_valid_fraction);
-  Frame f;
-  f.depth = last_depth_.depth;
-  f.mask = last_pair_.left.mask;
-  f.rgb = last_pair_.left.rgb;
-  f.camera = last_pair_.left.camera;
-  f.timestamp = scene.time;
-  f.fault = last_depth_.fault;
+  return pair;
+}
+
+CameraModel StereoHeadSensor::Camera() const {
+  CameraModel c = geometry().Left();
+  c.dist = {0, 0, 0, 0, 0};  // frames are on the undistorted grid
+  return c;
+}
+
+Frame StereoHeadSensor::DoCapture() {
+  last_pair_ = RenderPair();
+  st::StereoFrameOptions o;
+  o.matcher = options_.matcher;
+  o.z_min = options_.min_depth;
+  o.z_max = options_.max_depth;
+  o.disparity_sigma = options_.disparity_sigma;
+  o.min_valid_fraction = options_.min_valid_fraction;
+  const StereoHeadGeometry& g = renderer_->geometry();
+  const CameraModel left = g.Left();
+  last_depth_ = st::DepthFrameFromPair(last_pair_.left.rgb, last_pair_.right.rgb,
+                                       HeadCalibration(g), left.world_T_camera, o,
+                                       last_pair_.left.timestamp);
+  Frame f = last_depth_.frame;
+  f.mask = ToUndistortedGrid(left, last_pair_.left.mask);
   return f;
 }
 

@@ -14,6 +14,7 @@
 #include "cell/cell.h"
 #include "perception/stereo/calibration.h"
 #include "perception/stereo/matcher.h"
+#include "perception/stereo/stereo_frame.h"
 #include "sim/render/stereo_renderer.h"
 
 namespace cb::sim {
@@ -33,12 +34,15 @@ struct StereoHeadOptions {
   /// [m] depth range the matcher searches (z in the left camera); sets the disparity range.
   /// 0.6-1.4 m: the table 1 m below the head and everything up to 40 cm above it.
   double min_depth = 0.6, max_depth = 1.4;
-  /// The matcher's options; its ranges (min_dx, max_dx, max_dy) are set from the geometry and
-  /// the depth range (SetSearchRange), the rest are used as given (docs/stereo.md defaults).
+  /// The matcher's options; its ranges (min_dx, max_dx, max_dy) are set from the calibration
+  /// and the depth range (perception::stereo::DisparityRangeFor), the rest are used as given
+  /// (docs/stereo.md defaults).
   perception::stereo::StereoOptions matcher;
   /// A pair whose matched fraction falls below this gives an empty, flagged frame
   /// (Frame::fault) rather than a handful of depths.
   double min_valid_fraction = 0.01;
+  /// [px] the disparity error the frames' noise model assumes (StereoFrameOptions).
+  double disparity_sigma = 0.25;
   /// [grey levels] standard deviation of zero-mean Gaussian noise added to every channel of both
   /// images before matching (a camera's read and photon noise, independent per pixel); 0 = the
   /// noise-free rendering (the default). The k-th capture draws from stream (seed, k).
@@ -53,36 +57,17 @@ struct StereoHeadOptions {
 /// The calibration of a simulated head (exact: what a perfect calibration would find).
 perception::stereo::StereoCalibration HeadCalibration(const StereoHeadGeometry& geometry);
 
-/// Sets options->min_dx, max_dx and max_dy to cover every left pixel's match for depths in
-/// [min_depth, max_depth] (a 17 x 17 grid of pixels projected at both depths, +-2 px slack on
-/// dx, +1 px on dy).
-void SetSearchRange(const StereoHeadGeometry& geometry, double min_depth, double max_depth,
-                    perception::stereo::StereoOptions* options);
-
-/// Depth from one matched pair.
-struct StereoDepth {
-  cv::Mat depth;                           ///< CV_32F z in the left camera [m], NaN = no data
-  perception::stereo::StereoResult match;  ///< the matcher's output (disparities, reasons)
-  double valid_fraction = 0.0;             ///< pixels with depth / all pixels
-  std::string fault;                       ///< empty, or why the depth is empty (all NaN)
-};
-
-/// Matches `left` against `right` (8-bit BGR or grey), triangulates with `calibration`, and
-/// keeps depths within [min_depth / 2, 2 max_depth]. A pair matched on fewer than
-/// `min_valid_fraction` of its pixels (a texture-less scene) gives an all-NaN depth and a fault
-/// naming the fraction and the main reasons. Throws cb::Error when the images are empty, differ
-/// in size or type, or do not have the calibration's size.
-StereoDepth DepthFromStereoPair(const cv::Mat& left, const cv::Mat& right,
-                                const perception::stereo::StereoCalibration& calibration,
-                                const perception::stereo::StereoOptions& matcher, double min_depth,
-                                double max_depth, double min_valid_fraction);
-
 /// Adds N(0, sigma) grey levels to every channel of the 8-bit image `bgr` (rounded, saturated).
 /// Deterministic: the value of channel c of pixel i comes from a counter-based stream of
 /// (seed, capture, camera, i, c) (SplitMix64 of Steele, Lea and Flood 2014; Box-Muller), so
 /// the result does not depend on threads or order. Throws cb::Error for a non-8-bit image.
 void AddImageNoise(cv::Mat* bgr, double sigma, std::uint64_t seed, std::uint64_t capture,
                    int camera);
+
+/// An image at a distorted camera's pixels (a rendered mask or ground-truth depth) resampled,
+/// nearest neighbour, onto the same camera's undistorted pixel grid, the grid of the head's
+/// frames; a camera without distortion gives the image itself.
+cv::Mat ToUndistortedGrid(const CameraModel& camera, const cv::Mat& image);
 
 /// What the head sees at a capture: the meshes, the simulated time and, when set, where the
 /// head is (otherwise it stays where it was).
@@ -92,10 +77,13 @@ struct StereoScene {
   std::optional<Eigen::Isometry3d> world_T_head;
 };
 
-/// The head as a DepthSensor. Frames: depth = triangulated z in the left camera (NaN = no
-/// data), mask = the left camera's simulator mask (as XtionSensor keeps it), rgb = the left
-/// image, camera = the left camera (with the head's distortion), noise = none (no model yet).
-/// A texture-less pair gives an all-NaN frame with Frame::fault set, never an exception.
+/// The head as a DepthSensor: the pair through perception::stereo::DepthFrameFromPair, the one
+/// pipeline the hardware head uses too (perception/stereo/stereo_frame.h). Frames: depth =
+/// triangulated z in the left camera (NaN = no data) on the undistorted pixel grid, mask = the
+/// left camera's simulator mask (undistorted alike; as XtionSensor keeps it), rgb = the left
+/// image (undistorted), camera = the left camera without distortion, noise = the stereo model
+/// of `disparity_sigma`. A texture-less pair gives an all-NaN frame with Frame::fault set,
+/// never an exception.
 class StereoHeadSensor : public DepthSensor {
  public:
   using SceneFn = std::function<StereoScene()>;
@@ -103,9 +91,14 @@ class StereoHeadSensor : public DepthSensor {
   StereoHeadSensor(const StereoHeadOptions& options, const Eigen::Isometry3d& world_T_head,
                    SceneFn scene);
   CameraModel Camera() const override;
+  /// Renders the pair of the current scene (image noise included) without matching it: what
+  /// the emulated cell's camera double serves (docs/hardware.md).
+  StereoPair RenderPair();
   /// The pair (noise included) and the match of the last capture (empty before the first).
   const StereoPair& last_pair() const { return last_pair_; }
-  const StereoDepth& last_depth() const { return last_depth_; }
+  const perception::stereo::StereoFrame& last_depth() const { return last_depth_; }
+  /// The head's geometry (its pose where the last capture put it).
+  const StereoHeadGeometry& geometry() const;
   const StereoHeadOptions& options() const { return options_; }
 
  protected:
@@ -114,11 +107,10 @@ class StereoHeadSensor : public DepthSensor {
  private:
   StereoHeadOptions options_;
   SceneFn scene_;
-  perception::stereo::StereoOptions matcher_;  // with the ranges set
   std::unique_ptr<StereoRenderer> renderer_;
   std::uint64_t capture_ = 0;
   StereoPair last_pair_;
-  StereoDepth last_depth_;
+  perception::stereo::StereoFrame last_depth_;
 };
 
 }  // namespace cb::sim

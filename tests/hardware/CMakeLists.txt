@@ -5,3 +5,7 @@ target_link_libraries(hardware_camera_test PRIVATE cb_hardware_camera opencv_img
                       opencv_imgproc)
 cb_add_test(hardware_cell_test hardware_cell_test.cpp)
 target_link_libraries(hardware_cell_test PRIVATE cb_hardware_cell opencv_core)
+if(CLOTHBENCH_WITH_SIM)
+  cb_add_test(emulated_cell_test emulated_cell_test.cpp)
+  target_link_libraries(emulated_cell_test PRIVATE cb_emulated_cell cb_cell_factory)
+endif()

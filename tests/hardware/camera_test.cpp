@@ -2,7 +2,7 @@
 // with the camera double writing the pairs (docs/hardware.md, "Cameras"): files are found,
 // downloaded byte for byte and decoded; a camera that never delivers, delivers only one of the
 // pair or a file that is not an image is a clear error naming the camera; a textured plane at
-// a known distance comes back at that distance, a pair without texture is refused.
+// a known distance comes back at that distance, a pair without texture gives a flagged frame.
 
 #include <gtest/gtest.h>
 
@@ -151,8 +151,8 @@ st::StereoCalibration Rectified(int w, int h, double f, double baseline) {
 TEST(StereoFrame, DisparityRangeOfARectifiedPairIsFBOverZ) {
   const st::StereoCalibration c = Rectified(640, 480, 800.0, 0.1);
   const st::DisparityRange r = st::DisparityRangeFor(c, 0.8, 2.0);
-  EXPECT_EQ(r.min_dx, 40);   // 800 * 0.1 / 2.0
-  EXPECT_EQ(r.max_dx, 100);  // 800 * 0.1 / 0.8
+  EXPECT_EQ(r.min_dx, 40 - 2);   // 800 * 0.1 / 2.0, less the 2 px of slack
+  EXPECT_EQ(r.max_dx, 100 + 2);  // 800 * 0.1 / 0.8
   EXPECT_EQ(r.max_dy, 0);
 }
 
@@ -181,20 +181,20 @@ TEST(StereoHeadSensor, ATexturedPlaneComesBackAtItsDistance) {
   ASSERT_GT(z.size(), static_cast<size_t>(0.5 * w * h));
   std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
   EXPECT_NEAR(z[z.size() / 2], f * baseline / d, 0.005);
-  // the frame's noise model: sigma_Z = Z^2 sigma_d / (f B) at 1 m
+  EXPECT_TRUE(frame.fault.empty()) << frame.fault;
+  // the frame's noise model: sigma_Z = Z^2 sigma_d / (f B), at 1 m and at 2 m
   EXPECT_NEAR(frame.noise.TotalSigma(1.0), o.stereo.disparity_sigma / (f * baseline), 1e-9);
+  EXPECT_NEAR(frame.noise.TotalSigma(2.0), 4 * o.stereo.disparity_sigma / (f * baseline), 1e-9);
 
-  // a pair without texture has no depth: refused with both file names, not an empty map
+  // a pair without texture has no depth: an empty frame flagged with both file names
   const cv::Mat grey(h, w, CV_8U, cv::Scalar(128));
   cameras.Deliver(grey, grey, milliseconds(0));
-  try {
-    head.Capture();
-    FAIL() << "a textureless pair gave a frame";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("/IMG_00002.png and /IMG_00002.png"),
-              std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("pixels have depth"), std::string::npos) << e.what();
-  }
+  const Frame flat = head.Capture();
+  EXPECT_EQ(cv::countNonZero(flat.depth == flat.depth), 0);  // all NaN
+  EXPECT_NE(flat.fault.find("/IMG_00002.png and /IMG_00002.png"), std::string::npos)
+      << flat.fault;
+  EXPECT_NE(flat.fault.find("the scene has no texture to match"), std::string::npos)
+      << flat.fault;
 }
 
 TEST(StereoFrame, ImagesThatDoNotFitTheCalibrationAreRefused) {

@@ -150,8 +150,12 @@ TEST(SimCellTest, StereoHeadSensorSeesTheFlatClothInTheLeftCamera) {
   EXPECT_EQ(yf.camera.width, 480);
   EXPECT_EQ(yf.camera.height, 318);
   EXPECT_NEAR(yf.camera.fx, 6000.0 * 480 / 4928, 1e-9);
-  EXPECT_EQ(yf.camera.dist[0], -0.05);
-  EXPECT_EQ(yf.camera.dist[1], 0.01);
+  // the lenses' distortion reaches the head; its frames are on the undistorted grid
+  const auto* yhead = dynamic_cast<const StereoHeadSensor*>(&ym.cell->Sensor());
+  ASSERT_NE(yhead, nullptr);
+  EXPECT_EQ(yhead->geometry().k1, -0.05);
+  EXPECT_EQ(yhead->geometry().k2, 0.01);
+  EXPECT_EQ(yf.camera.dist[0], 0.0);
   EXPECT_GT(cv::countNonZero(yf.depth == yf.depth), 0.6 * yf.depth.total());
   // a head that is not valid is refused with the reason
   SimCellOptions o;

@@ -25,6 +25,7 @@ class FakeCell : public Cell, public DepthSensor, public GroundTruth {
   bool cloth_everywhere = false;
   bool flat_sheet = false;  // ground truth: a flat 0.4 x 0.5 m sheet of two triangles
   int arms = 0;
+  std::string sensor_fault;  // a sensor that gives no depth (an all-NaN, flagged frame)
 
   DepthSensor& Sensor() override { return *this; }
   std::string Name() const override { return "fake"; }
@@ -70,6 +71,11 @@ class FakeCell : public Cell, public DepthSensor, public GroundTruth {
     ++captures;
     Frame f;
     f.camera = Camera();
+    if (!sensor_fault.empty()) {
+      f.depth = cv::Mat(f.camera.height, f.camera.width, CV_32F, cv::Scalar(std::nanf("")));
+      f.fault = sensor_fault;
+      return f;
+    }
     f.depth = cv::Mat(f.camera.height, f.camera.width, CV_32F, cv::Scalar(1.0f));
     f.mask = cv::Mat::zeros(f.depth.size(), CV_8U);
     for (int v = 0; v < f.depth.rows; ++v)
@@ -172,6 +178,18 @@ TEST(EpisodeTest, AFailedActionEndsTheTrialWithItsReason) {
   EXPECT_EQ(r.record.failure, "simulation exploded: node speed 1e4 m/s");
   EXPECT_EQ(r.record.iterations[0].actions[0].outcome.status, OutcomeStatus::kFailed);
   EXPECT_EQ(r.record.actions, 0);
+}
+
+TEST(EpisodeTest, AFrameWithoutDepthFailsTheTrialInsteadOfLookingFlat) {
+  FakeCell cell;
+  cell.sensor_fault = "stereo pair: only 0.00 % of the pixels matched";
+  policies::SingleArmPullPolicy policy;
+  const auto r = RunEpisode(cell, FakePerception(cell, 1000), policy, EpisodeOptions{});
+  EXPECT_EQ(r.record.status, "failed");
+  EXPECT_EQ(r.record.halt, HaltReason::kError);
+  EXPECT_EQ(r.record.failure, "sensor: stereo pair: only 0.00 % of the pixels matched");
+  EXPECT_TRUE(cell.actions.empty());  // nothing was planned on the empty map
+  ASSERT_EQ(r.record.iterations.size(), 1u);
 }
 
 TEST(EpisodeTest, PullsGoAwayFromTheWrinkleAtTheNearestBorder) {

@@ -73,8 +73,7 @@ TEST(StereoHead, CalibrationTriangulatesExactProjectionsBack) {
 
 TEST(StereoHead, SearchRangeCoversTheDepthRange) {
   const StereoHeadGeometry g = StereoHeadGeometry::ClopemaHead().Scaled(640);
-  st::StereoOptions o;
-  SetSearchRange(g, 0.6, 1.4, &o);
+  const st::DisparityRange o = st::DisparityRangeFor(HeadCalibration(g), 0.6, 1.4);
   // the axes cross at 1 m: the centre's disparity is 0 there, f B (1/z - 1/1) elsewhere roughly
   const double f = g.focal, B = g.baseline;
   EXPECT_LE(o.min_dx, f * B * (1 / 1.4 - 1.0));
@@ -139,7 +138,7 @@ TEST(StereoHead, TexturelessPlaneGivesAnEmptyFlaggedFrame) {
   std::string why;
   ASSERT_TRUE(f.IsValid(&why)) << why;
   EXPECT_EQ(cv::countNonZero(f.depth == f.depth), 0);  // all NaN
-  EXPECT_NE(f.fault.find("stereo head: only"), std::string::npos) << f.fault;
+  EXPECT_NE(f.fault.find("stereo pair: only"), std::string::npos) << f.fault;
   EXPECT_NE(f.fault.find("textureless"), std::string::npos) << f.fault;
   EXPECT_NE(f.fault.find("the scene has no texture to match"), std::string::npos) << f.fault;
 }
@@ -149,22 +148,22 @@ TEST(StereoHead, PairsOfDifferentSizesAreRefusedByName) {
   const st::StereoCalibration c = HeadCalibration(g);
   const cv::Mat a(212, 320, CV_8UC3, cv::Scalar(1, 2, 3)), b(200, 320, CV_8UC3);
   try {
-    DepthFromStereoPair(a, b, c, {}, 0.6, 1.4, 0.01);
+    st::DepthFrameFromPair(a, b, c, Eigen::Isometry3d::Identity());
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(),
-                 "stereo head: the left image is 320 x 212 px but the right one is 320 x 200 px "
+                 "stereo pair: the left image is 320 x 212 px but the right one is 320 x 200 px "
                  "(a pair must have one size)");
   }
   const cv::Mat small(100, 100, CV_8UC3, cv::Scalar(0, 0, 0));
   try {
-    DepthFromStereoPair(small, small, c, {}, 0.6, 1.4, 0.01);
+    st::DepthFrameFromPair(small, small, c, Eigen::Isometry3d::Identity());
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(),
-                 "stereo head: the pair is 100 x 100 px but the calibration is for 320 x 212 px");
+                 "stereo pair: the pair is 100 x 100 px but the calibration is for 320 x 212 px");
   }
-  EXPECT_THROW(DepthFromStereoPair(cv::Mat(), a, c, {}, 0.6, 1.4, 0.01), Error);
+  EXPECT_THROW(st::DepthFrameFromPair(cv::Mat(), a, c, Eigen::Isometry3d::Identity()), Error);
 }
 
 TEST(StereoHead, BadOptionsAreRefused) {
