@@ -13,7 +13,7 @@ if(CB_BUILD_BENCHMARKS AND CLOTHBENCH_WITH_SIM)
   endfunction()
 
   cb_add_subdirs(speed/sim speed/render speed/perception speed/perception_parse speed/robot)
-  cb_add_subdirs(speed/pcl_compare speed/peer)
+  cb_add_subdirs(speed/pcl_compare)
 endif()
 
 # The hardware link's loopback latency (a plain timing program; needs no simulator).

@@ -30,6 +30,11 @@ struct Outcome {
   /// Per arm after the action (empty for a cell without arms): the gripper's tactile signal,
   /// true when cloth is held between the fingers (thesis 4.6.1's halting feedback).
   std::vector<bool> touch;
+  /// Friction-limited grasps (sim: ClothWorldOptions::grip_normal_force > 0): held nodes that
+  /// slipped out of a gripper during the action, and whether a gripper lost every node it held.
+  /// A lost grasp is an outcome of the physics, not a failure: status stays kOk.
+  int slipped_nodes = 0;
+  bool grasp_lost = false;
 
   bool ok() const { return status == OutcomeStatus::kOk; }
   static Outcome Refused(std::string why) { return Make(OutcomeStatus::kRefused, std::move(why)); }

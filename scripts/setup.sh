@@ -14,7 +14,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   librsvg2-bin                       # rsvg-convert: PNG copies of the report's SVG plots
-  libmujoco-dev                      # benchmarks/speed/peer: the same cloth stepped in MuJoCo
+  libmujoco-dev                      # benchmarks/speed/sim/mujoco_peer: the same cloth stepped in MuJoCo
   python3                            # urdf/make_clopema_urdf.py (a test checks the URDF is its output)
   python3-dev python3-pybind11 pybind11-dev python3-numpy   # the Python module (docs/python.md)
   python3-pytest                     # its tests (CTest: python_binding)

@@ -22,6 +22,7 @@ bool MoveAlong(ClothWorld* w, const Eigen::Vector3d& path, double speed, ClothHe
   const int steps = static_cast<int>(std::ceil(len / (speed * dt)));
   const Eigen::Vector3d delta = path / steps;
   for (int s = 0; s < steps; ++s) {
+    if (!w->Holding()) return true;  // a friction-limited grasp slipped: nothing left to move
     w->MoveGrasped(delta);
     *health = w->Step(1);
     if (!health->ok) return false;
@@ -30,10 +31,12 @@ bool MoveAlong(ClothWorld* w, const Eigen::Vector3d& path, double speed, ClothHe
 }
 
 Outcome Finish(ClothWorld* w, const ActionOptions& o, double t_start, Clock::time_point wall0,
-               ClothHealth health) {
+               ClothHealth health, int slipped, bool lost) {
   Outcome out;
   if (health.ok) out.settle = w->Settle(o.settle, &health);
   if (!health.ok) out = Outcome::Failed(health.reason);
+  out.slipped_nodes = slipped;
+  out.grasp_lost = lost;
   out.action_time = w->Time() - t_start;
   out.wall_time = Since(wall0);
   return out;
@@ -60,8 +63,10 @@ Outcome ExecuteGraspLiftDrop(ClothWorld* w, const GraspLiftDropAction& a, const 
   bool ok = MoveAlong(w, Eigen::Vector3d(0, 0, a.lift_height), a.speed, &health) &&
             MoveAlong(w, Eigen::Vector3d(a.sideways.x(), a.sideways.y(), 0), a.speed, &health);
   (void)ok;
+  const int slipped = w->SlippedNodes(0);
+  const bool lost = w->GraspLost(0);
   w->Release();
-  return Finish(w, o, t0, wall0, health);
+  return Finish(w, o, t0, wall0, health, slipped, lost);
 }
 
 Outcome ExecutePull(ClothWorld* w, const PullAction& a, const ActionOptions& o) {
@@ -74,8 +79,10 @@ Outcome ExecutePull(ClothWorld* w, const PullAction& a, const ActionOptions& o) 
   if (MoveAlong(w, Eigen::Vector3d(a.displacement.x(), a.displacement.y(), 0), a.speed, &health) &&
       o.pause_before_release > 0)
     health = w->Step(static_cast<int>(std::ceil(o.pause_before_release / w->options().time_step)));
+  const int slipped = w->SlippedNodes(0);
+  const bool lost = w->GraspLost(0);
   w->Release();
-  return Finish(w, o, t0, wall0, health);
+  return Finish(w, o, t0, wall0, health, slipped, lost);
 }
 
 Outcome ExecuteSettle(ClothWorld* w, const SettleAction& a, const ActionOptions& o) {
@@ -85,7 +92,7 @@ Outcome ExecuteSettle(ClothWorld* w, const SettleAction& a, const ActionOptions&
   if (!health.ok) return Outcome::Failed(health.reason);
   ActionOptions capped = o;
   capped.settle.max_time = a.max_time;
-  return Finish(w, capped, t0, wall0, health);
+  return Finish(w, capped, t0, wall0, health, 0, false);
 }
 
 Outcome ExecuteAction(ClothWorld* w, const Action& action, const ActionOptions& o) {

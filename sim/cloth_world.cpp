@@ -69,6 +69,10 @@ bool ClothWorldOptions::IsValid(std::string* why) const {
   if (!Positive(below_table)) return Fail(why, "world: below_table must be positive");
   if (!(std::isfinite(layer_margin) && layer_margin >= 0 && layer_margin < 0.05))
     return Fail(why, "world: layer_margin must be in [0, 0.05) m");
+  if (!(std::isfinite(grip_normal_force) && grip_normal_force >= 0))
+    return Fail(why, "world: grip_normal_force must be >= 0 N (0 = rigid grasps)");
+  if (!(std::isfinite(grip_friction) && grip_friction > 0))
+    return Fail(why, "world: grip_friction must be positive");
   return true;
 }
 
@@ -111,6 +115,14 @@ struct ClothWorld::Impl {
   int structural_links = 0;       // the first links are the structural ones
   std::vector<int> held;          // union of the hands' nodes (what the solver treats as kinematic)
   std::array<std::vector<int>, ClothWorld::kMaxHands> hands;
+  // friction-limited grasps (ClothWorldOptions::grip_normal_force > 0)
+  std::vector<signed char> hand_of;   // per node: the hand holding it, -1 when free
+  std::vector<btVector3> hold_pull;   // per node: momentum the links passed to the rest, kg m
+  std::array<Eigen::Vector3d, ClothWorld::kMaxHands> hold_force{};
+  std::array<int, ClothWorld::kMaxHands> slipped{};
+  std::array<bool, ClothWorld::kMaxHands> lost{};
+  std::array<double, ClothWorld::kMaxHands> grip_limit{};  // [N] per hand; infinity = rigid
+  std::array<int, ClothWorld::kMaxHands> gripped{};  // nodes the hand took hold of
   ClothHealth health;
   double max_speed = 0.0;
   // self-collision scratch, reused between steps
@@ -356,6 +368,74 @@ struct ClothWorld::Impl {
     }
   }
 
+  bool FrictionGrip() const {
+    for (double l : grip_limit)
+      if (std::isfinite(l)) return true;
+    return false;
+  }
+
+  // Bullet's linear (link) position solver, btSoftBody::PSolve_Links at kst = 1, term for term,
+  // that also sums the momentum each link passes from a held (kinematic) node to its free
+  // neighbour: moving the free node b by dx changes its velocity by dx / dt, so the link passes
+  // m_b dx / dt of momentum, and the gripper feels -m_b dx / dt^2 (summed over the iterations
+  // of the step). m_b dx = del k (k carries 1 / m_b through m_c0 = im_b / kLST when im_a = 0).
+  void SolveLinksMeasuringHolds() {
+    btSoftBody* psb = cloth;
+    btSoftBody::Node* base = &psb->m_nodes[0];
+    for (int i = 0, ni = psb->m_links.size(); i < ni; ++i) {
+      btSoftBody::Link& l = psb->m_links[i];
+      if (!(l.m_c0 > 0)) continue;
+      btSoftBody::Node& a = *l.m_n[0];
+      btSoftBody::Node& b = *l.m_n[1];
+      const btVector3 del = b.m_x - a.m_x;
+      const btScalar len = del.length2();
+      if (!(l.m_c1 + len > SIMD_EPSILON)) continue;
+      const btScalar k = (l.m_c1 - len) / (l.m_c0 * (l.m_c1 + len));
+      a.m_x -= del * (k * a.m_im);
+      b.m_x += del * (k * b.m_im);
+      if (a.m_im == 0 && b.m_im > 0) hold_pull[&a - base] -= del * k;  // cloth pulls a along -
+      if (b.m_im == 0 && a.m_im > 0) hold_pull[&b - base] += del * k;
+    }
+  }
+
+  // After a step: the pull on every held node, and the nodes whose pull exceeds their share of
+  // the hand's friction (2 mu N / nodes the hand closed on) slip out, moving on with the velocity they
+  // had in the gripper. A hand whose every node slipped has lost its grasp.
+  void SlipHeldNodes() {
+    const btScalar dt = static_cast<btScalar>(opt.time_step);
+    const btScalar idt2 = 1 / (dt * dt);
+    bool any = false;
+    for (int h = 0; h < ClothWorld::kMaxHands; ++h) {
+      std::vector<int>& mine = hands[h];
+      hold_force[h].setZero();
+      if (mine.empty()) continue;
+      // each node stands for a patch of the pinched cloth and keeps the share of the normal
+      // force it had when the fingers closed: cloth that slid out takes its share with it
+      const double share = grip_limit[h] / static_cast<double>(gripped[h]);
+      std::vector<int> keep;
+      keep.reserve(mine.size());
+      for (int k : mine) {
+        const btVector3 f = hold_pull[k] * idt2;
+        const Eigen::Vector3d pull(f.x(), f.y(), f.z() - opt.gravity / node_im[k]);
+        hold_force[h] += pull;
+        if (pull.norm() > share) {
+          btSoftBody::Node& nd = cloth->m_nodes[k];
+          nd.m_im = node_im[k];
+          nd.m_v = (nd.m_x - nd.m_q) / dt;  // it was moving with the fingers
+          held.erase(std::find(held.begin(), held.end(), k));
+          hand_of[k] = -1;
+          ++slipped[h];
+          any = true;
+        } else {
+          keep.push_back(k);
+        }
+      }
+      mine.swap(keep);
+      if (mine.empty()) lost[h] = true;
+    }
+    if (any) cloth->updateLinkConstants();
+  }
+
   // Bullet's position solve (btSoftBody::solveConstraints with viterations = 0, diterations =
   // 0, no clusters), with the layer separation inside the iteration loop.
   void SolvePositions() {
@@ -384,10 +464,16 @@ struct ClothWorld::Impl {
     pushed.resize(n);
     for (int k = 0; k < n; ++k) pushed[k].setZero();
     const int iters = psb->m_cfg.piterations;
+    const bool measure = FrictionGrip() && !held.empty();
+    if (measure) hold_pull.assign(n, btVector3(0, 0, 0));
     for (int it = 0; it < iters; ++it) {
       const btScalar ti = it / static_cast<btScalar>(iters);
-      for (int q = 0; q < psb->m_cfg.m_psequence.size(); ++q)
-        btSoftBody::getSolver(psb->m_cfg.m_psequence[q])(psb, 1, ti);
+      for (int q = 0; q < psb->m_cfg.m_psequence.size(); ++q) {
+        if (measure && psb->m_cfg.m_psequence[q] == btSoftBody::ePSolver::Linear)
+          SolveLinksMeasuringHolds();
+        else
+          btSoftBody::getSolver(psb->m_cfg.m_psequence[q])(psb, 1, ti);
+      }
       if (!pairs.empty()) SeparateLayers();
       if (faces) faces->Project(*psb);
       ProjectOntoTable();
@@ -505,6 +591,9 @@ ClothWorld::ClothWorld(const ClothMaterial& material, const ClothWorldOptions& o
   impl_->topo = MakeTopology(material);
   impl_->opt = options;
   impl_->Build(drop_height);
+  impl_->grip_limit.fill(options.grip_normal_force > 0
+                             ? 2 * options.grip_friction * options.grip_normal_force
+                             : std::numeric_limits<double>::infinity());
   if (options.self_collision == SelfCollision::kNodeTriangle)
     impl_->layer_contact = std::make_unique<LayerContact>(impl_->topo);
   impl_->health = impl_->CheckHealth();
@@ -525,6 +614,7 @@ ClothHealth ClothWorld::Step(int steps) {
     w.time += w.opt.time_step;
     w.health = w.CheckHealth();
     if (!w.health.ok) break;
+    if (w.FrictionGrip() && !w.held.empty()) w.SlipHeldNodes();
     // held nodes stop unless MoveGrasped is called again before the next step
     for (int k : w.held) w.cloth->m_nodes[k].m_v.setZero();
   }
@@ -659,16 +749,22 @@ int ClothWorld::HoldNodes(int hand, const std::vector<int>& nodes) {
   ReleaseHand(hand);
   const int n = NodeCount();
   std::vector<int>& mine = w.hands[hand];
+  w.slipped[hand] = 0;
+  w.lost[hand] = false;
+  w.hold_force[hand].setZero();
+  if (w.hand_of.empty()) w.hand_of.assign(n, -1);
   for (int k : nodes) {
     if (k < 0 || k >= n) throw Error("cloth world: node " + std::to_string(k) + " out of range");
     // a node already held (by the other hand, or listed twice) stays where it is
     if (std::find(w.held.begin(), w.held.end(), k) != w.held.end()) continue;
     mine.push_back(k);
     w.held.push_back(k);
+    w.hand_of[k] = static_cast<signed char>(hand);
     w.cloth->m_nodes[k].m_im = 0;  // kinematic: follows the gripper exactly
     w.cloth->m_nodes[k].m_v.setZero();
   }
   if (!mine.empty()) w.cloth->updateLinkConstants();
+  w.gripped[hand] = static_cast<int>(mine.size());
   return static_cast<int>(mine.size());
 }
 
@@ -696,8 +792,10 @@ void ClothWorld::ReleaseHand(int hand) {
     w.cloth->m_nodes[k].m_im = w.node_im[k];
     w.cloth->m_nodes[k].m_v.setZero();
     w.held.erase(std::find(w.held.begin(), w.held.end(), k));
+    w.hand_of[k] = -1;
   }
   mine.clear();
+  w.hold_force[hand].setZero();
   w.cloth->updateLinkConstants();
 }
 
@@ -708,6 +806,32 @@ const std::vector<int>& ClothWorld::HeldNodes(int hand) const {
 }
 
 bool ClothWorld::Holding() const { return !impl_->held.empty(); }
+
+Eigen::Vector3d ClothWorld::HoldForce(int hand) const {
+  if (hand < 0 || hand >= kMaxHands) return Eigen::Vector3d::Zero();
+  return impl_->hold_force[hand];
+}
+
+void ClothWorld::SetGripLimit(int hand, double max_force) {
+  if (hand < 0 || hand >= kMaxHands)
+    throw Error("cloth world: hand " + std::to_string(hand) + " out of range");
+  if (!(max_force > 0))
+    throw Error("cloth world: grip limit must be positive (infinity = rigid), got " +
+                std::to_string(max_force));
+  impl_->grip_limit[hand] = max_force;
+}
+
+double ClothWorld::GripLimit(int hand) const {
+  return hand < 0 || hand >= kMaxHands ? 0.0 : impl_->grip_limit[hand];
+}
+
+int ClothWorld::SlippedNodes(int hand) const {
+  return hand < 0 || hand >= kMaxHands ? 0 : impl_->slipped[hand];
+}
+
+bool ClothWorld::GraspLost(int hand) const {
+  return hand >= 0 && hand < kMaxHands && impl_->lost[hand];
+}
 
 ClothState ClothWorld::State() const {
   ClothState s;

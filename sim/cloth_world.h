@@ -47,6 +47,15 @@ struct ClothWorldOptions {
   double max_node_speed = 30.0;  ///< [m/s]; a dropped cloth reaches ~2.5 m/s from 0.3 m
   /// Nodes this far below the table top have left the table (fell over its edge or through it).
   double below_table = 0.05;  ///< [m]
+  /// Friction-limited grasps (docs/simulation.md "Grasps with friction"). 0 (the default, every
+  /// committed result): a hand holds its nodes rigidly, whatever the cloth's tension. > 0: the
+  /// fingers squeeze the cloth with this normal force [N]; a hand can hold at most
+  /// 2 x grip_friction x grip_normal_force (two finger pads), shared equally by the nodes it
+  /// still holds, and a node whose pull (the cloth's tension on it plus its weight) exceeds
+  /// its share slips out of the fingers.
+  double grip_normal_force = 0.0;
+  /// Coulomb coefficient between finger pad and cloth (rubber-coated pad on cotton).
+  double grip_friction = 0.5;
 
   bool IsValid(std::string* why) const;
 };
@@ -142,6 +151,21 @@ class ClothWorld {
   void ReleaseHand(int hand);
   /// Node indices held by `hand` (empty for an unknown hand).
   const std::vector<int>& HeldNodes(int hand) const;
+  /// [N] total force the held nodes of `hand` exerted on the gripper during the last step:
+  /// the momentum the position solve passed through the links of the held nodes, divided by
+  /// dt^2, plus the held nodes' weight (zero for an unknown hand or when nothing is held).
+  /// Measured only while some hand's grip limit is finite, else zero.
+  Eigen::Vector3d HoldForce(int hand) const;
+  /// [N] the most `hand` can hold in total: 2 x grip_friction x grip_normal_force from the
+  /// options, +infinity (rigid) when grip_normal_force is 0. Throws cb::Error for a hand out of
+  /// range or a limit that is not positive (NaN included).
+  void SetGripLimit(int hand, double max_force);
+  double GripLimit(int hand) const;
+  /// Nodes of `hand` that slipped out of its grip since it last took hold (HoldNodes / Grasp).
+  int SlippedNodes(int hand) const;
+  /// True when `hand` took hold of nodes and every one of them slipped out since: the grasp
+  /// is lost (reset by the next HoldNodes / Grasp).
+  bool GraspLost(int hand) const;
 
   /// The full mutable state; SetState continues from it bit for bit (no grasp may be held).
   ClothState State() const;

@@ -108,8 +108,36 @@ void SimArms::Sync(const ClothWorld& world) {
     Arm& arm = arms_[a];
     if (arm.offsets.size() != world.HeldNodes(a).size()) {
       arm.offsets.clear();
+      arm.nodes.clear();
       arm.touch = false;
     }
+  }
+}
+
+void SimArms::DropSlipped(ClothWorld* world) {
+  for (int a = 0; a < ArmCount(); ++a) {
+    Arm& arm = arms_[a];
+    const std::vector<int>& held = world->HeldNodes(a);
+    if (arm.nodes.size() == held.size()) continue;
+    // the world removes slipped nodes and keeps the order of the others
+    std::vector<Eigen::Vector3d> offsets;
+    std::vector<int> nodes;
+    size_t j = 0;
+    for (size_t i = 0; i < arm.nodes.size() && j < held.size(); ++i)
+      if (arm.nodes[i] == held[j]) {
+        offsets.push_back(arm.offsets[i]);
+        nodes.push_back(held[j++]);
+      }
+    arm.offsets.swap(offsets);
+    arm.nodes.swap(nodes);
+    // fewer than min_touch_nodes is no pinch (as when closing): the rest slides out too and
+    // touch ends; the fingers keep their opening until commanded
+    if (static_cast<int>(arm.nodes.size()) < options_.gripper.min_touch_nodes) {
+      world->ReleaseHand(a);
+      arm.offsets.clear();
+      arm.nodes.clear();
+    }
+    arm.touch = !arm.nodes.empty();
   }
 }
 
@@ -204,6 +232,7 @@ void SimArms::Place(ClothWorld* world, int a, const ArmJoints& q) {
 void SimArms::Open(ClothWorld* world, int a) {
   world->ReleaseHand(a);
   arms_[a].offsets.clear();
+  arms_[a].nodes.clear();
   arms_[a].touch = false;
   arms_[a].opening = model_.gripper().max_opening;
 }
@@ -215,6 +244,7 @@ void SimArms::Close(ClothWorld* world, int a) {
   const std::vector<int> inside = NodesBetweenFingers(world->NodePositions(), tool, arm.opening,
                                                       model_.gripper(), options_.gripper);
   arm.offsets.clear();
+  arm.nodes.clear();
   arm.touch = false;
   arm.opening = 0;  // closes fully unless it meets cloth
   if (static_cast<int>(inside.size()) < options_.gripper.min_touch_nodes) return;
@@ -228,6 +258,7 @@ void SimArms::Close(ClothWorld* world, int a) {
   double half = 0;
   for (int k : world->HeldNodes(a)) {
     arm.offsets.push_back(inv * p[k].cast<double>());
+    arm.nodes.push_back(k);
     half = std::max(half, std::abs(arm.offsets.back().x()));
   }
   arm.touch = true;
@@ -282,6 +313,22 @@ Outcome SimArms::Execute(ClothWorld* world, const RobotMotionAction& motion,
         world->MoveHeldNodesTo(a, targets);
       }
     };
+    // friction-limited grips (ClothWorldOptions::grip_normal_force): slipped nodes leave the
+    // arm's hold; the Outcome counts them and notes a lost grasp
+    std::vector<int> slipped(ArmCount(), 0);
+    auto note_slips = [&]() {
+      bool any = false;
+      for (int a = 0; a < ArmCount(); ++a) {
+        const size_t now = world->HeldNodes(a).size();
+        if (arms_[a].nodes.size() == now) continue;
+        slipped[a] += static_cast<int>(arms_[a].nodes.size() - now);
+        any = true;
+      }
+      if (!any) return;
+      DropSlipped(world);
+      for (int a = 0; a < ArmCount(); ++a)
+        if (slipped[a] > 0 && arms_[a].nodes.empty()) out.grasp_lost = true;
+    };
     apply_reached(0.0);
     // a resting cloth that nothing holds is not stepped (SimRobotOptions::freeze_speed)
     auto frozen = [&]() {
@@ -298,6 +345,7 @@ Outcome SimArms::Execute(ClothWorld* world, const RobotMotionAction& motion,
       } else {
         drive();
         health = world->Step(1);
+        note_slips();
       }
       if (health.ok) apply_reached(t);
     }
@@ -305,9 +353,11 @@ Outcome SimArms::Execute(ClothWorld* world, const RobotMotionAction& motion,
     for (int k = 0; k < hold && health.ok; ++k) {
       drive();
       health = world->Step(1);
+      note_slips();
     }
     if (health.ok && motion.settle_after) out.settle = world->Settle(settle, &health);
     if (!health.ok) out = Outcome::Failed(health.reason);
+    for (int n : slipped) out.slipped_nodes += n;
   }
   out.action_time = world->Time() - t0;
   out.touch = Touch();

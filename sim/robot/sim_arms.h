@@ -101,7 +101,11 @@ class SimArms {
     double opening = 0;
     bool touch = false;
     std::vector<Eigen::Vector3d> offsets;  // held nodes in tool0, order of HeldNodes(arm)
+    std::vector<int> nodes;                // the node of each offset
   };
+  // Drops the offsets of nodes that slipped out of a friction-limited grip (the world keeps the
+  // order of the rest); with fewer than min_touch_nodes left the hand lets go of the rest.
+  void DropSlipped(ClothWorld* world);
   void Close(ClothWorld* world, int arm);
   void Open(ClothWorld* world, int arm);
   void Apply(ClothWorld* world, int arm, GripperCommand command);
