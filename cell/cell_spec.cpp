@@ -34,6 +34,8 @@ bool CellSpec::IsValid(std::string* why) const {
     return fail("freeze_speed must be >= 0");
   if (solver_iterations && (*solver_iterations < 1 || *solver_iterations > 1000))
     return fail("solver_iterations must be in [1, 1000]");
+  if (grip_normal_force && !(std::isfinite(*grip_normal_force) && *grip_normal_force >= 0))
+    return fail("grip_normal_force must be >= 0 N");
   if (table_size && !((*table_size)[0] > 0 && (*table_size)[1] > 0 && (*table_size)[0] < 100 &&
                       (*table_size)[1] < 100))
     return fail("table_size must be two lengths in (0, 100) m");

@@ -50,6 +50,8 @@ struct CellSpec {
   /// is faster than this (SimRobotOptions::freeze_speed); empty = the backend's default.
   std::optional<double> freeze_speed;
   std::optional<int> solver_iterations;  ///< sim: position iterations; empty = default
+  /// sim: [N] friction-limited grasps (ClothWorldOptions::grip_normal_force); empty = rigid
+  std::optional<double> grip_normal_force;
   /// sim: [m] the table top's size (x, y), centred at the origin; empty = the default 1.6 x 1.2
   std::optional<std::array<double, 2>> table_size;
   SimStateSpec state;

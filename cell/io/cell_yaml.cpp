@@ -86,7 +86,7 @@ void ReadCellYaml(const std::string& path, CellSpec* spec) {
   if (root["render_rgb"]) s.render_rgb = As<bool>(path, root["render_rgb"], "render_rgb", "true or false");
   if (const YAML::Node sim = root["sim"]) {
     if (!sim.IsMap()) throw Error(Where(path, sim) + ": field 'sim': expected a map");
-    OnlyKnown(path, sim, {"freeze_speed", "solver_iterations", "table_size"});
+    OnlyKnown(path, sim, {"freeze_speed", "solver_iterations", "table_size", "grip_normal_force"});
     if (sim["table_size"]) {
       const YAML::Node t = sim["table_size"];
       if (!t.IsSequence() || t.size() != 2)
@@ -99,6 +99,9 @@ void ReadCellYaml(const std::string& path, CellSpec* spec) {
     if (sim["solver_iterations"])
       s.solver_iterations =
           As<int>(path, sim["solver_iterations"], "sim.solver_iterations", "a whole number");
+    if (sim["grip_normal_force"])
+      s.grip_normal_force = As<double>(path, sim["grip_normal_force"], "sim.grip_normal_force",
+                                       "a force [N] (0 = rigid grasps)");
   }
   // the state is the suite's; check the rest with a placeholder state
   CellSpec check = s;

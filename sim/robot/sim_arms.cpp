@@ -317,17 +317,18 @@ Outcome SimArms::Execute(ClothWorld* world, const RobotMotionAction& motion,
     // arm's hold; the Outcome counts them and notes a lost grasp
     std::vector<int> slipped(ArmCount(), 0);
     auto note_slips = [&]() {
+      std::vector<size_t> before(ArmCount());
       bool any = false;
       for (int a = 0; a < ArmCount(); ++a) {
-        const size_t now = world->HeldNodes(a).size();
-        if (arms_[a].nodes.size() == now) continue;
-        slipped[a] += static_cast<int>(arms_[a].nodes.size() - now);
-        any = true;
+        before[a] = arms_[a].nodes.size();
+        any = any || before[a] != world->HeldNodes(a).size();
       }
       if (!any) return;
-      DropSlipped(world);
-      for (int a = 0; a < ArmCount(); ++a)
-        if (slipped[a] > 0 && arms_[a].nodes.empty()) out.grasp_lost = true;
+      DropSlipped(world);  // also lets go of a remainder too small to pinch
+      for (int a = 0; a < ArmCount(); ++a) {
+        slipped[a] += static_cast<int>(before[a] - arms_[a].nodes.size());
+        if (before[a] > 0 && arms_[a].nodes.empty()) out.grasp_lost = true;
+      }
     };
     apply_reached(0.0);
     // a resting cloth that nothing holds is not stepped (SimRobotOptions::freeze_speed)

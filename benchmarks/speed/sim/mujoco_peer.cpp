@@ -72,7 +72,7 @@ std::string ClothXml(double step, int iterations, const char* solver, bool self_
   char xml[2048];
   std::snprintf(xml, sizeof xml, R"(<mujoco model="peer cloth">
   <option timestep="%.17g" iterations="%d" solver="%s"/>
-  <size nconmax="4000" njmax="8000" nstack="10000000"/>
+  <size nconmax="4000" njmax="8000" nstack="50000000"/>
   <worldbody>
     <geom name="table" type="plane" size="2 2 0.01" contype="1" conaffinity="%d"/>
     <composite type="grid" count="%d %d 1" spacing="%.17g" offset="0 0 %.17g">

@@ -258,6 +258,42 @@ TEST(SimArmsTest, TipsOnTheTableAtAnEdgeHoldTheEdgeAndOpeningReleases) {
   EXPECT_EQ(cell.Robot().opening[0], cell.robot_model()->gripper().max_opening);
 }
 
+// Friction-limited grips (ClothWorldOptions::grip_normal_force, docs/simulation.md "Grasps with
+// friction"): the edge closed on and lifted 25 cm. The documented 4 N pinch keeps it; a grip
+// below the weight of the lifted cloth lets every node slip out: the motion is still ok, the
+// Outcome counts the slipped nodes and says the grasp was lost, touch ends, and the arm's held
+// offsets follow the world's held nodes throughout.
+TEST(SimArmsTest, AWeakGripLosesTheLiftedEdgeAndTheOutcomeSaysSo) {
+  const ClothMaterial mat;
+  for (const double normal : {4.0, 0.05}) {
+    SimCellOptions o = ArmOptions();
+    o.world.grip_normal_force = normal;
+    SimCell cell(mat, o);
+    cell.world().Step(24);
+    const double edge = 0.5 * mat.size_x;
+    cell.PlaceArm(0, Ik(cell, 0, Down(edge, 0, 0.05)));
+    const Outcome down =
+        cell.Execute(Motion({LineTo(cell, 0, Down(edge, 0, 0.0), GripperCommand::kClose)}));
+    ASSERT_TRUE(down.ok()) << down.reason;
+    ASSERT_TRUE(down.touch[0]);
+    const size_t held = cell.world().HeldNodes(0).size();
+    const Outcome lift = cell.Execute(Motion({LineTo(cell, 0, Down(edge, 0, 0.25))}, 0.5));
+    ASSERT_TRUE(lift.ok()) << lift.reason;
+    EXPECT_EQ(cell.arms()->HeldOffsets(0).size(), cell.world().HeldNodes(0).size());
+    if (normal == 4.0) {
+      EXPECT_EQ(lift.slipped_nodes, 0);
+      EXPECT_FALSE(lift.grasp_lost);
+      EXPECT_TRUE(lift.touch[0]);
+      EXPECT_EQ(cell.world().HeldNodes(0).size(), held);
+    } else {
+      EXPECT_EQ(lift.slipped_nodes, static_cast<int>(held));
+      EXPECT_TRUE(lift.grasp_lost);
+      EXPECT_FALSE(lift.touch[0]);
+      EXPECT_FALSE(cell.world().Holding());
+    }
+  }
+}
+
 // The planner's motions (robot/trajectory.h) are accepted as planned: a joint move to above
 // the cloth's edge (from 15 cm beside it: the planner's move from home takes ~12 s simulated),
 // then a Cartesian line down to the table closing the gripper.
