@@ -115,8 +115,7 @@ struct ClothWorld::Impl {
   int structural_links = 0;       // the first links are the structural ones
   std::vector<int> held;          // union of the hands' nodes (what the solver treats as kinematic)
   std::array<std::vector<int>, ClothWorld::kMaxHands> hands;
-  // friction-limited grasps (ClothWorldOptions::grip_normal_force > 0)
-  std::vector<signed char> hand_of;   // per node: the hand holding it, -1 when free
+  // friction-limited grasps (ClothWorldOptions::grip_normal_force, SetGripLimit)
   std::vector<btVector3> hold_pull;   // per node: momentum the links passed to the rest, kg m
   std::array<Eigen::Vector3d, ClothWorld::kMaxHands> hold_force{};
   std::array<int, ClothWorld::kMaxHands> slipped{};
@@ -393,14 +392,15 @@ struct ClothWorld::Impl {
       const btScalar k = (l.m_c1 - len) / (l.m_c0 * (l.m_c1 + len));
       a.m_x -= del * (k * a.m_im);
       b.m_x += del * (k * b.m_im);
-      if (a.m_im == 0 && b.m_im > 0) hold_pull[&a - base] -= del * k;  // cloth pulls a along -
+      // a stretched link (k < 0) pulls the held end towards the free one
+      if (a.m_im == 0 && b.m_im > 0) hold_pull[&a - base] -= del * k;
       if (b.m_im == 0 && a.m_im > 0) hold_pull[&b - base] += del * k;
     }
   }
 
   // After a step: the pull on every held node, and the nodes whose pull exceeds their share of
-  // the hand's friction (2 mu N / nodes the hand closed on) slip out, moving on with the velocity they
-  // had in the gripper. A hand whose every node slipped has lost its grasp.
+  // the hand's friction (2 mu N / nodes the hand closed on) slip out, moving on with the
+  // velocity they had in the gripper. A hand whose every node slipped has lost its grasp.
   void SlipHeldNodes() {
     const btScalar dt = static_cast<btScalar>(opt.time_step);
     const btScalar idt2 = 1 / (dt * dt);
@@ -423,7 +423,6 @@ struct ClothWorld::Impl {
           nd.m_im = node_im[k];
           nd.m_v = (nd.m_x - nd.m_q) / dt;  // it was moving with the fingers
           held.erase(std::find(held.begin(), held.end(), k));
-          hand_of[k] = -1;
           ++slipped[h];
           any = true;
         } else {
@@ -752,14 +751,12 @@ int ClothWorld::HoldNodes(int hand, const std::vector<int>& nodes) {
   w.slipped[hand] = 0;
   w.lost[hand] = false;
   w.hold_force[hand].setZero();
-  if (w.hand_of.empty()) w.hand_of.assign(n, -1);
   for (int k : nodes) {
     if (k < 0 || k >= n) throw Error("cloth world: node " + std::to_string(k) + " out of range");
     // a node already held (by the other hand, or listed twice) stays where it is
     if (std::find(w.held.begin(), w.held.end(), k) != w.held.end()) continue;
     mine.push_back(k);
     w.held.push_back(k);
-    w.hand_of[k] = static_cast<signed char>(hand);
     w.cloth->m_nodes[k].m_im = 0;  // kinematic: follows the gripper exactly
     w.cloth->m_nodes[k].m_v.setZero();
   }
@@ -792,7 +789,6 @@ void ClothWorld::ReleaseHand(int hand) {
     w.cloth->m_nodes[k].m_im = w.node_im[k];
     w.cloth->m_nodes[k].m_v.setZero();
     w.held.erase(std::find(w.held.begin(), w.held.end(), k));
-    w.hand_of[k] = -1;
   }
   mine.clear();
   w.hold_force[hand].setZero();
