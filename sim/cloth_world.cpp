@@ -367,9 +367,12 @@ struct ClothWorld::Impl {
     }
   }
 
+  // True while a hand with a finite grip limit holds nodes: only then the solve measures the
+  // holds (our copy of the link solver) and nodes may slip; otherwise the step is Bullet's,
+  // bit for bit as with rigid grips.
   bool FrictionGrip() const {
-    for (double l : grip_limit)
-      if (std::isfinite(l)) return true;
+    for (int h = 0; h < ClothWorld::kMaxHands; ++h)
+      if (!hands[h].empty() && std::isfinite(grip_limit[h])) return true;
     return false;
   }
 

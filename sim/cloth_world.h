@@ -154,7 +154,8 @@ class ClothWorld {
   /// [N] total force the held nodes of `hand` exerted on the gripper during the last step:
   /// the momentum the position solve passed through the links of the held nodes, divided by
   /// dt^2, plus the held nodes' weight (zero for an unknown hand or when nothing is held).
-  /// Measured only while some hand's grip limit is finite, else zero.
+  /// Measured only while a hand with a finite grip limit holds nodes (else zero; the step is
+  /// then Bullet's, bit for bit as with rigid grips).
   Eigen::Vector3d HoldForce(int hand) const;
   /// [N] the most `hand` can hold in total: 2 x grip_friction x grip_normal_force from the
   /// options, +infinity (rigid) when grip_normal_force is 0. Throws cb::Error for a hand out of

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "cell/error.h"
@@ -57,6 +58,11 @@ CrumpleResult CrumpleUntil(ClothWorld* world, const CrumpleOptions& o,
   const std::vector<Eigen::Vector2d> rest = MakeTopology(world->material()).rest;
   CrumpleResult result;
   const double t0 = world->Time();
+  // Crumpling stands for a person crumpling the cloth (thesis Fig. 3.10), not the robot's
+  // gripper: its grasps are rigid even in a world with friction-limited grips
+  // (ClothWorldOptions::grip_normal_force), so that a state is the same with grips on or off.
+  const double grip = world->GripLimit(0);
+  world->SetGripLimit(0, std::numeric_limits<double>::infinity());
   for (int d = 0; d < std::max(o.drops, max_drops); ++d) {
     if (d >= o.drops && (!crumpled || crumpled(*world))) break;
     const std::vector<Eigen::Vector3f> p = world->NodePositions();
@@ -84,6 +90,7 @@ CrumpleResult CrumpleUntil(ClothWorld* world, const CrumpleOptions& o,
       break;
     }
   }
+  world->SetGripLimit(0, grip);
   result.sim_time = world->Time() - t0;
   return result;
 }

@@ -11,6 +11,7 @@
 #include "cell/error.h"
 #include "sim/actions.h"
 #include "sim/cloth_world.h"
+#include "sim/crumple.h"
 
 namespace cb::sim {
 namespace {
@@ -193,6 +194,31 @@ TEST(GripSlipTest, GraspLiftDropOutcomeSaysTheGraspWasLost) {
       EXPECT_GT(out.slipped_nodes, 0);
     }
   }
+}
+
+// Crumpling stands for a person, not the gripper: its grasps are rigid whatever the world's grip
+// option, so a crumpled state is the same bit for bit with friction-limited grips on or off.
+TEST(GripSlipTest, CrumpledStatesDoNotDependOnTheGripOption) {
+  ClothMaterial m;
+  m.nodes_x = 27;
+  m.nodes_y = 23;
+  CrumpleOptions co;
+  co.seed = 7;
+  co.drops = 2;
+  ClothWorld rigid(m, {}, 0.0);
+  ClothWorldOptions o;
+  o.grip_normal_force = 0.01;  // would lose every grasp
+  ClothWorld weak(m, o, 0.0);
+  ASSERT_TRUE(Crumple(&rigid, co).ok);
+  ASSERT_TRUE(Crumple(&weak, co).ok);
+  EXPECT_EQ(weak.GripLimit(0), 2 * 0.5 * 0.01);  // restored afterwards
+  const ClothState a = rigid.State(), b = weak.State();
+  ASSERT_EQ(a.positions.size(), b.positions.size());
+  for (size_t k = 0; k < a.positions.size(); ++k) {
+    ASSERT_EQ(a.positions[k], b.positions[k]) << "node " << k;
+    ASSERT_EQ(a.velocities[k], b.velocities[k]) << "node " << k;
+  }
+  EXPECT_GT(MaxHeight(rigid), 0.01);  // it did crumple (layers on layers)
 }
 
 }  // namespace

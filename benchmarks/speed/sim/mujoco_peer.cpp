@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "sim/cloth_world.h"
+#include "sim/crumple.h"
 
 namespace {
 
@@ -111,6 +113,33 @@ struct MujocoCloth {
   MujocoCloth& operator=(const MujocoCloth&) = delete;
   void Reset() { mj_resetData(model, data); }
   void Step() { mj_step(model, data); }
+  // Puts element body (i, j) at `p[j * kNodesX + i] + lift` (z up) through its slide joints,
+  // velocities zero. False when the composite's bodies are not where the grid puts them or are
+  // not on slide joints (a MuJoCo version whose grid differs).
+  bool SetPositions(const std::vector<Eigen::Vector3f>& p, double lift, double spacing) {
+    mj_resetData(model, data);
+    const double x0 = -0.5 * spacing * (kNodesX - 1), y0 = -0.5 * spacing * (kNodesY - 1);
+    for (int b = 1; b < model->nbody; ++b) {
+      const double* pos0 = model->body_pos + 3 * b;
+      const long i = std::lround((pos0[0] - x0) / spacing), j = std::lround((pos0[1] - y0) / spacing);
+      if (i < 0 || i >= kNodesX || j < 0 || j >= kNodesY || model->body_parentid[b] != 0 ||
+          std::abs(pos0[0] - (x0 + i * spacing)) > 1e-6 ||
+          std::abs(pos0[1] - (y0 + j * spacing)) > 1e-6)
+        return false;
+      const Eigen::Vector3f& q = p[j * kNodesX + i];
+      const double target[3] = {q.x(), q.y(), q.z() + lift};
+      for (int k = 0; k < model->body_jntnum[b]; ++k) {
+        const int jn = model->body_jntadr[b] + k;
+        if (model->jnt_type[jn] != mjJNT_SLIDE) return false;
+        const double* ax = model->jnt_axis + 3 * jn;
+        double d = 0;
+        for (int c = 0; c < 3; ++c) d += (target[c] - pos0[c]) * ax[c];
+        data->qpos[model->jnt_qposadr[jn]] = d;
+      }
+    }
+    mj_forward(model, data);
+    return true;
+  }
   double MeanHeight() const {  // of the element bodies (body 0 is the world)
     double z = 0;
     for (int b = 1; b < model->nbody; ++b) z += data->xpos[3 * b + 2];
@@ -156,10 +185,11 @@ int main(int argc, char** argv) {
                 kDropHeight, steps, step, sim_seconds, iterations, mj_versionString(), repeats);
   std::vector<Row> rows;
   for (const bool self : {false, true}) {
-    cb::sim::ClothMaterial m;
+    cb::sim::ClothMaterial m;  // as deep as MuJoCo's grid (one spacing both ways)
     m.nodes_x = kNodesX;
     m.nodes_y = kNodesY;
     m.mass = kMass;
+    m.size_y = kSizeX / (kNodesX - 1) * (kNodesY - 1);
     cb::sim::ClothWorldOptions o = defaults;
     o.self_collision = self ? cb::sim::SelfCollision::kNodeTriangle : cb::sim::SelfCollision::kOff;
     std::unique_ptr<cb::sim::ClothWorld> world;
@@ -179,6 +209,70 @@ int main(int argc, char** argv) {
                       self ? "on" : "off", cloth.model->nbody - 1, 1e3 * t.wall / steps,
                       t.wall / sim_seconds, t.cpu / sim_seconds, t.cpu / ours.cpu,
                       t.wall / ours.wall, 1e3 * cloth.MeanHeight()});
+    }
+  }
+  // A pile: the same cloth crumpled by two random grasp-lift-drops in our world with node-face
+  // contact (seed 1), then stepped from that state in both engines with self-collision on. Our
+  // cloth is made as deep as MuJoCo's (one spacing both ways) so that both start from the same
+  // node positions with the same rest lengths; MuJoCo's spheres are lifted by their radius less
+  // our half thickness so that they start resting on the table, not in it.
+  std::string pile_note;
+  {
+    const double spacing = kSizeX / (kNodesX - 1);
+    cb::sim::ClothMaterial m;
+    m.nodes_x = kNodesX;
+    m.nodes_y = kNodesY;
+    m.mass = kMass;
+    m.size_y = spacing * (kNodesY - 1);
+    cb::sim::ClothWorldOptions o = defaults;
+    o.self_collision = cb::sim::SelfCollision::kNodeTriangle;
+    cb::sim::ClothWorld maker(m, o, 0.0);
+    maker.Step(24);
+    cb::sim::CrumpleOptions co;
+    co.seed = 1;
+    co.drops = 2;
+    const cb::sim::CrumpleResult cr = cb::sim::Crumple(&maker, co);
+    if (!cr.ok) {
+      pile_note = "pile left out: crumpling failed (" + cr.reason + ")";
+    } else {
+      cb::sim::ClothState pile = maker.State();
+      pile.time = 0;
+      double zmax = 0;
+      for (const auto& p : pile.positions) zmax = std::max(zmax, static_cast<double>(p.z()));
+      std::unique_ptr<cb::sim::ClothWorld> world;
+      const Timing ours = TimeSteps(
+          [&] {
+            world = std::make_unique<cb::sim::ClothWorld>(m, o, 0.0);
+            world->SetState(pile);
+          },
+          [&] { world->Step(1); }, steps, repeats);
+      double z = 0;
+      for (const auto& p : world->NodePositions()) z += p.z();
+      z /= world->NodeCount();
+      rows.push_back({"ours, from a pile", "node-triangle", "on (pile)", world->NodeCount(),
+                      1e3 * ours.wall / steps, ours.wall / sim_seconds, ours.cpu / sim_seconds, 1,
+                      1, 1e3 * z});
+      const double lift = 0.004 - m.TotalThickness() / 2;
+      for (const char* solver : {"CG", "PGS", "Newton"}) {
+        MujocoCloth cloth(step, iterations, solver, true);
+        if (!cloth.SetPositions(pile.positions, lift, spacing)) {
+          pile_note = "pile left out for MuJoCo: its grid bodies are not on slide joints at the "
+                      "grid's positions";
+          break;
+        }
+        const Timing t = TimeSteps([&] { cloth.SetPositions(pile.positions, lift, spacing); },
+                                   [&] { cloth.Step(); }, steps, repeats);
+        rows.push_back({std::string("MuJoCo ") + mj_versionString() + " grid, from the pile",
+                        solver, "on (pile)", cloth.model->nbody - 1, 1e3 * t.wall / steps,
+                        t.wall / sim_seconds, t.cpu / sim_seconds, t.cpu / ours.cpu,
+                        t.wall / ours.wall, 1e3 * cloth.MeanHeight()});
+      }
+      char b[256];
+      std::snprintf(b, sizeof b,
+                    "pile: 2 random grasp-lift-drops (seed 1, node-face contact on), highest node "
+                    "%.1f mm, layer penetration %.3f (3 mm)",
+                    1e3 * zmax, cb::sim::LayerPenetration(m, pile.positions, 0.003));
+      if (pile_note.empty()) pile_note = b;
     }
   }
   std::ostringstream md, js;
@@ -206,15 +300,28 @@ int main(int argc, char** argv) {
   }
   // the target: ours at least 2x faster per simulated second than MuJoCo's fastest solver,
   // self-collision on (CPU time: the machine may be shared)
-  double best_on = 1e300;
-  for (const Row& r : rows)
-    if (r.self == "on" && r.engine.rfind("MuJoCo", 0) == 0) best_on = std::min(best_on, r.cpu_vs_ours);
+  double best_on = 1e300, best_pile = 1e300;
+  for (const Row& r : rows) {
+    if (r.engine.rfind("MuJoCo", 0) != 0) continue;
+    if (r.self == "on") best_on = std::min(best_on, r.cpu_vs_ours);
+    if (r.self == "on (pile)") best_pile = std::min(best_pile, r.cpu_vs_ours);
+  }
   std::snprintf(buf, sizeof buf,
                 "\nSelf-collision on: MuJoCo's fastest solver needs %.2fx our CPU time per "
                 "simulated second (target >= 2x: %s).\n",
                 best_on, best_on >= 2 ? "met" : "NOT met");
   md << buf;
-  js << "  ],\n  \"fastest_mujoco_cpu_vs_ours_self_collision_on\": " << best_on
+  if (best_pile < 1e300) {
+    std::snprintf(buf, sizeof buf,
+                  "From the pile (self-collision on): MuJoCo's fastest solver needs %.2fx our CPU "
+                  "time per simulated second.\n",
+                  best_pile);
+    md << buf;
+  }
+  md << "\n" << pile_note << "\n";
+  js << "  ],\n  \"pile\": \"" << pile_note << "\",\n  \"fastest_mujoco_cpu_vs_ours_pile\": "
+     << (best_pile < 1e300 ? best_pile : -1)
+     << ",\n  \"fastest_mujoco_cpu_vs_ours_self_collision_on\": " << best_on
      << ",\n  \"target_2x_met\": " << (best_on >= 2 ? "true" : "false") << "\n}\n";
   std::fputs(md.str().c_str(), stdout);
   std::error_code ec;
