@@ -118,19 +118,32 @@ struct MujocoCloth {
   // not on slide joints (a MuJoCo version whose grid differs).
   bool SetPositions(const std::vector<Eigen::Vector3f>& p, double lift, double spacing) {
     mj_resetData(model, data);
-    const double x0 = -0.5 * spacing * (kNodesX - 1), y0 = -0.5 * spacing * (kNodesY - 1);
+    // MuJoCo 2.2 lays the grid from -count * spacing / 2 (not centred: half a spacing off), so
+    // the first element's position is read, not assumed
+    double x0 = 1e300, y0 = 1e300;
+    for (int b = 1; b < model->nbody; ++b) {
+      x0 = std::min(x0, model->body_pos[3 * b]);
+      y0 = std::min(y0, model->body_pos[3 * b + 1]);
+    }
     for (int b = 1; b < model->nbody; ++b) {
       const double* pos0 = model->body_pos + 3 * b;
       const long i = std::lround((pos0[0] - x0) / spacing), j = std::lround((pos0[1] - y0) / spacing);
       if (i < 0 || i >= kNodesX || j < 0 || j >= kNodesY || model->body_parentid[b] != 0 ||
           std::abs(pos0[0] - (x0 + i * spacing)) > 1e-6 ||
-          std::abs(pos0[1] - (y0 + j * spacing)) > 1e-6)
+          std::abs(pos0[1] - (y0 + j * spacing)) > 1e-6) {
+        std::fprintf(stderr, "mujoco_peer: body %d at (%g, %g, %g), parent %d: not a grid position\n",
+                     b, pos0[0], pos0[1], pos0[2], model->body_parentid[b]);
         return false;
+      }
       const Eigen::Vector3f& q = p[j * kNodesX + i];
       const double target[3] = {q.x(), q.y(), q.z() + lift};
       for (int k = 0; k < model->body_jntnum[b]; ++k) {
         const int jn = model->body_jntadr[b] + k;
-        if (model->jnt_type[jn] != mjJNT_SLIDE) return false;
+        if (model->jnt_type[jn] != mjJNT_SLIDE) {
+          std::fprintf(stderr, "mujoco_peer: body %d joint %d has type %d, not slide\n", b, k,
+                       model->jnt_type[jn]);
+          return false;
+        }
         const double* ax = model->jnt_axis + 3 * jn;
         double d = 0;
         for (int c = 0; c < 3; ++c) d += (target[c] - pos0[c]) * ax[c];
