@@ -203,8 +203,8 @@ EpisodeResult RunEpisode(Cell& cell, const Perceiver& perceive, policies::Policy
       a.kind = ActionKind(action);
       a.label = ActionLabel(action);
       a.params = ActionParams(action);
-      a.outcome = {o.status,        o.reason,      o.touch,
-                   o.settle.settled, o.settle.time, o.action_time};
+      a.outcome = {o.status,        o.reason,      o.touch,         o.settle.settled,
+                   o.settle.time,   o.action_time, o.slipped_nodes, o.grasp_lost};
       if (truth && !obs.robot.joints.empty())
         a.held = Held(*truth, static_cast<int>(obs.robot.joints.size()));
       it.actions.push_back(std::move(a));

@@ -151,6 +151,10 @@ json ActionJson(const ActionRecord& a) {
               {"settled", o.settled},
               {"settle_time", Num(o.settle_time)},
               {"action_time", Num(o.action_time)}}}};
+  if (o.slipped_nodes > 0 || o.grasp_lost) {
+    j["outcome"]["slipped_nodes"] = o.slipped_nodes;
+    j["outcome"]["grasp_lost"] = o.grasp_lost;
+  }
   if (a.held)
     j["held"] = {{"held_nodes", a.held->held_nodes},
                  {"held_min_z", NumList(a.held->held_min_z)},
@@ -176,6 +180,12 @@ ActionRecord ActionFrom(const json& j, const std::string& w) {
   a.outcome.settled = Bool(o, "settled", ow);
   a.outcome.settle_time = Dbl(o, "settle_time", ow);
   a.outcome.action_time = Dbl(o, "action_time", ow);
+  if (o.contains("slipped_nodes")) {
+    if (!o["slipped_nodes"].is_number_integer() || o["slipped_nodes"].get<int>() < 0)
+      Bad(ow, "slipped_nodes", "expected a whole number >= 0");
+    a.outcome.slipped_nodes = o["slipped_nodes"].get<int>();
+  }
+  if (o.contains("grasp_lost")) a.outcome.grasp_lost = Bool(o, "grasp_lost", ow);
   const json& h = Field(j, "held", w);
   if (!h.is_null()) {
     const std::string hw = w + ": held";

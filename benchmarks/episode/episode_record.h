@@ -57,6 +57,10 @@ struct OutcomeRecord {
   bool settled = false;
   double settle_time = 0;   ///< [s]
   double action_time = 0;   ///< [s] simulated (or real) time of the action
+  /// Friction-limited grasps (cell/outcome.h): written only when a node slipped or a grasp was
+  /// lost, so records of rigid grasps are unchanged.
+  int slipped_nodes = 0;
+  bool grasp_lost = false;
 };
 
 /// What the ground truth said after an action (cells that have one, with arms).

@@ -94,6 +94,27 @@ std::string ErrorOf(const json& j) {
   return "";
 }
 
+// Friction-limited grasps (cell/outcome.h): slipped nodes and a lost grasp are written only when
+// they happened, so records of rigid grasps keep their old form; both read back.
+TEST(EpisodeRecordTest, SlipsAreWrittenOnlyWhenTheyHappenedAndReadBack) {
+  EpisodeRecord r = ARecord();
+  json j = ToJson(r);
+  const json& o = j["iterations"][0]["actions"][0]["outcome"];
+  EXPECT_FALSE(o.contains("slipped_nodes"));
+  EXPECT_FALSE(o.contains("grasp_lost"));
+  r.iterations[0].actions[0].outcome.slipped_nodes = 5;
+  r.iterations[0].actions[0].outcome.grasp_lost = true;
+  j = ToJson(r);
+  EXPECT_EQ(j["iterations"][0]["actions"][0]["outcome"]["slipped_nodes"], 5);
+  EXPECT_EQ(j["iterations"][0]["actions"][0]["outcome"]["grasp_lost"], true);
+  const EpisodeRecord back = EpisodeFromJson(json::parse(j.dump()), "t");
+  EXPECT_EQ(back.iterations[0].actions[0].outcome.slipped_nodes, 5);
+  EXPECT_TRUE(back.iterations[0].actions[0].outcome.grasp_lost);
+  EXPECT_EQ(ToJson(back), j);
+  j["iterations"][0]["actions"][0]["outcome"]["slipped_nodes"] = -1;
+  EXPECT_THROW(EpisodeFromJson(j, "t"), Error);
+}
+
 TEST(EpisodeRecordTest, TheReaderNamesTheFieldThatIsWrong) {
   json j = ToJson(ARecord());
   j["schema"] = 1;
