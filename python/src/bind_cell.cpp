@@ -236,6 +236,10 @@ void BindCell(py::module_& m) {
       .def_readonly("action_time", &Outcome::action_time, "[s] simulated, settling included")
       .def_readonly("wall_time", &Outcome::wall_time, "[s] wall clock")
       .def_readonly("touch", &Outcome::touch)
+      .def_readonly("slipped_nodes", &Outcome::slipped_nodes,
+                    "held nodes that slipped out of a friction-limited grip")
+      .def_readonly("grasp_lost", &Outcome::grasp_lost,
+                    "a gripper lost every node it held (friction-limited grips)")
       .def("__repr__", [](const Outcome& o) {
         return "Outcome(" + StatusName(o) + (o.reason.empty() ? "" : ": " + o.reason) + ")";
       });
