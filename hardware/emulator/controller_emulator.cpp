@@ -24,7 +24,8 @@ sm::MotionReply MakeReply(int32_t group, int32_t sequence, int32_t command, sm::
 ControllerEmulator::ControllerEmulator(EmulatorOptions options)
     : options_(std::move(options)),
       motion_listener_(options_.motion_port, "emulator motion"),
-      state_listener_(options_.state_port, "emulator state") {
+      state_listener_(options_.state_port, "emulator state"),
+      io_listener_(options_.io_port, "emulator I/O") {
   if (options_.groups < 1 || options_.groups > sm::kMaxGroups)
     throw cb::Error("EmulatorOptions: groups must be 1 to 4");
   if (!(options_.feedback_rate > 0) || options_.queue_capacity < 1)
@@ -33,9 +34,11 @@ ControllerEmulator::ControllerEmulator(EmulatorOptions options)
   if (held_.empty()) held_.assign(options_.groups, Joints{});
   if (static_cast<int>(held_.size()) != options_.groups)
     throw cb::Error("EmulatorOptions: initial needs one entry per group");
+  cloth_between_.assign(options_.grippers.size(), false);
   started_ = Clock::now();
   motion_thread_ = std::thread([this] { MotionLoop(); });
   state_thread_ = std::thread([this] { StateLoop(); });
+  io_thread_ = std::thread([this] { IoLoop(); });
 }
 
 ControllerEmulator::~ControllerEmulator() { Stop(); }
@@ -44,8 +47,10 @@ void ControllerEmulator::Stop() {
   stop_ = true;
   if (motion_thread_.joinable()) motion_thread_.join();
   if (state_thread_.joinable()) state_thread_.join();
+  if (io_thread_.joinable()) io_thread_.join();
   motion_listener_.Close();
   state_listener_.Close();
+  io_listener_.Close();
 }
 
 void ControllerEmulator::Inject(const Fault& fault) {
@@ -137,6 +142,83 @@ sm::RobotStatus ControllerEmulator::StatusLocked() const {
   return s;
 }
 
+void ControllerEmulator::SetClothBetweenFingers(int arm, bool cloth) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (arm < 0 || arm >= static_cast<int>(cloth_between_.size()))
+    throw cb::Error("emulator: no gripper " + std::to_string(arm));
+  cloth_between_[arm] = cloth;
+  UpdateTouchLocked();
+}
+
+int32_t ControllerEmulator::Io(int32_t address) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = io_.find(address);
+  return it == io_.end() ? 0 : it->second;
+}
+
+void ControllerEmulator::UpdateTouchLocked() {
+  for (size_t g = 0; g < options_.grippers.size(); ++g) {
+    const auto& grip = options_.grippers[g];
+    const auto out = io_.find(grip.output);
+    const bool closed = out != io_.end() && out->second == grip.close_value;
+    io_[grip.touch_input] = closed && cloth_between_[g] ? 1 : 0;
+  }
+}
+
+std::string ControllerEmulator::plant_fault() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return plant_fault_;
+}
+
+sm::Message ControllerEmulator::HandleIo(const sm::Message& m) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  ++stats_.io_requests;
+  const bool fail = fault_.kind == FaultKind::kIoFailure;
+  const int32_t result = static_cast<int32_t>(fail ? sm::IoResult::kFailure : sm::IoResult::kSuccess);
+  const sm::ReplyCode code = fail ? sm::ReplyCode::kFailure : sm::ReplyCode::kSuccess;
+  if (const auto* r = std::get_if<sm::ReadSingleIo>(&m.body)) {
+    stats_.received.push_back("MOTO_READ_SINGLE_IO " + std::to_string(r->address));
+    const auto it = io_.find(r->address);
+    return sm::Reply(sm::ReadSingleIoReply{fail || it == io_.end() ? 0 : it->second, result}, code);
+  }
+  if (const auto* w = std::get_if<sm::WriteSingleIo>(&m.body)) {
+    stats_.received.push_back("MOTO_WRITE_SINGLE_IO " + std::to_string(w->address) + " = " +
+                              std::to_string(w->value));
+    if (!fail) {
+      io_[w->address] = w->value;
+      for (size_t g = 0; g < options_.grippers.size() && options_.on_gripper; ++g) {
+        if (options_.grippers[g].output != w->address) continue;
+        const bool closed = w->value == options_.grippers[g].close_value;
+        lock.unlock();  // the plant acts with no lock held
+        const bool cloth = options_.on_gripper(static_cast<int>(g), closed);
+        lock.lock();
+        cloth_between_[g] = cloth;
+      }
+      UpdateTouchLocked();
+    }
+    return sm::Reply(sm::WriteSingleIoReply{result}, code);
+  }
+  throw cb::Error("emulator I/O: " + sm::TypeName(static_cast<int32_t>(sm::TypeOf(m.body))) +
+                  " is not an I/O request");
+}
+
+void ControllerEmulator::IoLoop() {
+  while (!stop_) {
+    net::TcpStream s = io_listener_.Accept(0.05);
+    if (!s.is_open()) continue;
+    sm::Link link(std::move(s));
+    while (!stop_) {
+      try {
+        const auto m = link.Receive(0.05);
+        if (m) link.Send(HandleIo(*m), 1.0);
+      } catch (const cb::Error&) {
+        break;  // the client left or sent something else: hang up
+      }
+    }
+    link.Close();
+  }
+}
+
 void ControllerEmulator::MotionLoop() {
   while (!stop_) {
     net::TcpStream s = motion_listener_.Accept(0.05);
@@ -180,6 +262,34 @@ void ControllerEmulator::Serve(sm::Link* link) {
 }
 
 sm::MotionReply ControllerEmulator::Handle(const sm::Message& m, bool* hang_up, bool* malformed) {
+  const auto* stop_traj = std::get_if<sm::MotionCtrl>(&m.body);
+  if (stop_traj && stop_traj->command == static_cast<int32_t>(sm::Command::kStopTrajMode) &&
+      options_.on_trajectory) {
+    // the plant runs the trajectory with no lock held, so the state stream goes on meanwhile
+    std::vector<double> times;
+    std::vector<std::vector<Joints>> joints;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (const Point& p : trajectory_) {
+        times.push_back(p.time);
+        joints.push_back(p.q);
+      }
+    }
+    const std::string refused = times.size() >= 2 ? options_.on_trajectory(times, joints) : "";
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_.received.push_back("MOTO_MOTION_CTRL " + sm::CommandName(stop_traj->command));
+    FreezeLocked();
+    traj_mode_ = false;
+    plant_fault_ = refused;
+    if (!refused.empty()) {
+      alarm_ = true;
+      alarm_code_ = 9000;
+      return MakeReply(stop_traj->group, stop_traj->sequence, stop_traj->command,
+                       sm::Result::kAlarm);
+    }
+    return MakeReply(stop_traj->group, stop_traj->sequence, stop_traj->command,
+                     sm::Result::kSuccess);
+  }
   if (const auto* c = std::get_if<sm::MotionCtrl>(&m.body)) {
     std::lock_guard<std::mutex> lock(mutex_);
     stats_.received.push_back("MOTO_MOTION_CTRL " + sm::CommandName(c->command));
