@@ -98,6 +98,17 @@ TEST(CellYaml, MistakesNameTheFileLineAndField) {
   EXPECT_EQ(ErrorOf(f), f + ": table_size must be two lengths in (0, 100) m");
 }
 
+// Friction-limited grasps (docs/simulation.md "Grasps with friction"): sim.grip_normal_force.
+TEST(CellYaml, GripNormalForceIsReadAndChecked) {
+  CellSpec s;
+  EXPECT_FALSE(s.grip_normal_force.has_value());  // rigid grasps unless asked
+  ReadCellYaml(Write(Dir() / "grip.yaml", "sim: {grip_normal_force: 4}\n"), &s);
+  ASSERT_TRUE(s.grip_normal_force.has_value());
+  EXPECT_DOUBLE_EQ(*s.grip_normal_force, 4.0);
+  const std::string f = Write(Dir() / "grip_bad.yaml", "sim: {grip_normal_force: -1}\n");
+  EXPECT_EQ(ErrorOf(f), f + ": grip_normal_force must be >= 0 N");
+}
+
 TEST(CellYaml, FramingAndTableSizeAreRead) {
   const std::string f =
       Write(Dir() / "k.yaml", "camera_framing: follow_cloth\nsim: {table_size: [3.5, 2.5]}\n");
