@@ -75,6 +75,9 @@ struct CellSpec {
   std::optional<int> solver_iterations;  ///< sim: position iterations; empty = default
   /// sim: [N] friction-limited grasps (ClothWorldOptions::grip_normal_force); empty = rigid
   std::optional<double> grip_normal_force;
+  /// sim: frames carry the simulator's cloth mask (the default); false: no mask, as from a real
+  /// cell, so perception finds the cloth from depth (perception/segment/)
+  bool simulator_mask = true;
   /// sim: [m] the table top's size (x, y), centred at the origin; empty = the default 1.6 x 1.2
   std::optional<std::array<double, 2>> table_size;
   SimStateSpec state;

@@ -66,6 +66,7 @@ sim::SimCellOptions SimOptions(const CellSpec& spec) {
   if (spec.freeze_speed) o.robot.freeze_speed = *spec.freeze_speed;
   if (spec.solver_iterations) o.world.solver_iterations = *spec.solver_iterations;
   if (spec.grip_normal_force) o.world.grip_normal_force = *spec.grip_normal_force;
+  o.simulator_mask = spec.simulator_mask;
   if (spec.table_size) {
     o.world.table_size_x = (*spec.table_size)[0];
     o.world.table_size_y = (*spec.table_size)[1];

@@ -175,10 +175,30 @@ void SimCell::MakeSensor() {
   }
 }
 
+// The chosen sensor's frames without the simulator's mask.
+class SimCell::WithoutMask_ : public DepthSensor {
+ public:
+  explicit WithoutMask_(DepthSensor* inner) : inner_(inner) {}
+  CameraModel Camera() const override { return inner_->Camera(); }
+
+ protected:
+  Frame DoCapture() override {
+    Frame f = inner_->Capture();
+    f.mask.release();
+    return f;
+  }
+
+ private:
+  DepthSensor* inner_;
+};
+
 DepthSensor& SimCell::Sensor() {
-  if (xtion_) return *xtion_;
-  if (stereo_) return *stereo_;
-  return *sensor_;
+  DepthSensor* chosen = sensor_.get();
+  if (xtion_) chosen = xtion_.get();
+  if (stereo_) chosen = stereo_.get();
+  if (options_.simulator_mask) return *chosen;
+  if (!without_mask_) without_mask_ = std::make_unique<WithoutMask_>(chosen);
+  return *without_mask_;
 }
 
 const GroundTruth* SimCell::ground_truth() const { return truth_.get(); }

@@ -33,6 +33,9 @@ struct SimCellOptions {
   /// `camera`'s pose (its intrinsics are the head's own; frames carry the left camera).
   SensorKind sensor = SensorKind::kIdeal;
   std::uint64_t sensor_seed = 0;
+  /// Frames carry the simulator's cloth mask; false: they carry none, as a real cell's (the
+  /// comparison of docs/hardware.md "The emulated cell", and depth-only segmentation studies).
+  bool simulator_mask = true;
   XtionOptions xtion;
   StereoHeadOptions stereo;
   /// URDF of the cell's arms (e.g. urdf/clopema.urdf, docs/robot.md). Empty: no arms, the
@@ -95,6 +98,8 @@ class SimCell : public Cell {
   std::unique_ptr<Sensor_> sensor_;
   std::unique_ptr<GroundTruth_> truth_;
   std::unique_ptr<XtionSensor> xtion_;  ///< wraps sensor_ when options.sensor is kXtion
+  class WithoutMask_;
+  std::unique_ptr<WithoutMask_> without_mask_;  ///< wraps the sensor when !simulator_mask
   std::unique_ptr<StereoHeadSensor> stereo_;  ///< when options.sensor is kStereoHead
 };
 

@@ -143,7 +143,9 @@ void ReadCellYaml(const std::string& path, CellSpec* spec) {
   if (root["render_rgb"]) s.render_rgb = As<bool>(path, root["render_rgb"], "render_rgb", "true or false");
   if (const YAML::Node sim = root["sim"]) {
     if (!sim.IsMap()) throw Error(Where(path, sim) + ": field 'sim': expected a map");
-    OnlyKnown(path, sim, {"freeze_speed", "solver_iterations", "table_size", "grip_normal_force"});
+    OnlyKnown(path, sim, {"freeze_speed", "solver_iterations", "table_size", "grip_normal_force",
+                          "mask"});
+    if (sim["mask"]) s.simulator_mask = As<bool>(path, sim["mask"], "sim.mask", "true or false");
     if (sim["table_size"]) {
       const YAML::Node t = sim["table_size"];
       if (!t.IsSequence() || t.size() != 2)

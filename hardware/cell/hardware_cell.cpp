@@ -122,6 +122,7 @@ Outcome HardwareCell::DoExecute(const Action& action) {
                             ActionKind(action) + "' action needs the simulator");
   last_ = client_->Execute(*motion);
   Outcome o = last_.ToOutcome();
+  o.action_time = last_.duration;  // real time: the motion as the controller played it
   if (last_.state == motoman::MotionState::kDone) {
     for (const ArmTrajectory& a : motion->arms)
       for (const JointWaypoint& w : a.points) {

@@ -274,6 +274,16 @@ sm::MotionReply ControllerEmulator::Handle(const sm::Message& m, bool* hang_up, 
         times.push_back(p.time);
         joints.push_back(p.q);
       }
+      // the arms stood still at the last point until now (the client's hold): the plant holds
+      // them there as long
+      if (!trajectory_.empty()) {
+        const double held =
+            std::chrono::duration<double>(Clock::now() - trajectory_.back().end).count();
+        if (held > 1e-3) {
+          times.push_back(times.back() + held);
+          joints.push_back(joints.back());
+        }
+      }
     }
     const std::string refused = times.size() >= 2 ? options_.on_trajectory(times, joints) : "";
     std::lock_guard<std::mutex> lock(mutex_);

@@ -47,7 +47,8 @@ struct EmulatorOptions {
   /// A plant behind the controller (the emulated cell drives the simulation with these). Both
   /// are called on the server's thread with no lock held; empty functions: no plant.
   /// At STOP_TRAJ_MODE, the trajectory just played: per point its time [s] and each group's
-  /// joints. Returns "" when the plant did it, else why not: the emulator then raises an alarm
+  /// joints, ending with the arms held at the last point for as long as they stood there before
+  /// STOP_TRAJ_MODE (the client's hold). Returns "" when the plant did it, else why not: the emulator then raises an alarm
   /// (code 9000) and answers STOP_TRAJ_MODE with ALARM, as a controller whose arm hit something.
   std::function<std::string(const std::vector<double>& times,
                             const std::vector<std::vector<Joints>>& joints)>

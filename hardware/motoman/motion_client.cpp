@@ -117,6 +117,62 @@ Outcome MotionResult::ToOutcome() const {
   return o;
 }
 
+namespace {
+
+// Each group's points of the wire messages, as (time, joints) in the messages' float32 values.
+std::map<int, std::vector<std::pair<double, sm::JointArray>>> WirePoints(
+    const std::vector<sm::Message>& points) {
+  std::map<int, std::vector<std::pair<double, sm::JointArray>>> out;
+  for (const sm::Message& m : points) {
+    if (const auto* p = std::get_if<sm::JointTrajPtFull>(&m.body))
+      out[p->group].emplace_back(p->time, p->pos);
+    if (const auto* p = std::get_if<sm::JointTrajPtFullEx>(&m.body))
+      for (const sm::GroupPoint& g : p->groups) out[g.group].emplace_back(g.time, g.pos);
+  }
+  return out;
+}
+
+// The largest joint speed over its limit along the wire points (1 = at a limit).
+double WorstVelocityRatio(const robot::RobotModel& model, const std::vector<sm::Message>& points) {
+  double worst = 0;
+  for (const auto& [group, pts] : WirePoints(points)) {
+    if (group < 0 || group >= model.ArmCount()) continue;
+    const auto& limits = model.arm(group).limits;
+    for (size_t k = 1; k < pts.size(); ++k) {
+      const double dt = pts[k].first - pts[k - 1].first;
+      for (int i = 0; i < 6; ++i) {
+        const double v = std::abs(double(pts[k].second[i]) - double(pts[k - 1].second[i])) / dt;
+        worst = std::max(worst, v / limits[i].velocity);
+      }
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+double FitVelocityLimitsOnTheWire(const robot::RobotModel& model,
+                                  std::vector<sm::Message>* points) {
+  // a few ppm is float32 rounding of the times and joints; more is a motion that was not
+  // within the limits in the first place
+  constexpr double kRounding = 1e-4;
+  double stretch = 1.0;
+  for (int round = 0; round < 4; ++round) {
+    const double worst = WorstVelocityRatio(model, *points);
+    if (worst <= 1.0) return stretch;
+    if (worst > 1.0 + kRounding) return -1.0;
+    const double s = worst * (1.0 + 1e-6);
+    stretch *= s;
+    for (sm::Message& m : *points) {
+      if (auto* p = std::get_if<sm::JointTrajPtFull>(&m.body))
+        p->time = static_cast<float>(p->time * s);
+      if (auto* p = std::get_if<sm::JointTrajPtFullEx>(&m.body))
+        for (sm::GroupPoint& g : p->groups) g.time = static_cast<float>(g.time * s);
+    }
+  }
+  return WorstVelocityRatio(model, *points) <= 1.0 ? stretch : -1.0;
+}
+
 std::vector<MotionSegment> SplitAtGripperCommands(const RobotMotionAction& motion) {
   std::set<double> cuts;
   for (const ArmTrajectory& a : motion.arms)
@@ -371,7 +427,13 @@ MotionResult MotionClient::ExecuteTrajectory(const RobotMotionAction& motion) {
     if (const std::string p = state_problem(); !p.empty()) return finish(MotionState::kRefused, p);
   const std::string invalid = Validate(motion);
   if (!invalid.empty()) return finish(MotionState::kRefused, invalid);
-  const std::vector<sm::Message> points = TrajectoryMessages(motion);
+  std::vector<sm::Message> points = TrajectoryMessages(motion);
+  if (const double stretch = FitVelocityLimitsOnTheWire(model_, &points); stretch > 1.0)
+    log("times stretched by " + Num((stretch - 1) * 1e6, "%.2f") +
+        " ppm: float32 rounding put a point over a velocity limit");
+  else if (stretch < 0)
+    return finish(MotionState::kRefused,
+                  "the float32 points on the wire exceed a velocity limit by more than rounding");
   r.points_total = static_cast<int>(points.size());
   double duration = 0;
   for (const ArmTrajectory& a : motion.arms) duration = std::max(duration, a.points.back().time);

@@ -83,6 +83,14 @@ struct MotionResult {
 /// the adjacent segments' slopes (zero at both ends), accelerations zero. No checks here.
 std::vector<sm::Message> TrajectoryMessages(const RobotMotionAction& motion);
 
+/// The points as the controller gets them are float32: rounding can put a segment planned at
+/// a velocity limit a few ppm over it (which MotoROS would refuse as INVALID_DATA_SPEED). Scales
+/// every point's time by the smallest factor that brings the float32 values within the limits
+/// and returns it (1 when nothing was needed); -1 when they exceed a limit by more than
+/// rounding (1e-4), which validation in doubles has already excluded.
+double FitVelocityLimitsOnTheWire(const robot::RobotModel& model,
+                                  std::vector<sm::Message>* points);
+
 /// A motion cut where a gripper acts: the trajectory up to a gripper command (re-timed from 0,
 /// arms without a waypoint there interpolated), then the commands to apply on arrival. MotoROS
 /// streams whole trajectories, so the grippers act between trajectories (docs/hardware.md).

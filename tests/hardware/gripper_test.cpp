@@ -279,12 +279,18 @@ TEST(EmulatorPlant, TrajectoriesAndGrippersReachThePlant) {
   mo.reply_timeout = 0.3;
   mo.finish_margin = 0.5;
   MotionClient client(Model(), mo, &reader, &grippers);
-  const MotionResult r = client.Execute(GraspAndLift());
+  RobotMotionAction m = GraspAndLift();
+  m.hold_time = 0.3;
+  const MotionResult r = client.Execute(m);
   ASSERT_EQ(r.state, MotionState::kDone) << r.reason;
   EXPECT_EQ(gripper_calls, 1);
   EXPECT_TRUE(r.touch[0]);
-  ASSERT_EQ(seen_times.size(), 3u);  // the second piece: 0, 0.1, 0.2 s
-  EXPECT_NEAR(seen_times.back(), 0.2, 1e-6);
+  // the second piece: 0, 0.1, 0.2 s, then held there for the client's 0.3 s hold (and the
+  // moments it took to see the arm arrive and to send STOP_TRAJ_MODE)
+  ASSERT_EQ(seen_times.size(), 4u);
+  EXPECT_NEAR(seen_times[2], 0.2, 1e-6);
+  EXPECT_GE(seen_times[3], 0.2 + 0.3);
+  EXPECT_LT(seen_times[3], 0.2 + 0.3 + 0.25);
 }
 
 TEST(EmulatorPlant, APlantThatRefusesRaisesTheAlarm) {
@@ -312,6 +318,52 @@ TEST(EmulatorPlant, APlantThatRefusesRaisesTheAlarm) {
   EXPECT_NE(r.reason.find("STOP_TRAJ_MODE refused by the controller: ALARM"), std::string::npos)
       << r.reason;
   EXPECT_EQ(emu.plant_fault(), "the arm hit the table");
+}
+
+}  // namespace
+}  // namespace cb::hardware
+
+namespace cb::hardware {
+namespace {
+
+// A segment planned exactly at a joint's velocity limit: on the wire its float32 values may be a
+// few ppm over it; the client stretches the times by no more than that, and refuses a motion
+// that is over by more than rounding.
+TEST(WireVelocity, RoundingOverALimitIsStretchedAwayAndMoreIsRefused) {
+  const double limit = Model().arm(1).limits[3].velocity;
+  int stretched = 0;
+  for (int k = 1; k <= 40; ++k) {
+    const double dt = 0.01 * k + 0.0037;  // times float32 cannot hold exactly
+    ArmTrajectory t;
+    t.arm = 1;
+    ArmJoints q = Model().arm(1).home;
+    t.points.push_back({0.0, q, GripperCommand::kNone});
+    q[3] += limit * dt;
+    t.points.push_back({dt, q, GripperCommand::kNone});
+    RobotMotionAction m;
+    m.arms = {t};
+    std::vector<sm::Message> wire = motoman::TrajectoryMessages(m);
+    const double s = motoman::FitVelocityLimitsOnTheWire(Model(), &wire);
+    ASSERT_GE(s, 1.0) << dt;
+    EXPECT_LT(s, 1.0 + 1e-4) << dt;
+    stretched += s > 1.0;
+    const auto& last = std::get<sm::JointTrajPtFull>(wire.back().body);
+    const auto& first = std::get<sm::JointTrajPtFull>(wire.front().body);
+    const double v = std::abs(double(last.pos[3]) - double(first.pos[3])) /
+                     (double(last.time) - double(first.time));
+    EXPECT_LE(v, limit) << dt;
+  }
+  EXPECT_GT(stretched, 0);  // rounding does cross the limit for some of them
+  ArmTrajectory fast;
+  fast.arm = 1;
+  ArmJoints q = Model().arm(1).home;
+  fast.points.push_back({0.0, q, GripperCommand::kNone});
+  q[3] += 1.01 * limit * 0.5;
+  fast.points.push_back({0.5, q, GripperCommand::kNone});
+  RobotMotionAction m;
+  m.arms = {fast};
+  std::vector<sm::Message> wire = motoman::TrajectoryMessages(m);
+  EXPECT_EQ(motoman::FitVelocityLimitsOnTheWire(Model(), &wire), -1.0);
 }
 
 }  // namespace

@@ -98,6 +98,13 @@ TEST(SimCellTest, MakeCellBuildsTheChosenSensor) {
   SimCell direct(LoadMaterialYaml(std::string(CB_SOURCE_DIR) + "/scenes/materials/cotton.yaml"));
   EXPECT_TRUE(SameDepth(ideal, direct.Sensor().Capture()));  // bit for bit the renderer
   EXPECT_TRUE(ideal.noise.None());
+  // without the simulator's mask, as a real cell: the same depth, no mask
+  CellSpec unmasked = FlatCottonSpec(SensorKind::kIdeal, 0);
+  unmasked.simulator_mask = false;
+  const Frame bare = MakeCell(unmasked).cell->Sensor().Capture();
+  EXPECT_TRUE(SameDepth(ideal, bare));
+  EXPECT_TRUE(bare.mask.empty());
+  EXPECT_FALSE(ideal.mask.empty());
 
   MadeCell x1 = MakeCell(FlatCottonSpec(SensorKind::kXtion, 3));
   const Frame a = x1.cell->Sensor().Capture(), b = x1.cell->Sensor().Capture();
