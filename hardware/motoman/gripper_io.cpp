@@ -46,36 +46,32 @@ sm::Message IoClient::Exchange(const sm::Message& request, const std::string& wh
   }
 }
 
-int32_t IoClient::Read(int32_t address) {
-  const std::string what = "MOTO_READ_SINGLE_IO address " + std::to_string(address);
-  const sm::Message m = Exchange(sm::Request(sm::ReadSingleIo{address}), what);
-  const auto* r = std::get_if<sm::ReadSingleIoReply>(&m.body);
+template <class ReplyBody>
+ReplyBody IoClient::Ask(const sm::Message& request, const std::string& what) {
+  const sm::Message m = Exchange(request, what);
+  const auto* r = std::get_if<ReplyBody>(&m.body);
   const std::string server = "I/O " + options_.host + ":" + std::to_string(options_.port);
   if (!r) {
-    link_.reset();
+    link_.reset();  // out of step with the server: the next request reconnects
     throw Error(server + ": " + what + ": the server sent " +
                 sm::TypeName(static_cast<int32_t>(sm::TypeOf(m.body))) + " instead of its reply");
   }
   if (r->result != static_cast<int32_t>(sm::IoResult::kSuccess))
     throw Error(server + ": " + what + ": controller replied FAILURE (result " +
                 std::to_string(r->result) + ")");
-  return r->value;
+  return *r;
+}
+
+int32_t IoClient::Read(int32_t address) {
+  return Ask<sm::ReadSingleIoReply>(sm::Request(sm::ReadSingleIo{address}),
+                                    "MOTO_READ_SINGLE_IO address " + std::to_string(address))
+      .value;
 }
 
 void IoClient::Write(int32_t address, int32_t value) {
-  const std::string what = "MOTO_WRITE_SINGLE_IO address " + std::to_string(address) + " = " +
-                           std::to_string(value);
-  const sm::Message m = Exchange(sm::Request(sm::WriteSingleIo{address, value}), what);
-  const auto* r = std::get_if<sm::WriteSingleIoReply>(&m.body);
-  const std::string server = "I/O " + options_.host + ":" + std::to_string(options_.port);
-  if (!r) {
-    link_.reset();
-    throw Error(server + ": " + what + ": the server sent " +
-                sm::TypeName(static_cast<int32_t>(sm::TypeOf(m.body))) + " instead of its reply");
-  }
-  if (r->result != static_cast<int32_t>(sm::IoResult::kSuccess))
-    throw Error(server + ": " + what + ": controller replied FAILURE (result " +
-                std::to_string(r->result) + ")");
+  Ask<sm::WriteSingleIoReply>(sm::Request(sm::WriteSingleIo{address, value}),
+                              "MOTO_WRITE_SINGLE_IO address " + std::to_string(address) + " = " +
+                                  std::to_string(value));
 }
 
 bool GripperChannel::IsValid(std::string* why) const {

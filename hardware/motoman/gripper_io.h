@@ -36,6 +36,9 @@ class IoClient {
 
  private:
   sm::Message Exchange(const sm::Message& request, const std::string& what);
+  /// The request's reply of type ReplyBody with result SUCCESS, or a cb::Error.
+  template <class ReplyBody>
+  ReplyBody Ask(const sm::Message& request, const std::string& what);
   IoClientOptions options_;
   std::optional<sm::Link> link_;
 };

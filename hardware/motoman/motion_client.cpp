@@ -119,6 +119,18 @@ Outcome MotionResult::ToOutcome() const {
 
 namespace {
 
+// One logged step of a motion, stamped with the time since `t0` and the Unix time, and sent to
+// the console too.
+MotionEvent Event(Clock::time_point t0, const std::string& label, const std::string& what) {
+  MotionEvent e;
+  e.t = std::chrono::duration<double>(Clock::now() - t0).count();
+  e.unix_time =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  e.what = what;
+  spdlog::info("motion '{}' t={:.3f}s: {}", label, e.t, what);
+  return e;
+}
+
 // Each group's points of the wire messages, as (time, joints) in the messages' float32 values.
 std::map<int, std::vector<std::pair<double, sm::JointArray>>> WirePoints(
     const std::vector<sm::Message>& points) {
@@ -313,16 +325,7 @@ MotionResult MotionClient::Execute(const RobotMotionAction& motion) {
     for (const JointWaypoint& w : a.points) grips = grips || w.gripper != GripperCommand::kNone;
   const Clock::time_point t0 = Clock::now();
   MotionResult total;
-  auto note = [&](const std::string& what) {
-    MotionEvent e;
-    e.t = std::chrono::duration<double>(Clock::now() - t0).count();
-    e.unix_time =
-        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-            .count();
-    e.what = what;
-    spdlog::info("motion '{}' t={:.3f}s: {}", motion.label, e.t, what);
-    total.log.push_back(std::move(e));
-  };
+  auto note = [&](const std::string& what) { total.log.push_back(Event(t0, motion.label, what)); };
   auto end = [&](MotionState s, std::string reason) {
     total.state = s;
     total.reason = std::move(reason);
@@ -401,16 +404,7 @@ MotionResult MotionClient::Execute(const RobotMotionAction& motion) {
 MotionResult MotionClient::ExecuteTrajectory(const RobotMotionAction& motion) {
   const Clock::time_point t0 = Clock::now();
   MotionResult r;
-  auto log = [&](const std::string& what) {
-    MotionEvent e;
-    e.t = std::chrono::duration<double>(Clock::now() - t0).count();
-    e.unix_time =
-        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-            .count();
-    e.what = what;
-    spdlog::info("motion '{}' t={:.3f}s: {}", motion.label, e.t, what);
-    r.log.push_back(std::move(e));
-  };
+  auto log = [&](const std::string& what) { r.log.push_back(Event(t0, motion.label, what)); };
   auto finish = [&](MotionState s, std::string reason) {
     r.state = s;
     r.reason = std::move(reason);

@@ -249,6 +249,27 @@ TEST_F(Gripper, DryRunLogsTheGripperWithoutWriting) {
 namespace cb::hardware {
 namespace {
 
+motoman::StateReaderOptions ReaderOf(const ControllerEmulator& emu) {
+  motoman::StateReaderOptions so;
+  so.port = emu.state_port();
+  return so;
+}
+
+// Starts the reader and waits (up to 1 s) until the controller's state allows motion.
+void StartAndWait(motoman::StateReader* reader) {
+  reader->Start();
+  for (int i = 0; i < 100 && !motoman::StateProblem(reader->Snapshot(), 0.5).empty(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+}
+
+MotionClientOptions ClientOf(const ControllerEmulator& emu) {
+  MotionClientOptions mo;
+  mo.port = emu.motion_port();
+  mo.reply_timeout = 0.3;
+  mo.finish_margin = 0.5;
+  return mo;
+}
+
 // The plant hooks the emulated cell drives the simulation with: each finished trajectory and
 // each gripper command reach the plant; a plant that refuses raises the controller's alarm.
 TEST(EmulatorPlant, TrajectoriesAndGrippersReachThePlant) {
@@ -266,18 +287,11 @@ TEST(EmulatorPlant, TrajectoriesAndGrippersReachThePlant) {
     return arm == 0 && closed;  // the plant says: cloth between arm 0's fingers
   };
   ControllerEmulator emu(o);
-  motoman::StateReaderOptions so;
-  so.port = emu.state_port();
-  motoman::StateReader reader(so);
-  reader.Start();
-  for (int i = 0; i < 100 && !motoman::StateProblem(reader.Snapshot(), 0.5).empty(); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  motoman::StateReader reader(ReaderOf(emu));
+  StartAndWait(&reader);
   IoClient io(IoOptions(emu));
   GripperIo grippers(&io, Channels());
-  MotionClientOptions mo;
-  mo.port = emu.motion_port();
-  mo.reply_timeout = 0.3;
-  mo.finish_margin = 0.5;
+  const MotionClientOptions mo = ClientOf(emu);
   MotionClient client(Model(), mo, &reader, &grippers);
   RobotMotionAction m = GraspAndLift();
   m.hold_time = 0.3;
@@ -300,16 +314,9 @@ TEST(EmulatorPlant, APlantThatRefusesRaisesTheAlarm) {
     return std::string("the arm hit the table");
   };
   ControllerEmulator emu(o);
-  motoman::StateReaderOptions so;
-  so.port = emu.state_port();
-  motoman::StateReader reader(so);
-  reader.Start();
-  for (int i = 0; i < 100 && !motoman::StateProblem(reader.Snapshot(), 0.5).empty(); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  MotionClientOptions mo;
-  mo.port = emu.motion_port();
-  mo.reply_timeout = 0.3;
-  mo.finish_margin = 0.5;
+  motoman::StateReader reader(ReaderOf(emu));
+  StartAndWait(&reader);
+  const MotionClientOptions mo = ClientOf(emu);
   MotionClient client(Model(), mo, &reader);
   RobotMotionAction m = GraspAndLift();
   for (auto& w : m.arms[0].points) w.gripper = GripperCommand::kNone;
