@@ -22,6 +22,10 @@ bool HardwareSpec::IsValid(std::string* why) const {
     if (!(std::isfinite(g.actuation_time) && g.actuation_time >= 0))
       return fail(arm + "actuation_time must be >= 0 [s]");
   }
+  for (const KeepOut& k : keep_out)
+    for (int i = 0; i < 3; ++i)
+      if (!(std::isfinite(k.min[i]) && std::isfinite(k.max[i]) && k.min[i] < k.max[i]))
+        return fail("keep_out '" + k.name + "': min must be below max on every axis [m]");
   if (left_camera.has_value() != right_camera.has_value())
     return fail("give both cameras of the stereo head, or neither");
   for (const auto* c : {&left_camera, &right_camera})

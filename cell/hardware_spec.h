@@ -4,6 +4,7 @@
 // and calibration (docs/hardware.md, docs/formats.md "Cell YAML"). Data only: the hardware
 // backend (hardware/cell/) turns it into clients.
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,14 @@ struct HardwareSpec {
     double actuation_time = 0.5;  ///< [s]
   };
   std::vector<Gripper> grippers;
+
+  /// A box of the workspace no part of an arm may enter (the head's housing, a fixture): [m],
+  /// axis-aligned in the world frame; every motion is checked against it before it is sent.
+  struct KeepOut {
+    std::string name;
+    std::array<double, 3> min{}, max{};
+  };
+  std::vector<KeepOut> keep_out;
 
   /// One camera of the stereo head: a libgphoto2 port or a serial number.
   struct Camera {

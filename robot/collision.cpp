@@ -172,6 +172,9 @@ bool CollisionOptions::IsValid(std::string* why) const {
   if (!(clearance >= 0) || !std::isfinite(clearance)) return fail("clearance must be >= 0");
   if (!std::isfinite(fingertip_min_height)) return fail("fingertip_min_height must be finite");
   if (!(table_size_x > 0 && table_size_y > 0)) return fail("table size must be positive");
+  for (const KeepOutBox& b : keep_out)
+    if (!(b.min.allFinite() && b.max.allFinite() && (b.max - b.min).minCoeff() > 0))
+      return fail("a keep-out box needs finite corners with min < max on every axis");
   return true;
 }
 
@@ -233,6 +236,13 @@ bool InCollision(const RobotModel& model, const std::vector<ArmJoints>& q,
     for (const VisualShape& s : shapes[i]) {
       const std::string base = model.arm(arm).name + "_base_link";
       if (s.link == base) continue;  // the pedestal stands beside the table by design
+      // keep-out boxes, grown by the clearance
+      for (const KeepOutBox& b : options.keep_out) {
+        const Eigen::Vector3d half =
+            0.5 * (b.max - b.min) + Eigen::Vector3d::Constant(options.clearance);
+        if (Overlaps(ToObb(s), 0.5 * (b.min + b.max), half))
+          return report(Pretty(s.link) + " in the keep-out box '" + b.name + "'");
+      }
       if (IsFinger(s.link)) {
         const Obb o = ToObb(s);
         for (int c = 0; c < 8; ++c) {

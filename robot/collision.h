@@ -8,12 +8,22 @@
 // docs/robot.md describes the model.
 
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "robot/robot_model.h"
 
 namespace cb::robot {
 
 /// Options of InCollision (and of the planners' collision checks).
+/// A box of the workspace no part of an arm may enter (the stereo head's housing, a wall, a
+/// fixture), axis-aligned in the world frame.
+struct KeepOutBox {
+  std::string name;          ///< for messages ("head")
+  Eigen::Vector3d min{0, 0, 0}, max{0, 0, 0};  ///< [m] corners, min < max on every axis
+};
+
 struct CollisionOptions {
   /// [m] shapes closer than this count as colliding (our margin for the capsule bounds' and
   /// the IK's errors; not from the thesis)
@@ -23,7 +33,11 @@ struct CollisionOptions {
   /// (a tilted gripper's outer corners sit below tool0: lift it by their dip, docs/robot.md).
   double fingertip_min_height = 0.0;
   double table_size_x = 1.6, table_size_y = 1.2;  ///< [m] as sim's ClothWorldOptions
-  /// False, with the reason in `why`, for a negative clearance or a non-positive table size.
+  /// Keep-out boxes: every link, gripper and finger (the pedestals excepted) stays `clearance`
+  /// away from each (the hardware cell's YAML `hardware.keep_out`; none by default).
+  std::vector<KeepOutBox> keep_out;
+  /// False, with the reason in `why`, for a negative clearance, a non-positive table size or
+  /// a keep-out box that is empty or not finite.
   bool IsValid(std::string* why) const;
 };
 

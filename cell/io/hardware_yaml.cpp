@@ -32,7 +32,7 @@ void ReadHardwareYaml(const std::string& path, const YAML::Node& node, HardwareS
   OnlyKnown(path, node,
             {"host", "motion_port", "state_port", "io_port", "connect_timeout", "reply_timeout",
              "stale_after", "dry_run", "grippers", "left_camera", "right_camera",
-             "stereo_calibration", "capture_timeout", "depth_range"});
+             "stereo_calibration", "capture_timeout", "depth_range", "keep_out"});
   HardwareSpec h = *spec;
   auto num = [&](const char* key, double* out) {
     if (node[key]) *out = As<double>(path, node[key], std::string("hardware.") + key, "a number");
@@ -70,6 +70,30 @@ void ReadHardwareYaml(const std::string& path, const YAML::Node& node, HardwareS
       if (e["actuation_time"])
         gr.actuation_time = As<double>(path, e["actuation_time"], f + ".actuation_time", "a time [s]");
       h.grippers.push_back(gr);
+    }
+  }
+  if (const YAML::Node k = node["keep_out"]) {
+    if (!k.IsSequence())
+      throw Error(Where(path, k) + ": field 'hardware.keep_out': expected a list of boxes");
+    h.keep_out.clear();
+    for (size_t i = 0; i < k.size(); ++i) {
+      const std::string f = "hardware.keep_out[" + std::to_string(i) + "]";
+      const YAML::Node e = k[i];
+      if (!e.IsMap()) throw Error(Where(path, e) + ": field '" + f + "': expected a map");
+      OnlyKnown(path, e, {"name", "min", "max"});
+      HardwareSpec::KeepOut box;
+      box.name = e["name"] ? As<std::string>(path, e["name"], f + ".name", "a name")
+                           : "box " + std::to_string(i);
+      for (const char* corner : {"min", "max"}) {
+        const YAML::Node c = e[corner];
+        if (!c || !c.IsSequence() || c.size() != 3)
+          throw Error(Where(path, e) + ": field '" + f + "." + corner +
+                      "': expected [x, y, z] in metres");
+        auto& out = std::string(corner) == "min" ? box.min : box.max;
+        for (int j = 0; j < 3; ++j)
+          out[j] = As<double>(path, c[j], f + "." + corner, "a coordinate [m]");
+      }
+      h.keep_out.push_back(box);
     }
   }
   if (node["left_camera"]) h.left_camera = ReadCamera(path, node["left_camera"], "hardware.left_camera");

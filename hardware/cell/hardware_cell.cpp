@@ -24,6 +24,9 @@ motoman::MotionClientOptions MotionOptions(const HardwareSpec& spec) {
   o.reply_timeout = spec.reply_timeout;
   o.stale_after = spec.stale_after;
   o.dry_run = spec.dry_run;
+  for (const HardwareSpec::KeepOut& k : spec.keep_out)
+    o.collision.keep_out.push_back({k.name, Eigen::Vector3d(k.min[0], k.min[1], k.min[2]),
+                                    Eigen::Vector3d(k.max[0], k.max[1], k.max[2])});
   return o;
 }
 

@@ -227,7 +227,9 @@ TEST(CellYaml, HardwareSectionIsRead) {
                      "  left_camera: {port: 'usb:001,005'}\n"
                      "  right_camera: {serial: '6032451'}\n"
                      "  stereo_calibration: head.yaml\n"
-                     "  depth_range: [0.6, 1.4]\n"),
+                     "  depth_range: [0.6, 1.4]\n"
+                     "  keep_out:\n"
+                     "    - {name: head, min: [-0.3, -0.2, 0.9], max: [0.3, 0.2, 1.2]}\n"),
                &s);
   EXPECT_EQ(s.backend, "hardware");
   ASSERT_TRUE(s.hardware.has_value());
@@ -244,6 +246,9 @@ TEST(CellYaml, HardwareSectionIsRead) {
   EXPECT_EQ(h.right_camera->serial, "6032451");
   EXPECT_EQ(h.stereo_calibration, (d / "head.yaml").string());  // relative to the YAML
   EXPECT_DOUBLE_EQ(h.z_max, 1.4);
+  ASSERT_EQ(h.keep_out.size(), 1u);
+  EXPECT_EQ(h.keep_out[0].name, "head");
+  EXPECT_DOUBLE_EQ(h.keep_out[0].max[2], 1.2);
 }
 
 TEST(CellYaml, HardwareMistakesNameTheFileLineAndField) {
@@ -257,6 +262,9 @@ TEST(CellYaml, HardwareMistakesNameTheFileLineAndField) {
                             "serial");
   f = Write(d / "d.yaml", "hardware:\n  left_camera: {port: 'disk:/a'}\n");
   EXPECT_EQ(ErrorOf(f), f + ":2: hardware: give both cameras of the stereo head, or neither");
+  f = Write(d / "k.yaml", "hardware:\n  keep_out:\n    - {min: [0, 0, 1], max: [1, 1, 0.5]}\n");
+  EXPECT_EQ(ErrorOf(f), f + ":2: hardware: keep_out 'box 0': min must be below max on every "
+                            "axis [m]");
   f = Write(d / "e.yaml", "hardware:\n  gripper: []\n");
   EXPECT_NE(ErrorOf(f).find(f + ":2: unknown field 'gripper'"), std::string::npos) << ErrorOf(f);
 }

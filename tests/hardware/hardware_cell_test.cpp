@@ -97,6 +97,25 @@ TEST(HardwareCell, RefusesWhatOnlyASimulatorCanDo) {
   EXPECT_EQ(rig.emu->stats().motion_connections, 0);
 }
 
+TEST(HardwareCell, AMotionIntoAKeepOutBoxIsRefusedBeforeAnythingIsSent) {
+  Rig rig;
+  const Eigen::Vector3d tool =
+      Model().ForwardKinematics(0, Model().arm(0).home).translation();
+  HardwareSpec::KeepOut box;
+  box.name = "fixture";
+  for (int i = 0; i < 3; ++i) {
+    box.min[i] = tool[i] - 0.05;
+    box.max[i] = tool[i] + 0.05;
+  }
+  rig.spec.keep_out = {box};
+  HardwareCell cell(rig.spec, "", std::make_unique<FlatSensor>());
+  const Outcome o = cell.Execute(CloseOnTheSpot(0, Model().arm(0).home));
+  EXPECT_EQ(o.status, OutcomeStatus::kRefused);
+  EXPECT_NE(o.reason.find("in the keep-out box 'fixture'"), std::string::npos) << o.reason;
+  EXPECT_EQ(rig.emu->stats().points_received, 0);
+  EXPECT_EQ(rig.emu->stats().motion_connections, 0);
+}
+
 TEST(HardwareCell, NoControllerIsAClearError) {
   HardwareSpec spec;
   spec.state_port = 1;  // nothing listens

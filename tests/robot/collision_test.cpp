@@ -64,6 +64,25 @@ TEST_F(Collision, ArmsDrivenIntoEachOtherCollide) {
   EXPECT_NE(why.find(" vs right "), std::string::npos) << why;
 }
 
+TEST_F(Collision, KeepOutBoxesAreKeptOutOf) {
+  // the left gripper down at (0.1, 0.1), 10 cm over the table; a box around that spot
+  const std::vector<ArmJoints> q = {Solve(0, Down(0.1, 0.1, 0.1)), m_.arm(1).home};
+  CollisionOptions o;
+  std::string why;
+  ASSERT_FALSE(InCollision(m_, q, o, &why)) << why;
+  o.keep_out.push_back({"fixture", {0.05, 0.05, 0.08}, {0.15, 0.15, 0.3}});
+  EXPECT_TRUE(InCollision(m_, q, o, &why));
+  EXPECT_NE(why.find("in the keep-out box 'fixture'"), std::string::npos) << why;
+  EXPECT_EQ(why.rfind("left ", 0), 0u) << why;
+  // the same box moved 25 cm aside is free
+  o.keep_out[0] = {"fixture", {0.35, 0.35, 0.08}, {0.45, 0.45, 0.3}};
+  EXPECT_FALSE(InCollision(m_, q, o, &why)) << why;
+  // an empty box is refused as bad input
+  o.keep_out[0] = {"flat", {0, 0, 0}, {1, 1, 0}};
+  EXPECT_TRUE(InCollision(m_, q, o, &why));
+  EXPECT_NE(why.find("invalid collision options"), std::string::npos) << why;
+}
+
 TEST(CapsuleDistance, AnalyticCases) {
   auto cap = [](Eigen::Vector3d a, Eigen::Vector3d b, double r) {
     Capsule c;
