@@ -103,9 +103,48 @@ std::vector<Joints> ControllerEmulator::PositionsLocked(Clock::time_point now) c
 }
 
 void ControllerEmulator::FreezeLocked() {
-  held_ = PositionsLocked(Clock::now());
+  const Clock::time_point now = Clock::now();
+  if (options_.on_trajectory && !trajectory_.empty()) {
+    // the plant follows what the arms played of the trajectory before they stopped
+    PlantMotion played;
+    played.times.push_back(trajectory_[0].time);
+    played.joints.push_back(trajectory_[0].q);
+    for (size_t k = 1; k < trajectory_.size(); ++k) {
+      const Point& p = trajectory_[k];
+      if (now >= p.end) {
+        played.times.push_back(p.time);
+        played.joints.push_back(p.q);
+        continue;
+      }
+      if (now > p.start) {
+        const double s = std::chrono::duration<double>(now - p.start).count() /
+                         std::chrono::duration<double>(p.end - p.start).count();
+        played.times.push_back(trajectory_[k - 1].time + s * (p.time - trajectory_[k - 1].time));
+        played.joints.push_back(PositionsLocked(now));
+      }
+      break;
+    }
+    if (played.times.size() >= 2) pending_plant_.push_back(std::move(played));
+  }
+  held_ = PositionsLocked(now);
   trajectory_.clear();
   last_sequence_ = -1;
+}
+
+void ControllerEmulator::DeliverToPlant() {
+  std::vector<PlantMotion> pending;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending.swap(pending_plant_);
+  }
+  for (const PlantMotion& m : pending) {
+    const std::string refused = options_.on_trajectory(m.times, m.joints);
+    if (refused.empty()) continue;
+    std::lock_guard<std::mutex> lock(mutex_);
+    plant_fault_ = refused;
+    alarm_ = true;
+    alarm_code_ = 9000;
+  }
 }
 
 void ControllerEmulator::MaybeFireLocked() {
@@ -231,9 +270,12 @@ void ControllerEmulator::MotionLoop() {
     Serve(&link);
     link.Close();
     // MotoROS stops the arms when its motion client goes away
-    std::lock_guard<std::mutex> lock(mutex_);
-    FreezeLocked();
-    traj_mode_ = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      FreezeLocked();
+      traj_mode_ = false;
+    }
+    if (options_.on_trajectory) DeliverToPlant();
   }
 }
 
@@ -244,6 +286,7 @@ void ControllerEmulator::Serve(sm::Link* link) {
       if (!m) continue;
       bool hang_up = false, malformed = false;
       const sm::MotionReply reply = Handle(*m, &hang_up, &malformed);
+      if (options_.on_trajectory) DeliverToPlant();  // a stop, before its reply
       if (hang_up) return;
       if (malformed) {
         // a reply one field short: the length field says 68 where MOTO_MOTION_REPLY has 72
@@ -288,7 +331,10 @@ sm::MotionReply ControllerEmulator::Handle(const sm::Message& m, bool* hang_up, 
     const std::string refused = times.size() >= 2 ? options_.on_trajectory(times, joints) : "";
     std::lock_guard<std::mutex> lock(mutex_);
     stats_.received.push_back("MOTO_MOTION_CTRL " + sm::CommandName(stop_traj->command));
-    FreezeLocked();
+    // the plant has the whole trajectory already: stop without handing it over again
+    held_ = PositionsLocked(Clock::now());
+    trajectory_.clear();
+    last_sequence_ = -1;
     traj_mode_ = false;
     plant_fault_ = refused;
     if (!refused.empty()) {

@@ -48,7 +48,9 @@ struct EmulatorOptions {
   /// are called on the server's thread with no lock held; empty functions: no plant.
   /// At STOP_TRAJ_MODE, the trajectory just played: per point its time [s] and each group's
   /// joints, ending with the arms held at the last point for as long as they stood there before
-  /// STOP_TRAJ_MODE (the client's hold). Returns "" when the plant did it, else why not: the emulator then raises an alarm
+  /// STOP_TRAJ_MODE (the client's hold). A trajectory stopped part-way (STOP_MOTION, a dropped
+  /// connection, an alarm) is handed over as far as the arms played it, so the plant stays
+  /// where the controller's arms are. Returns "" when the plant did it, else why not: the emulator then raises an alarm
   /// (code 9000) and answers STOP_TRAJ_MODE with ALARM, as a controller whose arm hit something.
   std::function<std::string(const std::vector<double>& times,
                             const std::vector<std::vector<Joints>>& joints)>
@@ -140,7 +142,15 @@ class ControllerEmulator {
                               const std::vector<sm::GroupPoint>& groups, bool* hang_up,
                               bool* malformed);
   std::vector<Joints> PositionsLocked(Clock::time_point now) const;
+  /// Stops the arms where they are; with a plant, what they played of the trajectory so far
+  /// waits in pending_plant_ for DeliverToPlant (called with no lock held).
   void FreezeLocked();
+  void DeliverToPlant();
+  struct PlantMotion {
+    std::vector<double> times;
+    std::vector<std::vector<Joints>> joints;
+  };
+  std::vector<PlantMotion> pending_plant_;
   void MaybeFireLocked();
   sm::RobotStatus StatusLocked() const;
 

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstring>
+#include <thread>
 
 #include "cell/data_dir.h"
 #include "cell_factory/make_cell.h"
@@ -67,6 +69,39 @@ TEST(EmulatedCell, AMotionOverMotoRosMovesTheSimulatedArm) {
 
   const Outcome pull = cell.Execute(PullAction{});
   EXPECT_EQ(pull.status, OutcomeStatus::kRefused);
+}
+
+TEST(EmulatedCell, AConnectionDroppedMidMotionFailsTheActionWithItsReason) {
+  MadeCell made = MakeCell(Spec("emulated"));
+  auto& cell = dynamic_cast<EmulatedCell&>(*made.cell);
+  const RobotState start = cell.Robot();
+  RobotMotionAction m;
+  ArmTrajectory t;
+  t.arm = 0;
+  for (int k = 0; k <= 6; ++k) {
+    ArmJoints q = start.joints[0];
+    q[0] += 0.01 * k;
+    t.points.push_back({0.1 * k, q, GripperCommand::kNone});
+  }
+  m.arms = {t};
+  cell.controller().Inject({emulator::FaultKind::kDropConnection, 3});
+  const Outcome o = cell.Execute(m);
+  EXPECT_EQ(o.status, OutcomeStatus::kFailed);  // the episode records the trial as failed
+  EXPECT_FALSE(o.reason.empty());
+  // the plant followed the arm as far as the controller played it before the drop (the
+  // feedback is read after a few state updates, so that it shows the stopped arm)
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_NEAR(cell.plant().Robot().joints[0][0], cell.Robot().joints[0][0], 1e-6);
+  // the next motion starts where the arm now is, on a new connection
+  const RobotState now = cell.Robot();
+  t.points.clear();
+  ArmJoints q = now.joints[0];
+  t.points.push_back({0.0, q, GripperCommand::kNone});
+  q[0] -= 0.01;
+  t.points.push_back({0.2, q, GripperCommand::kNone});
+  m.arms = {t};
+  const Outcome again = cell.Execute(m);
+  EXPECT_TRUE(again.ok()) << again.reason;
 }
 
 TEST(EmulatedCell, NeedsTheStereoHeadAndArms) {
