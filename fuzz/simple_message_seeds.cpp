@@ -48,5 +48,11 @@ int main(int argc, char** argv) {
   Write(dir + "traj_pt_full_ex.bin", {sm::Request(sm::JointTrajPtFullEx{2, {g0, g1}})});
   Write(dir + "joint_feedback_ex.bin", {sm::Topic(sm::JointFeedbackEx{{g0, g1}})});
   Write(dir + "state_burst.bin", {feedback, status, feedback, sm::Topic(sm::JointFeedbackEx{{g0, g1}})});
+  // the I/O port's requests and replies (gripper and touch)
+  Write(dir + "io_exchange.bin",
+        {sm::Request(sm::WriteSingleIo{10010, 1}),
+         sm::Reply(sm::WriteSingleIoReply{static_cast<int32_t>(sm::IoResult::kSuccess)}),
+         sm::Request(sm::ReadSingleIo{27010}),
+         sm::Reply(sm::ReadSingleIoReply{1, static_cast<int32_t>(sm::IoResult::kSuccess)})});
   return 0;
 }
