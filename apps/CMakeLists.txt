@@ -12,6 +12,7 @@ add_executable(clothbench
   clothbench/cluster_commands.cpp
   clothbench/calibration_commands.cpp
   clothbench/recognition_commands.cpp
+  clothbench/dataset_commands.cpp
 )
 target_link_libraries(clothbench PRIVATE cb_cell CLI11::CLI11 spdlog::spdlog)
 target_link_libraries(clothbench PRIVATE cb_perception cb_perception_stereo nlohmann_json::nlohmann_json)
@@ -29,3 +30,7 @@ target_link_libraries(clothbench PRIVATE cb_dual_arm)
 
 # clothing-recognition features (clothbench recognition features)
 target_link_libraries(clothbench PRIVATE cb_perception_recognition_features)
+
+# simulated clothes dataset (clothbench dataset make)
+target_link_libraries(clothbench PRIVATE cb_clothes_dataset)
+target_link_libraries(clothbench PRIVATE cb_perception_recognition_experiment)

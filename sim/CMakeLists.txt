@@ -30,3 +30,11 @@ if(TARGET cb_render)
   endif()
   cb_warnings(cb_sim_cell)
 endif()
+
+# The simulated clothes dataset (clothbench dataset make; docs/recognition.md "Simulated dataset").
+if(TARGET cb_render)
+  add_library(cb_clothes_dataset clothes_dataset.cpp)
+  target_link_libraries(cb_clothes_dataset PUBLIC cb_sim PRIVATE cb_render cb_sensors opencv_imgcodecs opencv_imgproc
+                        nlohmann_json::nlohmann_json)
+  cb_warnings(cb_clothes_dataset)
+endif()

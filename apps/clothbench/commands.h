@@ -29,6 +29,9 @@ void WriteRunReport(const std::string& run_dir, const cb::report::FlattenReportO
 /// clothbench recognition features (recognition_commands.cpp; docs/recognition.md).
 void RegisterRecognitionCommands(CLI::App& app);
 
+/// clothbench dataset make (dataset_commands.cpp; docs/recognition.md).
+void RegisterDatasetCommands(CLI::App& app);
+
 /// clothbench merge, clothbench slurm (cluster_commands.cpp; docs/cluster.md).
 void RegisterClusterCommands(CLI::App& app);
 

@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   cb::app::RegisterGarmentCommands(app);
   cb::app::RegisterClusterCommands(app);
   cb::app::RegisterRecognitionCommands(app);
+  cb::app::RegisterDatasetCommands(app);
   // Logs and progress go to stderr; stdout is kept for what the user asked to print.
   spdlog::set_default_logger(spdlog::stderr_color_mt("clothbench"));
   spdlog::set_pattern("[%H:%M:%S %^%l%$] %v");

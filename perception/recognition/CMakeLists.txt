@@ -4,4 +4,5 @@
 #              the Classifier interface, model files, cross-validation by group
 #   features/  cb_perception_recognition_features  SI, LBP, TSD, BSP + LLC, L-S-T-B fusion,
 #              feature files, the clothes-dataset loader (docs/recognition.md, "Features")
-cb_add_subdirs(classify features)
+#   experiment/ cb_perception_recognition_experiment  cross-validation by item on feature files
+cb_add_subdirs(classify features experiment)

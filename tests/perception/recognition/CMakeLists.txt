@@ -25,3 +25,8 @@ endif()
 cb_add_test(perception_recognition_features_io_test features_io_test.cpp)
 target_link_libraries(perception_recognition_features_io_test PRIVATE cb_perception_recognition_features)
 target_include_directories(perception_recognition_features_io_test PRIVATE ${CB_SOURCE_ROOT})
+# Recognition experiments (perception/recognition/experiment, docs/recognition.md "Experiments").
+cb_add_test(perception_recognition_experiment_test experiment_test.cpp)
+target_link_libraries(perception_recognition_experiment_test PRIVATE
+                      cb_perception_recognition_experiment opencv_imgcodecs)
+target_include_directories(perception_recognition_experiment_test PRIVATE ${CB_SOURCE_ROOT})
