@@ -399,9 +399,9 @@ ClothesDatasetStats MakeClothesDataset(const ClothesDatasetOptions& o,
       TriangleMesh cloth = world.ClothMesh();
       {
         // A random turn in the table plane (a flat garment is laid at any angle; crumpled
-        // states get one too), kept within +-20 deg of the long axis or its reverse so that
+        // states get one too), kept within +-10 deg of the long axis or its reverse so that
         // the largest garments stay in view.
-        const double yaw = U(rng, -0.35, 0.35) + ((rng() & 1) ? kPi : 0.0);
+        const double yaw = U(rng, -0.175, 0.175) + ((rng() & 1) ? kPi : 0.0);
         Eigen::Vector3f c = Eigen::Vector3f::Zero();
         for (const auto& v : cloth.vertices) c += v;
         c /= static_cast<float>(cloth.vertices.size());

@@ -10,6 +10,8 @@
 #include <iterator>
 #include <set>
 
+#include <Eigen/Geometry>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "cell/error.h"
@@ -160,10 +162,18 @@ TEST(ClothesDataset, EveryDrawnItemMeshesToAValidPattern) {
     for (const ClothesItem& it : items) {
       const ClothMaterial m = ItemMaterial(it);
       EXPECT_EQ(CheckPattern(*m.pattern_mesh), "") << it.category_name << " " << it.id;
-      // Every flat garment fits the 1.5 m camera's view (+-0.84 x +-0.63 m at the table).
-      Eigen::Vector2d lo = it.outline[0], hi = it.outline[0];
-      for (const auto& v : it.outline) { lo = lo.cwiseMin(v); hi = hi.cwiseMax(v); }
-      EXPECT_LT((hi - lo).maxCoeff(), 1.3) << it.category_name << " " << it.id;
+      // Every flat garment, turned by up to 10 deg, fits the 1.5 m camera's view (1.68 x
+      // 1.26 m at the table).
+      for (double yaw : {-0.175, 0.175}) {
+        Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+        for (const auto& v : it.outline) {
+          const Eigen::Vector2d r = Eigen::Rotation2Dd(yaw) * v;
+          lo = lo.cwiseMin(r);
+          hi = hi.cwiseMax(r);
+        }
+        EXPECT_LT(hi.x() - lo.x(), 1.64) << it.category_name << " " << it.id;
+        EXPECT_LT(hi.y() - lo.y(), 1.22) << it.category_name << " " << it.id;
+      }
     }
   }
   // Items are the same whatever subset of categories is made.
