@@ -119,7 +119,8 @@ namespace cb::sim {
 struct ImportDepthOptions {
   double units = 0.001;        ///< [m] per unit of the input PNG (1 mm; the layout's is 0.1 mm)
   double plane_inlier = 0.004; ///< [m] RANSAC inlier band of the table plane
-  double above = 0.008;        ///< [m] a garment pixel is at least this far above the plane
+  double above = 0.004;        ///< [m] a garment pixel is at least this far above the plane
+                               ///< (4 mm: 8 mm lost the flat legs of the CTU pants map)
   int iterations = 500;        ///< RANSAC samples (fixed seed: deterministic)
 };
 
