@@ -468,3 +468,54 @@ TEST_F(ClothbenchCli, RecognitionFeaturesErrors) {
 
 }  // namespace
 }  // namespace cb::app
+
+namespace cb::app {
+namespace {
+
+// dataset make -> recognition features -> recognition cv on a tiny simulated dataset, then the
+// error messages of recognition cv (docs/recognition.md "Experiments").
+TEST_F(ClothbenchCli, DatasetMakeFeaturesAndRecognitionCv) {
+  const Result make = Run({"dataset", "make", "--out", Path("ds"), "--categories", "towel,jeans",
+                           "--items", "2", "--configs", "2", "--spacing", "0.04", "--max-drops",
+                           "1"});
+  ASSERT_EQ(make.code, 0) << make.err;
+  EXPECT_NE(make.err.find("8 samples written, 0 skipped"), std::string::npos) << make.err;
+  const Result again = Run({"dataset", "make", "--out", Path("ds"), "--categories", "towel,jeans",
+                            "--items", "2", "--configs", "2", "--spacing", "0.04", "--max-drops",
+                            "1"});
+  EXPECT_NE(again.err.find("0 samples written, 8 skipped"), std::string::npos) << again.err;
+  const Result feat = Run({"recognition", "features", "--dataset", Path("ds"), "--kinect",
+                           "--train-codebook", Path("cb.txt"), "--codebook-samples", "2000",
+                           "--out", Path("f.csv")});
+  ASSERT_EQ(feat.code, 0) << feat.err;
+  const Result cv = Run({"recognition", "cv", "--features", Path("f.csv"), "--classifier",
+                         "svm-rbf", "--folds", "2", "--repeats", "2", "--out", Path("cv")});
+  ASSERT_EQ(cv.code, 0) << cv.err;
+  for (const char* f : {"summary.md", "summary.csv", "confusion_lbp+si+tsd+bsp.csv",
+                        "confusion_lbp+si+tsd+bsp.png", "confusion_lbp.csv", "confusion_lbp+si+tsd.png"})
+    EXPECT_TRUE(fs::exists(dir_ / "cv" / f)) << f;
+  const std::string csv = ReadText(dir_ / "cv" / "summary.csv");
+  EXPECT_NE(csv.find("acc_jeans,acc_towel"), std::string::npos) << csv;
+  // Errors: a block the file does not have, a file of another layout to predict, bad options.
+  ExpectError(Run({"recognition", "cv", "--features", Path("f.csv"), "--blocks", "finddd",
+                   "--out", Path("cv2")}),
+              1, "feature block 'finddd' is not in the feature file (its blocks: lbp, si, tsd, bsp)");
+  {
+    std::ofstream o(Path("other.csv"));
+    o << "# clothbench-features 1 layout=lbp:2\nitem,category,configuration,lbp_0,lbp_1\n1,1,1,0.5,0.5\n";
+  }
+  ExpectError(Run({"recognition", "cv", "--features", Path("f.csv"), "--folds", "2", "--repeats",
+                   "1", "--no-block-study", "--predict", Path("other.csv"), "--out", Path("cv3")}),
+              1, "other.csv");
+  ExpectError(Run({"recognition", "cv", "--features", Path("f.csv"), "--classifier", "knn",
+                   "--out", Path("cv4")}),
+              1, "unknown classifier 'knn'");
+  ExpectError(Run({"recognition", "cv", "--features", Path("f.csv"), "--folds", "5", "--out",
+                   Path("cv5")}),
+              1, "needs 2 <= k <= number of groups (4)");
+  ExpectError(Run({"dataset", "make", "--out", Path("ds2"), "--categories", "hat"}), 1,
+              "unknown category 'hat'");
+}
+
+}  // namespace
+}  // namespace cb::app

@@ -70,13 +70,18 @@ Eigen::MatrixXf BspDescriptors(const SurfaceMaps& maps, const BspOptions& option
   }
   Eigen::MatrixXf out(static_cast<Eigen::Index>(centres.size()), 25);
   Eigen::MatrixXf p(options.patch, options.patch);
+  Eigen::Index kept = 0;
   for (size_t i = 0; i < centres.size(); ++i) {
     for (int y = 0; y < options.patch; ++y) {
       const float* row = maps.depth.ptr<float>(centres[i].y - r + y) + (centres[i].x - r);
       for (int x = 0; x < options.patch; ++x) p(y, x) = 1e3f * row[x];
     }
-    out.row(static_cast<Eigen::Index>(i)) = FromPatch(p).transpose();
+    // A ridge pixel near the cloth's border can have depth-less (NaN) pixels in its patch: no
+    // least-squares surface is defined there, so the patch gives no descriptor.
+    if (!p.allFinite()) continue;
+    out.row(kept++) = FromPatch(p).transpose();
   }
+  out.conservativeResize(kept, 25);
   return out;
 }
 

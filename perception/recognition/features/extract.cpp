@@ -27,8 +27,10 @@ Eigen::MatrixXf CollectDescriptors(const std::vector<FeatureInput>& inputs,
     }
     parts.push_back(set == FeatureSet::kLstb ? BspDescriptors(maps, options.bsp)
                                              : FindddDescriptors(maps, finddd));
+    // A map without descriptors (no ridge, e.g. a garment lying flat) adds nothing; counting
+    // the previous map's rows again here left rows of `all` unset (garbage descriptors).
     if (parts.back().rows() == 0) parts.pop_back();
-    total += parts.back().rows();
+    else total += parts.back().rows();
   }
   std::vector<Eigen::Index> idx(static_cast<size_t>(total));
   std::iota(idx.begin(), idx.end(), Eigen::Index{0});
