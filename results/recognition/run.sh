@@ -27,9 +27,12 @@ done
 # 4. Cross-validation by item.
 $CB recognition cv --features "$W/f_ideal.csv" --classifier svm-rbf --folds 5 --repeats 10 --predict "$W/f_ctu_ideal.csv" --out $R/ideal_svm-rbf_5x10
 $CB recognition cv --features "$W/f_xtion.csv" --classifier svm-rbf --folds 5 --repeats 10 --predict "$W/f_ctu_xtion.csv" --out $R/xtion_svm-rbf_5x10
-for c in svm-linear gp gp-linear rf; do
+for c in svm-linear gp gp-linear; do
   $CB recognition cv --features "$W/f_ideal.csv" --classifier $c --folds 5 --repeats 10 --no-block-study --out $R/ideal_${c}_5x10
 done
+# The random forest (2000 trees) is the slow one: README's run used RF_REPEATS=2.
+RFR=${RF_REPEATS:-10}
+$CB recognition cv --features "$W/f_ideal.csv" --classifier rf --folds 5 --repeats $RFR --no-block-study --out $R/ideal_rf_5x$RFR
 for s in ideal xtion; do
   for c in svm-linear svm-rbf; do
     $CB recognition cv --features "$W/ff_$s.csv" --classifier $c --folds 5 --repeats 10 --out $R/${s}_finddd_${c}_5x10

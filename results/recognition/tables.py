@@ -15,7 +15,7 @@ F = "lbp+si+tsd+bsp"
 print("Table 5.1 style (5-fold x 10, ideal sensor):")
 for name, run, fs in [("FINDDD+BoF+SVM(linear)", "ideal_finddd_svm-linear_5x10", "finddd"),
                       ("FINDDD+BoF+SVM(rbf)", "ideal_finddd_svm-rbf_5x10", "finddd"),
-                      ("L-S-T-B+RF", "ideal_rf_5x10", F), ("L-S-T-B+GP(linear)", "ideal_gp-linear_5x10", F),
+                      ("L-S-T-B+RF", "ideal_rf_5x2", F), ("L-S-T-B+GP(linear)", "ideal_gp-linear_5x10", F),
                       ("L-S-T-B+GP(rbf)", "ideal_gp_5x10", F), ("L-S-T-B+SVM(linear)", "ideal_svm-linear_5x10", F),
                       ("L-S-T-B+SVM(rbf)", "ideal_svm-rbf_5x10", F)]:
     print("| %s | %s |" % (name, cell(run, fs)))
