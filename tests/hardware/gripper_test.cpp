@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "hardware/emulator/controller_emulator.h"
+#include "tests/hardware/emulator_rig.h"
 #include "hardware/motoman/gripper_io.h"
 #include "hardware/motoman/motion_client.h"
 #include "hardware/motoman/state_reader.h"
@@ -34,18 +35,7 @@ const robot::RobotModel& Model() {
   return m;
 }
 
-EmulatorOptions WithGrippers() {
-  EmulatorOptions o;
-  o.groups = 2;
-  o.feedback_rate = 100;
-  o.grippers = {{10010, 27010, 1}, {10011, 27011, 1}};
-  for (int a = 0; a < 2; ++a) {
-    emulator::Joints j{};
-    for (int i = 0; i < 6; ++i) j[i] = Model().arm(a).home[i];
-    o.initial.push_back(j);
-  }
-  return o;
-}
+EmulatorOptions WithGrippers() { return test::TwoArmsWithGrippers(Model()); }
 
 std::vector<GripperChannel> Channels() {
   GripperChannel left, right;

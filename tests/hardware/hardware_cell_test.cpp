@@ -8,6 +8,7 @@
 #include "cell/error.h"
 #include "hardware/cell/hardware_cell.h"
 #include "hardware/emulator/controller_emulator.h"
+#include "tests/hardware/emulator_rig.h"
 #include "robot/robot_model.h"
 
 namespace cb::hardware {
@@ -34,16 +35,7 @@ class FlatSensor : public DepthSensor {
 
 struct Rig {
   Rig() {
-    emulator::EmulatorOptions o;
-    o.groups = 2;
-    o.feedback_rate = 100;
-    o.grippers = {{10010, 27010, 1}, {10011, 27011, 1}};
-    for (int a = 0; a < 2; ++a) {
-      emulator::Joints j{};
-      for (int i = 0; i < 6; ++i) j[i] = Model().arm(a).home[i];
-      o.initial.push_back(j);
-    }
-    emu = std::make_unique<emulator::ControllerEmulator>(o);
+    emu = std::make_unique<emulator::ControllerEmulator>(test::TwoArmsWithGrippers(Model()));
     spec.motion_port = emu->motion_port();
     spec.state_port = emu->state_port();
     spec.io_port = emu->io_port();
