@@ -124,10 +124,10 @@ class MotionClient {
 
  private:
   MotionResult ExecuteTrajectory(const RobotMotionAction& motion);
-  GripperIo* gripper_;
   const robot::RobotModel& model_;
   MotionClientOptions options_;
   const StateReader* state_reader_;
+  GripperIo* gripper_;
   MotionState state_ = MotionState::kIdle;
 };
 

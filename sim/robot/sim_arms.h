@@ -27,7 +27,12 @@ struct SimRobotOptions {
   /// Arm-arm and arm-table checks of a motion. The table size is overwritten with the cloth
   /// world's (ClothWorldOptions::table_size_x/y) so that both agree. The fingertips may touch
   /// the table: they may reach table_tolerance below it (see below).
-  robot::CollisionOptions collision{0.005, -5e-4};
+  robot::CollisionOptions collision = [] {
+    robot::CollisionOptions c;
+    c.clearance = 0.005;
+    c.fingertip_min_height = -5e-4;
+    return c;
+  }();
   /// [rad] the first waypoint must equal the arm's current joints this closely (cell/action.h).
   double start_tolerance = 1e-6;
   /// [m] how far below the table top a fingertip corner may be planned: the IK position

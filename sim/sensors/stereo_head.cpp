@@ -27,10 +27,6 @@ std::uint64_t Mix64(std::uint64_t x) {
 }
 double Unit(std::uint64_t bits) { return (static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53; }
 
-std::string Size(const cv::Mat& m) {
-  return std::to_string(m.cols) + " x " + std::to_string(m.rows);
-}
-
 }  // namespace
 
 bool StereoHeadOptions::IsValid(std::string* why) const {
