@@ -189,7 +189,7 @@ std::string TablesWithoutProvenance(const fs::path& tables) {
   return out;
 }
 
-// The acceptance test: 4 shards merged == the -j 1 run, byte for byte after sorting,
+// Sharding changes nothing: 4 shards merged == the -j 1 run, byte for byte after sorting,
 // timings excluded. The -j 1 run writes the trial list's order and so does the merge, so the
 // records are compared in file order (sorting would hide nothing more).
 TEST_F(ClothbenchCli, FourShardsMergedEqualTheRunWithoutShards) {
