@@ -90,16 +90,7 @@ StereoHeadSensor::StereoHeadSensor(const StereoHeadOptions& options)
       capture_(options.left, options.right, options.timeout, options.delete_after_download) {}
 
 CameraModel StereoHeadSensor::Camera() const {
-  const auto& c = options_.calibration;
-  CameraModel m;
-  m.width = c.width;
-  m.height = c.height;
-  m.fx = c.K_left(0, 0);
-  m.fy = c.K_left(1, 1);
-  m.cx = c.K_left(0, 2);
-  m.cy = c.K_left(1, 2);
-  m.world_T_camera = options_.world_T_left;
-  return m;
+  return perception::stereo::LeftFrameCamera(options_.calibration, options_.world_T_left);
 }
 
 Frame StereoHeadSensor::DoCapture() {

@@ -94,6 +94,18 @@ DisparityRange DisparityRangeFor(const StereoCalibration& c, double z_min, doubl
           dy_max < 0.25 ? 0 : static_cast<int>(std::ceil(dy_max - kEps)) + 1};
 }
 
+CameraModel LeftFrameCamera(const StereoCalibration& c, const Eigen::Isometry3d& world_T_left) {
+  CameraModel m;
+  m.width = c.width;
+  m.height = c.height;
+  m.fx = c.K_left(0, 0);
+  m.fy = c.K_left(1, 1);
+  m.cx = c.K_left(0, 2);
+  m.cy = c.K_left(1, 2);
+  m.world_T_camera = world_T_left;
+  return m;
+}
+
 bool StereoFrameOptions::IsValid(std::string* why) const {
   auto fail = [&](const char* m) {
     if (why) *why = m;
@@ -156,13 +168,7 @@ StereoFrame DepthFrameFromPair(const cv::Mat& left, const cv::Mat& right,
     f.fault = FaultText(out.match, out.valid_fraction, options.min_valid_fraction);
     f.depth.setTo(cv::Scalar(kNaN));
   }
-  f.camera.width = calibration.width;
-  f.camera.height = calibration.height;
-  f.camera.fx = calibration.K_left(0, 0);
-  f.camera.fy = calibration.K_left(1, 1);
-  f.camera.cx = calibration.K_left(0, 2);
-  f.camera.cy = calibration.K_left(1, 2);
-  f.camera.world_T_camera = world_T_left;
+  f.camera = LeftFrameCamera(calibration, world_T_left);
   if (l.type() == CV_8UC3) {
     f.rgb = l.clone();
   } else if (l.type() == CV_8UC1) {

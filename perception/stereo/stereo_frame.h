@@ -23,6 +23,11 @@ struct DisparityRange {
 };
 DisparityRange DisparityRangeFor(const StereoCalibration& calibration, double z_min, double z_max);
 
+/// The camera of the frames DepthFrameFromPair makes: the calibration's left camera without
+/// distortion (the images are undistorted first), at pose `world_T_left`.
+CameraModel LeftFrameCamera(const StereoCalibration& calibration,
+                            const Eigen::Isometry3d& world_T_left);
+
 struct StereoFrameOptions {
   StereoOptions matcher;  ///< its ranges are replaced by DisparityRangeFor(z_min, z_max)
   double z_min = 0.5;     ///< [m] nearest scene depth searched
